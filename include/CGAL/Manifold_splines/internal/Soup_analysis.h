@@ -1,0 +1,359 @@
+// Copyright (c) 2026 Manifold_splines contributors.
+// SPDX-License-Identifier: LGPL-3.0-or-later OR LicenseRef-Commercial
+#ifndef CGAL_MANIFOLD_SPLINES_INTERNAL_SOUP_ANALYSIS_H
+#define CGAL_MANIFOLD_SPLINES_INTERNAL_SOUP_ANALYSIS_H
+
+/// \file Soup_analysis.h
+/// Combinatorial and geometric checks of an indexed polygon soup; shared by
+/// `validate_polygon_soup()` and `validate_mesh()` (a FaceGraph is turned into an index soup first, so
+/// both answer the same way). Every decision is exact: integer combinatorics plus `CGAL::collinear`
+/// on `Exact_predicates_inexact_constructions_kernel` points.
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <numeric>
+#include <queue>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace CGAL {
+namespace Manifold_splines {
+namespace internal {
+
+/// Union-find with path halving, on `std::size_t` ids.
+class Union_find
+{
+public:
+  explicit Union_find(std::size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), std::size_t(0)); }
+  std::size_t find(std::size_t x)
+  {
+    while(parent_[x] != x) {
+      parent_[x] = parent_[parent_[x]];
+      x = parent_[x];
+    }
+    return x;
+  }
+  void unite(std::size_t a, std::size_t b)
+  {
+    a = find(a);
+    b = find(b);
+    if(a != b) parent_[std::max(a, b)] = std::min(a, b);
+  }
+
+private:
+  std::vector<std::size_t> parent_;
+};
+
+/// What the soup analysis found, as raw lists (the caller turns them into `Mesh_issue`s).
+struct Soup_findings
+{
+  std::size_t number_of_vertices = 0;
+  std::size_t number_of_faces = 0;
+  std::size_t number_of_components = 0;
+  std::size_t number_of_boundary_edges = 0;
+  std::vector<std::size_t> non_triangle_faces;
+  std::vector<std::size_t> bad_index_faces;
+  std::vector<std::size_t> non_finite_vertices;
+  std::vector<std::size_t> repeated_index_faces;
+  std::vector<std::size_t> collinear_faces;
+  std::vector<std::size_t> small_area_faces;   // positive area below the tolerance
+  std::vector<std::size_t> non_manifold_edges;  // flattened endpoint pairs (u0, v0, u1, v1, ...)
+  std::size_t non_manifold_edge_count = 0;
+  std::vector<std::size_t> non_manifold_vertices;
+  std::vector<std::size_t> non_orientable_faces;  // one face per non-orientable edge-connected part
+  std::size_t non_orientable_parts = 0;
+  std::vector<std::size_t> inconsistent_faces;    // faces on an edge whose two faces agree in direction
+  std::size_t inconsistent_edge_count = 0;
+  std::vector<std::size_t> component_first_faces;  // first face of every component
+  std::vector<std::size_t> duplicate_position_vertices;  // every vertex that repeats an earlier position
+  std::vector<std::size_t> unreferenced_vertices;
+};
+
+/// Runs every soup check. `points` are double coordinates, `polygons` a range of ranges of indices,
+/// `area_tolerance` is relative to the squared bounding-box diagonal (0 = exact collinearity only).
+template <class PolygonRange>
+Soup_findings analyze_soup(const std::vector<std::array<double, 3> >& points, const PolygonRange& polygons,
+                           double area_tolerance)
+{
+  typedef CGAL::Exact_predicates_inexact_constructions_kernel EK;
+  Soup_findings r;
+  const std::size_t nv = points.size();
+  r.number_of_vertices = nv;
+  r.number_of_faces = static_cast<std::size_t>(std::distance(std::begin(polygons), std::end(polygons)));
+
+  std::vector<char> finite(nv, 1);
+  double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+  bool any_finite = false;
+  for(std::size_t i = 0; i < nv; ++i) {
+    const auto& p = points[i];
+    if(!(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]))) {
+      finite[i] = 0;
+      r.non_finite_vertices.push_back(i);
+      continue;
+    }
+    for(int k = 0; k < 3; ++k) {
+      lo[k] = any_finite ? std::min(lo[k], p[k]) : p[k];
+      hi[k] = any_finite ? std::max(hi[k], p[k]) : p[k];
+    }
+    any_finite = true;
+  }
+  const double diag2 = (hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                       (hi[2] - lo[2]) * (hi[2] - lo[2]);
+
+  // Face vertex lists in one flat array; `usable` faces (>= 3 valid indices) enter the topological
+  // checks, the others are reported and ignored there. A face with a repeated index is degenerate but
+  // still glues its other edges (its loop edges are skipped), so it can make an edge non-manifold.
+  std::vector<std::size_t> fstart, fverts;
+  std::vector<char> usable;
+  fstart.reserve(r.number_of_faces + 1);
+  fstart.push_back(0);
+  std::vector<char> referenced(nv, 0);
+  std::vector<std::size_t> sorted_ids;
+  std::size_t f = 0;
+  for(const auto& poly : polygons) {
+    bool ok = true;
+    std::size_t k = 0;
+    for(auto id : poly) {
+      const std::size_t i = static_cast<std::size_t>(id);
+      fverts.push_back(i);
+      ++k;
+      if(i >= nv) ok = false;
+      else referenced[i] = 1;
+    }
+    fstart.push_back(fverts.size());
+    if(k != 3) r.non_triangle_faces.push_back(f);
+    if(!ok) {
+      r.bad_index_faces.push_back(f);
+    } else if(k < 3) {
+      ok = false;  // a face with fewer than 3 vertices has no edges worth checking
+    } else {
+      sorted_ids.assign(fverts.begin() + fstart[f], fverts.end());
+      std::sort(sorted_ids.begin(), sorted_ids.end());
+      if(std::adjacent_find(sorted_ids.begin(), sorted_ids.end()) != sorted_ids.end()) {
+        r.repeated_index_faces.push_back(f);
+      } else if(k == 3) {
+        const auto& a = points[fverts[fstart[f]]];
+        const auto& b = points[fverts[fstart[f] + 1]];
+        const auto& c = points[fverts[fstart[f] + 2]];
+        if(finite[fverts[fstart[f]]] && finite[fverts[fstart[f] + 1]] && finite[fverts[fstart[f] + 2]]) {
+          // Exact decision: collinear on the double coordinates through a filtered exact predicate.
+          if(CGAL::collinear(EK::Point_3(a[0], a[1], a[2]), EK::Point_3(b[0], b[1], b[2]),
+                             EK::Point_3(c[0], c[1], c[2])))
+            r.collinear_faces.push_back(f);
+          else if(area_tolerance > 0) {
+            const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+            const double v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+            const double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+            const double area = 0.5 * std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+            if(area <= area_tolerance * diag2) r.small_area_faces.push_back(f);
+          }
+        }
+      }
+    }
+    usable.push_back(ok ? 1 : 0);
+    ++f;
+  }
+  const std::size_t nf = f;
+  for(std::size_t i = 0; i < nv; ++i)
+    if(!referenced[i]) r.unreferenced_vertices.push_back(i);
+
+  // ---- edges: one record per (usable face, side), sorted by undirected edge.
+  struct Edge_rec
+  {
+    std::size_t a, b, face;
+    bool forward;  // the face runs a -> b (a < b)
+  };
+  std::vector<Edge_rec> edges;
+  edges.reserve(fverts.size());
+  for(std::size_t g = 0; g < nf; ++g) {
+    if(!usable[g]) continue;
+    const std::size_t s = fstart[g], e = fstart[g + 1];
+    for(std::size_t j = s; j < e; ++j) {
+      const std::size_t u = fverts[j], w = fverts[j + 1 == e ? s : j + 1];
+      if(u == w) continue;  // loop edge of a face with a repeated index
+      edges.push_back(u < w ? Edge_rec{u, w, g, true} : Edge_rec{w, u, g, false});
+    }
+  }
+  std::sort(edges.begin(), edges.end(), [](const Edge_rec& x, const Edge_rec& y) {
+    return x.a != y.a ? x.a < y.a : (x.b != y.b ? x.b < y.b : x.face < y.face);
+  });
+
+  // Face adjacency through manifold edges, with "same direction" flags for orientation.
+  std::vector<std::size_t> adj_count(nf + 1, 0);
+  struct Adj
+  {
+    std::size_t f1, f2;
+    bool same;
+  };
+  std::vector<Adj> adj;
+  for(std::size_t i = 0; i < edges.size();) {
+    std::size_t j = i + 1;
+    while(j < edges.size() && edges[j].a == edges[i].a && edges[j].b == edges[i].b) ++j;
+    const std::size_t m = j - i;
+    if(m == 1) {
+      ++r.number_of_boundary_edges;
+    } else if(m == 2) {
+      adj.push_back(Adj{edges[i].face, edges[i + 1].face, edges[i].forward == edges[i + 1].forward});
+    } else {
+      ++r.non_manifold_edge_count;
+      if(r.non_manifold_edges.size() < 2 * 64) {
+        r.non_manifold_edges.push_back(edges[i].a);
+        r.non_manifold_edges.push_back(edges[i].b);
+      }
+    }
+    i = j;
+  }
+  for(const Adj& a : adj) {
+    ++adj_count[a.f1 + 1];
+    ++adj_count[a.f2 + 1];
+  }
+  std::partial_sum(adj_count.begin(), adj_count.end(), adj_count.begin());
+  std::vector<std::pair<std::size_t, char> > nbr(adj_count[nf]);
+  {
+    std::vector<std::size_t> pos(adj_count.begin(), adj_count.end() - 1);
+    for(const Adj& a : adj) {
+      nbr[pos[a.f1]++] = std::make_pair(a.f2, char(a.same));
+      nbr[pos[a.f2]++] = std::make_pair(a.f1, char(a.same));
+    }
+  }
+
+  // ---- orientation: BFS over manifold-edge adjacency; flip[g] says whether g must be reversed.
+  // Two faces agreeing in direction on their edge need opposite flips; a contradiction means the
+  // edge-connected part is non-orientable; otherwise disagreeing edges are mere inconsistency.
+  std::vector<signed char> flip(nf, -1);
+  std::vector<std::size_t> part(nf, std::size_t(-1));
+  std::vector<char> part_bad;
+  std::vector<std::size_t> queue;
+  for(std::size_t s = 0; s < nf; ++s) {
+    if(!usable[s] || flip[s] != -1) continue;
+    const std::size_t pid = part_bad.size();
+    part_bad.push_back(0);
+    flip[s] = 0;
+    part[s] = pid;
+    queue.assign(1, s);
+    for(std::size_t q = 0; q < queue.size(); ++q) {
+      const std::size_t g = queue[q];
+      for(std::size_t k = adj_count[g]; k < adj_count[g + 1]; ++k) {
+        const std::size_t h = nbr[k].first;
+        const signed char want = nbr[k].second ? static_cast<signed char>(1 - flip[g]) : flip[g];
+        if(flip[h] == -1) {
+          flip[h] = want;
+          part[h] = pid;
+          queue.push_back(h);
+        } else if(flip[h] != want && !part_bad[pid]) {
+          part_bad[pid] = 1;
+          ++r.non_orientable_parts;
+          r.non_orientable_faces.push_back(h);
+        }
+      }
+    }
+  }
+  for(const Adj& a : adj) {
+    if(a.same && !part_bad[part[a.f1]]) {
+      ++r.inconsistent_edge_count;
+      if(r.inconsistent_faces.size() < 64) r.inconsistent_faces.push_back(a.f1);
+    }
+  }
+
+  // ---- vertex manifoldness: the faces around v must form one fan, i.e. be connected through edges
+  // (v, w). Faces on a non-manifold edge count as connected, so such an edge is reported only once.
+  {
+    std::vector<std::size_t> vstart(nv + 1, 0);
+    for(std::size_t g = 0; g < nf; ++g)
+      if(usable[g])
+        for(std::size_t j = fstart[g]; j < fstart[g + 1]; ++j) ++vstart[fverts[j] + 1];
+    std::partial_sum(vstart.begin(), vstart.end(), vstart.begin());
+    std::vector<std::size_t> vface(vstart[nv]), vslot(vstart[nv]);  // face, position in that face
+    {
+      std::vector<std::size_t> pos(vstart.begin(), vstart.end() - 1);
+      for(std::size_t g = 0; g < nf; ++g)
+        if(usable[g])
+          for(std::size_t j = fstart[g]; j < fstart[g + 1]; ++j) {
+            vface[pos[fverts[j]]] = g;
+            vslot[pos[fverts[j]]++] = j;
+          }
+    }
+    std::vector<std::pair<std::size_t, std::size_t> > ring;  // (other vertex w, local face id)
+    std::vector<std::size_t> local;
+    for(std::size_t v = 0; v < nv; ++v) {
+      const std::size_t deg = vstart[v + 1] - vstart[v];
+      if(deg < 2) continue;
+      ring.clear();
+      local.resize(deg);
+      std::iota(local.begin(), local.end(), std::size_t(0));
+      auto root = [&](std::size_t x) {
+        while(local[x] != x) x = local[x] = local[local[x]];
+        return x;
+      };
+      std::size_t fans = deg;
+      for(std::size_t k = 0; k < deg; ++k) {
+        const std::size_t g = vface[vstart[v] + k], j = vslot[vstart[v] + k];
+        const std::size_t s = fstart[g], e = fstart[g + 1];
+        const std::size_t w1 = fverts[j + 1 == e ? s : j + 1], w2 = fverts[j == s ? e - 1 : j - 1];
+        if(w1 != v) ring.emplace_back(w1, k);
+        if(w2 != v) ring.emplace_back(w2, k);
+        // a face through v twice (repeated index) has consecutive slots: one fan member
+        if(k > 0 && vface[vstart[v] + k - 1] == g) {
+          local[k] = k - 1;
+          --fans;
+        }
+      }
+      std::sort(ring.begin(), ring.end());
+      for(std::size_t k = 1; k < ring.size(); ++k)
+        if(ring[k].first == ring[k - 1].first) {
+          const std::size_t x = root(ring[k].second), y = root(ring[k - 1].second);
+          if(x != y) {
+            local[std::max(x, y)] = std::min(x, y);
+            --fans;
+          }
+        }
+      if(fans > 1) r.non_manifold_vertices.push_back(v);
+    }
+  }
+
+  // ---- connected components through shared vertices (two spheres pinched at a vertex are one
+  // component, with a non-manifold vertex).
+  {
+    Union_find uf(nv);
+    for(std::size_t g = 0; g < nf; ++g)
+      if(usable[g])
+        for(std::size_t j = fstart[g] + 1; j < fstart[g + 1]; ++j) uf.unite(fverts[fstart[g]], fverts[j]);
+    std::vector<char> seen(nv, 0);
+    for(std::size_t g = 0; g < nf; ++g) {
+      if(!usable[g]) continue;
+      const std::size_t root = uf.find(fverts[fstart[g]]);
+      if(!seen[root]) {
+        seen[root] = 1;
+        r.component_first_faces.push_back(g);
+      }
+    }
+    r.number_of_components = r.component_first_faces.size();
+  }
+
+  // ---- duplicate positions (exact equality of the coordinates), referenced vertices only.
+  {
+    std::vector<std::size_t> order;
+    order.reserve(nv);
+    for(std::size_t i = 0; i < nv; ++i)
+      if(referenced[i] && finite[i]) order.push_back(i);
+    std::sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
+      return points[x] != points[y] ? points[x] < points[y] : x < y;
+    });
+    for(std::size_t k = 1; k < order.size(); ++k)
+      if(points[order[k]] == points[order[k - 1]]) r.duplicate_position_vertices.push_back(order[k]);
+    std::sort(r.duplicate_position_vertices.begin(), r.duplicate_position_vertices.end());
+  }
+  return r;
+}
+
+} // namespace internal
+} // namespace Manifold_splines
+} // namespace CGAL
+
+#endif // CGAL_MANIFOLD_SPLINES_INTERNAL_SOUP_ANALYSIS_H
