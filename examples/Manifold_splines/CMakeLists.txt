@@ -1,0 +1,18 @@
+# Small example programs; each one is also run as a test.
+add_executable(planar_triangular_bspline planar_triangular_bspline.cpp)
+target_link_libraries(planar_triangular_bspline PRIVATE ms_project_options)
+
+add_executable(validate_mesh validate_mesh.cpp)
+target_link_libraries(validate_mesh PRIVATE ms_project_options)
+
+if(BUILD_TESTING)
+  add_test(NAME example.planar_triangular_bspline COMMAND planar_triangular_bspline)
+  # validate_mesh on one of CGAL's example meshes (Debian libcgal-demo); skipped when absent
+  set(_ms_example_mesh "${MANIFOLD_SPLINES_CGAL_DATA_DIR}/elephant.off")
+  if(MANIFOLD_SPLINES_CGAL_DATA_DIR AND EXISTS "${_ms_example_mesh}")
+    add_test(NAME example.validate_mesh COMMAND validate_mesh "${_ms_example_mesh}")
+  else()
+    add_test(NAME example.validate_mesh COMMAND ${CMAKE_COMMAND} -E echo "CGAL example meshes not installed (apt-get install libcgal-demo)")
+    set_tests_properties(example.validate_mesh PROPERTIES SKIP_REGULAR_EXPRESSION "not installed")
+  endif()
+endif()

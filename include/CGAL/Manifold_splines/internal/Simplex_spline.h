@@ -1,0 +1,315 @@
+// Copyright (c) 2026 Manifold_splines contributors.
+// SPDX-License-Identifier: LGPL-3.0-or-later OR LicenseRef-Commercial
+#ifndef CGAL_MANIFOLD_SPLINES_INTERNAL_SIMPLEX_SPLINE_H
+#define CGAL_MANIFOLD_SPLINES_INTERNAL_SIMPLEX_SPLINE_H
+
+// Bivariate simplex splines M(x | S) by the memoised Micchelli recurrence (ALGORITHMS.md 4.1, 4.5 E1).
+//
+// The knots of one DMS triangle (its three clouds, 3(n+1) knots) are numbered
+// `cloud * (n+1) + r`; a knot subset is a bit mask. Values are memoised per evaluation point in a
+// small open-addressing table keyed by mask, so the ~n^3 distinct subsets a triangle needs are
+// computed once. The recurrence uses the "one knot per cloud" choice of W, which keeps W
+// well shaped; barycentric coordinates are computed in a local frame (knots relative to the triangle
+// centroid) so translations do not cost digits, while half-open membership in the base case is
+// decided exactly on the global coordinates.
+
+#include <CGAL/Manifold_splines/internal/Exact_predicates_2.h>
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+namespace CGAL {
+namespace Manifold_splines {
+namespace internal {
+
+/// value and derivatives of a simplex spline at one point
+struct Simplex_jet
+{
+  double v = 0, dx = 0, dy = 0, dxx = 0, dxy = 0, dyy = 0;
+};
+
+/// Evaluates simplex splines over subsets of a fixed knot array of at most 32 knots.
+class Simplex_spline_evaluator
+{
+public:
+  /// `global` are the knot coordinates used for exact decisions, `local` the same knots in the
+  /// local frame used for arithmetic; `knots_per_cloud` = n+1 (clouds are consecutive blocks).
+  void reset(const Point2d* global, const Point2d* local, int number_of_knots, int knots_per_cloud,
+             const Point2d& x_global, const Point2d& x_local, int order)
+  {
+    global_ = global;
+    local_ = local;
+    nk_ = number_of_knots;
+    kpc_ = knots_per_cloud;
+    xg_ = x_global;
+    xl_ = x_local;
+    order_ = order;
+    count_ = 0;
+    if(++stamp_ == 0) { // wrapped: clear the table once every 2^32 evaluations
+      for(Entry& e : table_) e.stamp = 0;
+      for(Value_entry& e : values_) e.stamp = 0;
+      stamp_ = 1;
+    }
+  }
+
+  /// M(x | S) and its derivatives up to `order` (0, 1 or 2)
+  Simplex_jet evaluate(std::uint32_t mask)
+  {
+    if(order_ == 0) {
+      Simplex_jet j;
+      j.v = value(mask);
+      return j;
+    }
+    return eval(mask, order_);
+  }
+
+  /// number of distinct subsets evaluated since the last reset (for cost measurements)
+  int evaluations() const { return count_; }
+
+private:
+  struct Entry
+  {
+    std::uint32_t mask = 0;
+    std::uint32_t stamp = 0;
+    int order = -1;
+    Simplex_jet jet;
+  };
+  // value-only memo (the hot path of evaluation): 16-byte entries keep the table in L1
+  struct Value_entry
+  {
+    std::uint32_t mask = 0;
+    std::uint32_t stamp = 0;
+    double v = 0;
+  };
+  static constexpr int table_bits = 10;
+  static constexpr std::uint32_t table_size = 1u << table_bits;
+
+  Entry& slot(std::uint32_t mask)
+  {
+    std::uint32_t h = (mask * 2654435761u) >> (32 - table_bits);
+    for(;;) {
+      Entry& e = table_[h];
+      if(e.stamp != stamp_ || e.mask == mask) return e;
+      h = (h + 1) & (table_size - 1);
+    }
+  }
+
+  // One knot per cloud: the highest-index knot of each cloud present first, then the
+  // next-highest ones; the first well-shaped triple is W.
+  bool choose_W(std::uint32_t mask, int W[3])
+  {
+    int order_list[32];
+    int m = 0;
+    int top[3] = {-1, -1, -1};
+    const int nc = (nk_ + kpc_ - 1) / kpc_;
+    const std::uint32_t cloud_bits = (1u << kpc_) - 1u;
+    int present = 0;
+    for(int c = 0; c < nc; ++c) {
+      const std::uint32_t bits = (mask >> (c * kpc_)) & cloud_bits;
+      if(bits) {
+        top[c] = 31 - __builtin_clz(bits);
+        ++present;
+      }
+    }
+    if(present == 3) {
+      // the three top knots; the clouds are in generic position (validated), so this W is a proper
+      // triangle, and for the sets V^I_beta it is the beta-triangle itself
+      W[0] = top[0];
+      W[1] = kpc_ + top[1];
+      W[2] = 2 * kpc_ + top[2];
+      if(det3(local_[W[0]], local_[W[1]], local_[W[2]]) != 0) return true;
+    }
+    // interleave clouds by decreasing index below their top knot
+    for(int depth = 0; depth < kpc_; ++depth)
+      for(int c = 0; c < nc; ++c) {
+        if(top[c] < 0) continue;
+        int seen = 0;
+        for(int r = top[c]; r >= 0; --r) {
+          const int k = c * kpc_ + r;
+          if(mask >> k & 1u) {
+            if(seen == depth) { order_list[m++] = k; break; }
+            ++seen;
+          }
+        }
+      }
+    // With three clouds present the three top knots form a well-shaped W (a beta-triangle for the
+    // sets V^I_beta). Otherwise keep the top knots and complete them with the remaining knot that
+    // gives the best-shaped triangle: a skinny W (two close knots of one cloud and a far one, nearly
+    // aligned) amplifies round-off by its aspect ratio at every level of the recurrence.
+    {
+      int best[3] = {-1, -1, -1};
+      double best_quality = 0;
+      auto consider = [&](int a, int b, int c) {
+        const Point2d &p = local_[a], &q = local_[b], &r = local_[c];
+        const double d = std::abs(det3(p, q, r));
+        const double l2 = (std::max)({sq(q - p), sq(r - q), sq(p - r)});
+        // |det| / longest edge^2: scale-free shape quality (0 for collinear)
+        const double quality = l2 > 0 ? d / l2 : 0;
+        if(quality > best_quality) { best_quality = quality; best[0] = a; best[1] = b; best[2] = c; }
+      };
+      if(present == 2) {
+        for(int i = 2; i < m; ++i) consider(order_list[0], order_list[1], order_list[i]);
+      } else {
+        for(int a = 0; a < m; ++a)
+          for(int b = a + 1; b < m; ++b)
+            for(int c = b + 1; c < m; ++c) consider(order_list[a], order_list[b], order_list[c]);
+      }
+      if(best_quality > 1e-6) {
+        W[0] = best[0]; W[1] = best[1]; W[2] = best[2];
+        return true;
+      }
+    }
+    // no well-shaped triple: any exactly non-degenerate one is still correct
+    for(int a = 0; a < m; ++a)
+      for(int b = a + 1; b < m; ++b)
+        for(int c = b + 1; c < m; ++c)
+          if(orientation(global_[order_list[a]], global_[order_list[b]], global_[order_list[c]]) != 0) {
+            W[0] = order_list[a]; W[1] = order_list[b]; W[2] = order_list[c];
+            return true;
+          }
+    return false; // all knots collinear: a line measure, zero off that line
+  }
+
+  static double sq(const Point2d& v) { return v.x * v.x + v.y * v.y; }
+
+  // bounding-box rejection and base case shared by both recursions; returns true when `out` is final
+  bool leaf_or_outside(std::uint32_t mask, double& out)
+  {
+    double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
+    int ids[3];
+    int size = 0;
+    for(std::uint32_t bits = mask; bits; bits &= bits - 1) {
+      const int k = __builtin_ctz(bits);
+      if(size < 3) ids[size] = k;
+      ++size;
+      const Point2d& p = global_[k];
+      xmin = (std::min)(xmin, p.x); xmax = (std::max)(xmax, p.x);
+      ymin = (std::min)(ymin, p.y); ymax = (std::max)(ymax, p.y);
+    }
+    out = 0;
+    // the support is conv(S): strictly outside its bounding box the value is zero
+    if(xg_.x < xmin || xg_.x > xmax || xg_.y < ymin || xg_.y > ymax) return true;
+    if(size != 3) return false;
+    const Point2d &a = global_[ids[0]], &b = global_[ids[1]], &c = global_[ids[2]];
+    const int o = orientation(a, b, c);
+    if(o != 0) {
+      const bool in = (o > 0) ? in_half_open_triangle(xg_, a, b, c) : in_half_open_triangle(xg_, a, c, b);
+      if(in) out = 1.0 / std::abs(det3(local_[ids[0]], local_[ids[1]], local_[ids[2]]));
+    }
+    return true;
+  }
+
+  double value(std::uint32_t mask)
+  {
+    std::uint32_t h = (mask * 2654435761u) >> (32 - table_bits);
+    for(;; h = (h + 1) & (table_size - 1)) {
+      const Value_entry& e = values_[h];
+      if(e.stamp != stamp_) break;
+      if(e.mask == mask) return e.v;
+    }
+    ++count_;
+    double r;
+    if(!leaf_or_outside(mask, r)) {
+      int W[3];
+      if(choose_W(mask, W)) {
+        const Point2d& w0 = local_[W[0]];
+        const Point2d e1 = local_[W[1]] - w0, e2 = local_[W[2]] - w0;
+        const double det = cross(e1, e2);
+        const Point2d xr = xl_ - w0;
+        const double l1 = cross(xr, e2) / det, l2 = cross(e1, xr) / det;
+        const double l0 = 1.0 - l1 - l2;
+        r = l0 * value(mask & ~(1u << W[0])) + l1 * value(mask & ~(1u << W[1])) + l2 * value(mask & ~(1u << W[2]));
+      }
+    }
+    // insert after the recursion (which may have filled the slot found before)
+    for(;; h = (h + 1) & (table_size - 1)) {
+      Value_entry& e = values_[h];
+      if(e.stamp != stamp_) { e.stamp = stamp_; e.mask = mask; e.v = r; break; }
+    }
+    return r;
+  }
+
+  const Simplex_jet& eval(std::uint32_t mask, int order)
+  {
+    Entry& e = slot(mask);
+    if(e.stamp == stamp_ && e.mask == mask && e.order >= order) return e.jet;
+    // compute into a local and store afterwards (recursion may move nothing, but keep it simple)
+    Simplex_jet r;
+    int size = 0;
+    double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
+    int ids[32];
+    for(std::uint32_t bits = mask; bits; bits &= bits - 1) {
+        const int k = __builtin_ctz(bits);
+        ids[size++] = k;
+        const Point2d& p = global_[k];
+        xmin = (std::min)(xmin, p.x); xmax = (std::max)(xmax, p.x);
+        ymin = (std::min)(ymin, p.y); ymax = (std::max)(ymax, p.y);
+      }
+    ++count_;
+    // support is conv(S): strictly outside its bounding box the value is zero
+    if(!(xg_.x < xmin || xg_.x > xmax || xg_.y < ymin || xg_.y > ymax)) {
+      if(size == 3) {
+        const Point2d &a = global_[ids[0]], &b = global_[ids[1]], &c = global_[ids[2]];
+        const int o = orientation(a, b, c);
+        if(o != 0) {
+          const bool in = (o > 0) ? in_half_open_triangle(xg_, a, b, c) : in_half_open_triangle(xg_, a, c, b);
+          if(in) r.v = 1.0 / std::abs(det3(local_[ids[0]], local_[ids[1]], local_[ids[2]]));
+        }
+      } else {
+        int W[3];
+        if(choose_W(mask, W)) {
+          const Point2d& w0 = local_[W[0]];
+          const Point2d e1 = local_[W[1]] - w0, e2 = local_[W[2]] - w0;
+          const double det = cross(e1, e2);
+          const Point2d xr = xl_ - w0;
+          double lam[3];
+          lam[1] = cross(xr, e2) / det;
+          lam[2] = cross(e1, xr) / det;
+          lam[0] = 1.0 - lam[1] - lam[2];
+          // barycentric coordinates of the unit vectors (they sum to zero)
+          double mx[3], my[3];
+          mx[1] = e2.y / det; mx[2] = -e1.y / det; mx[0] = -mx[1] - mx[2];
+          my[1] = -e2.x / det; my[2] = e1.x / det; my[0] = -my[1] - my[2];
+          const double deg = double(size - 3);
+          const int child_order = order > 0 ? order - 1 : 0;
+          for(int j = 0; j < 3; ++j) {
+            const Simplex_jet c = eval(mask & ~(1u << W[j]), child_order); // copy: the table may be reused
+            r.v += lam[j] * c.v;
+            if(order >= 1) {
+              r.dx += deg * mx[j] * c.v;
+              r.dy += deg * my[j] * c.v;
+            }
+            if(order >= 2) {
+              r.dxx += deg * mx[j] * c.dx;
+              r.dxy += deg * mx[j] * c.dy;
+              r.dyy += deg * my[j] * c.dy;
+            }
+          }
+        }
+      }
+    }
+    Entry& f = slot(mask); // re-find: recursion does not move entries, but be explicit
+    f.mask = mask;
+    f.stamp = stamp_;
+    f.order = order;
+    f.jet = r;
+    return f.jet;
+  }
+
+  const Point2d* global_ = nullptr;
+  const Point2d* local_ = nullptr;
+  int nk_ = 0, kpc_ = 1, order_ = 0;
+  Point2d xg_, xl_;
+  std::uint32_t stamp_ = 0;
+  int count_ = 0;
+  std::array<Entry, table_size> table_{};
+  std::array<Value_entry, table_size> values_{};
+};
+
+} // namespace internal
+} // namespace Manifold_splines
+} // namespace CGAL
+
+#endif

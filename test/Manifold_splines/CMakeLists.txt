@@ -1,0 +1,56 @@
+# One executable per area, all sharing one precompiled header so the 2-core machine compiles them fast.
+find_package(GTest REQUIRED)
+
+set(MS_TEST_SKIP_CODE 77)
+
+add_library(ms_test_support STATIC test_main.cpp)
+target_link_libraries(ms_test_support PUBLIC ms_project_options GTest::gtest)
+# Tests always run with assertions on, even in Release (NDEBUG would remove every CGAL_assertion).
+target_compile_options(ms_test_support PUBLIC -UNDEBUG)
+target_compile_definitions(ms_test_support PUBLIC
+  MS_TEST_SKIP_CODE=${MS_TEST_SKIP_CODE}
+  MS_DATA_DIR="${MANIFOLD_SPLINES_DATA_DIR}"
+  MS_CGAL_DATA_DIR="${MANIFOLD_SPLINES_CGAL_DATA_DIR}")
+target_precompile_headers(ms_test_support PUBLIC test_pch.h)
+
+# ms_add_test(<area> <sources...>): builds test_<area>; each ctest entry runs a gtest filter.
+function(ms_add_test area)
+  add_executable(test_${area} ${ARGN})
+  target_link_libraries(test_${area} PRIVATE ms_test_support)
+  target_precompile_headers(test_${area} REUSE_FROM ms_test_support)
+endfunction()
+
+# ms_add_ctest(<name> <area> <gtest filter>): a ctest entry; exit code 77 means "skipped" (data absent).
+function(ms_add_ctest name area filter)
+  add_test(NAME ${name} COMMAND test_${area} --gtest_filter=${filter})
+  set_tests_properties(${name} PROPERTIES SKIP_RETURN_CODE ${MS_TEST_SKIP_CODE} LABELS ${area})
+endfunction()
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_triangular_bspline.cpp)
+  ms_add_test(triangular_bspline test_triangular_bspline.cpp)
+  ms_add_ctest(triangular_bspline.basis triangular_bspline "Basis*:Worked_example*:Configuration*")
+  ms_add_ctest(triangular_bspline.smoothness triangular_bspline "Smoothness*:Derivatives*")
+  ms_add_ctest(triangular_bspline.invariance triangular_bspline "Invariance*:Kernels*:Errors*")
+endif()
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_topology_forms.cpp)
+  ms_add_test(topology_forms test_topology_forms.cpp)
+  ms_add_ctest(topology_forms.generated topology_forms "Generated*")
+  ms_add_ctest(topology_forms.real_meshes topology_forms "RealMesh*")
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_validation.cpp)
+  ms_add_test(validation test_validation.cpp)
+  ms_add_ctest(validation.generated validation "Generated*")
+  ms_add_ctest(validation.real_meshes validation "RealMesh*")
+endif()
+
+# The command-line tool and the examples are run by tests too.
+if(TARGET manifold_splines)
+  add_test(NAME tool.help COMMAND manifold_splines --help)
+  add_test(NAME tool.version COMMAND manifold_splines --version)
+  add_test(NAME tool.demo COMMAND ${CMAKE_COMMAND}
+    -DTOOL=$<TARGET_FILE:manifold_splines> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/tool_demo_out
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/run_tool_demo.cmake)
+  add_test(NAME tool.bad_arguments COMMAND manifold_splines demo --degree 9 --output ${CMAKE_CURRENT_BINARY_DIR}/bad_out)
+  set_tests_properties(tool.bad_arguments PROPERTIES WILL_FAIL TRUE)
+endif()

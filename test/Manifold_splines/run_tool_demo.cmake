@@ -1,0 +1,11 @@
+# Runs `manifold_splines demo` and checks that it wrote its outputs.
+file(REMOVE_RECURSE "${OUT}")
+execute_process(COMMAND "${TOOL}" demo --degree 3 --output "${OUT}" --json "${OUT}.json" RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "demo failed with exit code ${rc}")
+endif()
+foreach(f "${OUT}/tessellation.ply" "${OUT}.json")
+  if(NOT EXISTS "${f}")
+    message(FATAL_ERROR "demo did not write ${f}")
+  endif()
+endforeach()

@@ -1,0 +1,40 @@
+// manifold_splines: command-line front end of the CGAL Manifold_splines package.
+// Each sub-command lives in its own header (command_*.h) and is a thin layer over the library.
+#include "Tool_support.h"
+#include "command_demo.h"
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <iostream>
+
+int main(int argc, char** argv)
+{
+  CLI::App app{"manifold_splines " MANIFOLD_SPLINES_VERSION
+               " -- smooth spline surfaces and functions over triangle meshes of any topology\n\n"
+               "Exit codes: 0 success; 1 invalid input or arguments (the message names the problem);\n"
+               "2 completed but a requested tolerance was not met; 3 internal failure of a numerical self-check.\n"
+               "Outputs of one run are written all or nothing; progress goes to stderr."};
+  app.set_version_flag("--version", std::string("manifold_splines ") + MANIFOLD_SPLINES_VERSION);
+  app.require_subcommand(1);
+  std::function<int()> action;
+  ms_tool::register_demo_command(app, action);
+  try {
+    app.parse(argc, argv);
+  } catch(const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : ms_tool::invalid_input;
+  }
+  try {
+    return action ? action() : ms_tool::invalid_input;
+  } catch(const CGAL::Manifold_splines::Numerical_failure& e) {
+    std::cerr << "manifold_splines: internal failure: " << e.what() << "\n";
+    return ms_tool::internal_failure;
+  } catch(const CGAL::Manifold_splines::Error& e) {
+    std::cerr << "manifold_splines: error: " << e.what() << "\n";
+    return ms_tool::invalid_input;
+  } catch(const std::exception& e) {
+    std::cerr << "manifold_splines: error: " << e.what() << "\n";
+    return ms_tool::invalid_input;
+  }
+}
