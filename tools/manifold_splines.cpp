@@ -2,6 +2,7 @@
 // Each sub-command lives in its own header (command_*.h) and is a thin layer over the library.
 #include "Tool_support.h"
 #include "command_demo.h"
+#include "command_one_form.h"
 
 #include <CLI/CLI.hpp>
 
@@ -19,6 +20,7 @@ int main(int argc, char** argv)
   app.require_subcommand(1);
   std::function<int()> action;
   ms_tool::register_demo_command(app, action);
+  ms_tool::register_one_form_command(app, action);
   try {
     app.parse(argc, argv);
   } catch(const CLI::ParseError& e) {

@@ -1,0 +1,250 @@
+// Copyright (c) 2026 Manifold_splines contributors.
+// SPDX-License-Identifier: LGPL-3.0-or-later OR LicenseRef-Commercial
+#ifndef CGAL_MANIFOLD_SPLINES_HARMONIC_ONE_FORM_BASIS_H
+#define CGAL_MANIFOLD_SPLINES_HARMONIC_ONE_FORM_BASIS_H
+
+/// \file Harmonic_one_form_basis.h
+/// Closed cocycles dual to the tree–cotree generators (ALGORITHMS.md §1.4) and their harmonic
+/// representatives `γ = ω − d0 α`, `(d0ᵀ⋆1 d0) α = d0ᵀ⋆1 ω` (§1.5), with the cotan Laplacian
+/// assembled once and factored once for all right-hand sides.
+
+#include <CGAL/Manifold_splines/Discrete_one_form.h>
+#include <CGAL/Manifold_splines/Exceptions.h>
+#include <CGAL/Manifold_splines/Homology_basis.h>
+
+#include <CGAL/Default.h>
+#include <CGAL/Eigen_solver_traits.h>
+#include <CGAL/Eigen_sparse_matrix.h>
+#include <CGAL/Eigen_vector.h>
+
+#include <Eigen/Sparse>
+
+#include <chrono>
+#include <memory>
+#include <vector>
+
+namespace CGAL {
+namespace Manifold_splines {
+
+/// \ingroup PkgManifoldSplinesRef
+/// The default sparse solver: Eigen's simplicial LDLᵀ through CGAL's solver traits.
+using Default_laplacian_solver =
+  CGAL::Eigen_solver_traits<Eigen::SimplicialLDLT<CGAL::Eigen_sparse_matrix<double>::EigenType>>;
+
+namespace internal {
+
+inline double seconds_since(std::chrono::steady_clock::time_point t0)
+{
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// Cotan Laplacian `L = d0ᵀ⋆1 d0` restricted to the free vertices, factored once by a model of
+/// `SparseLinearAlgebraTraits_d`. Fixed vertices carry prescribed values (pins or Dirichlet data).
+template <class SolverTraits>
+class Cotan_laplacian_solver
+{
+public:
+  using Matrix = typename SolverTraits::Matrix;
+  using Vector = typename SolverTraits::Vector;
+
+  Cotan_laplacian_solver(const Indexed_mesh& m, const std::vector<double>& w, const std::vector<char>& fixed,
+                         SolverTraits solver = SolverTraits())
+    : m_(m), w_(w), fixed_(fixed), solver_(std::move(solver))
+  {
+    const auto t0 = std::chrono::steady_clock::now();
+    row_.assign(m.nv, -1);
+    n_ = 0;
+    for(int v = 0; v < m.nv; ++v)
+      if(!fixed[v] && m.vertex_out[v] >= 0) row_[v] = n_++;
+    A_ = std::make_unique<Matrix>(std::size_t(n_), std::size_t(n_));
+    std::vector<double> diag(n_, 0.);
+    for(int e = 0; e < m.ne; ++e)
+    {
+      const int a = row_[m.source(2 * e)], b = row_[m.target(2 * e)];
+      if(a >= 0) diag[a] += w[e];
+      if(b >= 0) diag[b] += w[e];
+      if(a >= 0 && b >= 0)
+      {
+        // both triangles are offered: a symmetric matrix type keeps the lower one only
+        A_->add_coef(std::size_t(a), std::size_t(b), -w[e]);
+        A_->add_coef(std::size_t(b), std::size_t(a), -w[e]);
+      }
+    }
+    for(int i = 0; i < n_; ++i) A_->add_coef(std::size_t(i), std::size_t(i), diag[i]);
+    assembly_seconds = seconds_since(t0);
+    const auto t1 = std::chrono::steady_clock::now();
+    double D = 1;
+    if(n_ > 0 && !solver_.factor(*A_, D))
+      throw Numerical_failure("factorization of the cotan Laplacian failed (is the mesh connected, "
+                              "are the cotan weights finite?)");
+    factorization_seconds = seconds_since(t1);
+  }
+
+  /// Solves `L x = b` on the free vertices, `x = values` on the fixed ones (`b`, `values` full size).
+  Eigen::VectorXd solve(const Eigen::VectorXd& b, const Eigen::VectorXd& values)
+  {
+    const auto t0 = std::chrono::steady_clock::now();
+    Vector B(static_cast<std::size_t>(n_)), X(static_cast<std::size_t>(n_));
+    for(int v = 0; v < m_.nv; ++v)
+      if(row_[v] >= 0) B[row_[v]] = b[v];
+    for(int e = 0; e < m_.ne; ++e)
+    {
+      const int s = m_.source(2 * e), t = m_.target(2 * e);
+      if(row_[s] >= 0 && row_[t] < 0) B[row_[s]] += w_[e] * values[t];
+      if(row_[t] >= 0 && row_[s] < 0) B[row_[t]] += w_[e] * values[s];
+    }
+    if(n_ > 0 && !solver_.linear_solver(B, X))
+      throw Numerical_failure("solve with the factored cotan Laplacian failed");
+    Eigen::VectorXd x = values;
+    for(int v = 0; v < m_.nv; ++v)
+      if(row_[v] >= 0) x[v] = X[row_[v]];
+    solve_seconds += seconds_since(t0);
+    return x;
+  }
+
+  int size() const { return n_; }
+  double assembly_seconds = 0, factorization_seconds = 0, solve_seconds = 0;
+
+private:
+  const Indexed_mesh& m_;
+  const std::vector<double>& w_;
+  std::vector<char> fixed_;
+  SolverTraits solver_;
+  std::unique_ptr<Matrix> A_; // the solver keeps a pointer to it: it must stay alive
+  std::vector<int> row_;
+  int n_ = 0;
+};
+
+/// `(d0ᵀ⋆1 ω)(v)` for every vertex (incoming minus outgoing weighted values).
+inline Eigen::VectorXd codifferential(const Indexed_mesh& m, const std::vector<double>& w, const Eigen::VectorXd& x)
+{
+  Eigen::VectorXd r = Eigen::VectorXd::Zero(m.nv);
+  for(int e = 0; e < m.ne; ++e)
+  {
+    const double t = w[e] * x[e];
+    r[m.target(2 * e)] += t;
+    r[m.source(2 * e)] -= t;
+  }
+  return r;
+}
+
+/// The ±1 cochain of a dual loop: +1 on each crossed halfedge (closed on every face, §1.4).
+inline Eigen::VectorXd cocycle_of_dual_loop(const Indexed_mesh& m, const std::vector<int>& loop)
+{
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(m.ne);
+  for(int h : loop) w[h >> 1] += Indexed_mesh::sign(h);
+  return w;
+}
+
+} // namespace internal
+} // namespace Manifold_splines
+
+/// \ingroup PkgManifoldSplinesRef
+/// A basis of harmonic 1-forms `γ_1 … γ_n` (`n = 2g` on a closed surface, `2g+b−1` with boundary,
+/// natural Neumann condition) whose cohomology classes are those of the tree–cotree cocycles
+/// `ω_i` of a `CGAL::Homology_basis`, so that the period of `γ_i` on primal loop `j` is `δ_ij`.
+///
+/// The cotan Laplacian is assembled once and factored once (one vertex pinned per component),
+/// then each `α_i` costs one solve.
+///
+/// \tparam TriangleMesh a model of `FaceListGraph`
+/// \tparam SolverTraits a model of `SparseLinearAlgebraTraits_d` for symmetric positive definite
+///         systems; `Default` is `Manifold_splines::Default_laplacian_solver` (Eigen SimplicialLDLT)
+template <class TriangleMesh, class SolverTraits = Default>
+class Harmonic_one_form_basis
+{
+public:
+  using Solver = typename Default::Get<SolverTraits, Manifold_splines::Default_laplacian_solver>::type;
+  using Index = Manifold_splines::internal::Face_graph_index<TriangleMesh>;
+  using Form = Discrete_one_form<TriangleMesh, double>;
+
+  /// Computes the cocycles of `homology` and their harmonic projections with the geometry of `dec`
+  /// (both must share the same index, i.e. `dec` built from `homology.shared_index()`).
+  template <class VPM>
+  Harmonic_one_form_basis(const Homology_basis<TriangleMesh, VPM>& homology,
+                          const Discrete_exterior_calculus<TriangleMesh>& dec,
+                          Solver solver = Solver())
+    : index_(homology.shared_index())
+  {
+    const auto& m = index_->mesh;
+    const auto& tc = homology.tree_cotree();
+    const auto& w = dec.geometry().cotan_weight;
+    for(int e = 0; e < m.ne; ++e)
+      if(!std::isfinite(w[e]))
+        throw Manifold_splines::Invalid_input("non-finite cotan weight on edge " + std::to_string(e) +
+                                              " (degenerate triangle)");
+    std::vector<char> fixed(m.nv, 0);
+    std::vector<char> comp_pinned(m.number_of_components, 0);
+    for(int v = 0; v < m.nv; ++v)
+    {
+      const int c = m.vertex_component[v];
+      if(c >= 0 && !comp_pinned[c]) { comp_pinned[c] = 1; fixed[v] = 1; }
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    laplacian_ = std::make_unique<Manifold_splines::internal::Cotan_laplacian_solver<Solver>>(m, w, fixed, std::move(solver));
+    const std::size_t n = tc.dual_loops.size();
+    const auto t1 = std::chrono::steady_clock::now();
+    cocycles_.reserve(n);
+    harmonic_.reserve(n);
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(m.nv);
+    for(std::size_t i = 0; i < n; ++i)
+    {
+      Eigen::VectorXd om = Manifold_splines::internal::cocycle_of_dual_loop(m, tc.dual_loops[i]);
+      const Eigen::VectorXd b = Manifold_splines::internal::codifferential(m, w, om);
+      // (d0ᵀ⋆1 d0) α = d0ᵀ⋆1 ω; the assembled matrix is d0ᵀ⋆1 d0: (Lα)_v = Σ w (α_v − α_u)
+      const Eigen::VectorXd alpha = laplacian_->solve(b, zero);
+      Eigen::VectorXd g = om;
+      for(int e = 0; e < m.ne; ++e) g[e] -= alpha[m.target(2 * e)] - alpha[m.source(2 * e)];
+      cocycles_.emplace_back(index_, std::move(om));
+      harmonic_.emplace_back(index_, std::move(g));
+    }
+    harmonic_seconds_ = Manifold_splines::internal::seconds_since(t1);
+    total_seconds_ = Manifold_splines::internal::seconds_since(t0);
+    // residuals (cheap, always computed: they are part of the result)
+    for(std::size_t i = 0; i < n; ++i)
+    {
+      const Eigen::VectorXd r = Manifold_splines::internal::codifferential(m, w, harmonic_[i].values());
+      coclosed_residual_ = (std::max)(coclosed_residual_, r.cwiseAbs().maxCoeff());
+      closed_residual_ = (std::max)(closed_residual_, harmonic_[i].closedness_residual());
+      for(std::size_t j = 0; j < n; ++j)
+      {
+        double p = 0;
+        for(int h : tc.primal_loops[j]) p += Manifold_splines::internal::value(harmonic_[i].values(), h);
+        period_residual_ = (std::max)(period_residual_, std::abs(p - (i == j ? 1. : 0.)));
+      }
+    }
+  }
+
+  /// number of forms
+  std::size_t size() const { return harmonic_.size(); }
+  /// the closed ±1 cocycle dual to generator `i` (exactly closed)
+  const Form& cocycle(std::size_t i) const { return cocycles_[i]; }
+  /// its harmonic representative `γ_i`
+  const Form& harmonic(std::size_t i) const { return harmonic_[i]; }
+  /// `max |d1 γ|` over faces and forms (round-off only)
+  double closedness_residual() const { return closed_residual_; }
+  /// `max |d0ᵀ⋆1 γ|` over vertices and forms
+  double coclosedness_residual() const { return coclosed_residual_; }
+  /// `max |∫_{loop j} γ_i − δ_ij|`
+  double period_residual() const { return period_residual_; }
+  /// seconds spent assembling the Laplacian
+  double assembly_seconds() const { return laplacian_->assembly_seconds; }
+  /// seconds spent in the single factorization
+  double factorization_seconds() const { return laplacian_->factorization_seconds; }
+  /// seconds spent in the `n` solves (and forming right-hand sides)
+  double solve_seconds() const { return harmonic_seconds_; }
+  /// \cond INTERNAL
+  const std::shared_ptr<const Index>& shared_index() const { return index_; }
+  /// \endcond
+
+private:
+  std::shared_ptr<const Index> index_;
+  std::unique_ptr<Manifold_splines::internal::Cotan_laplacian_solver<Solver>> laplacian_;
+  std::vector<Form> cocycles_, harmonic_;
+  double closed_residual_ = 0, coclosed_residual_ = 0, period_residual_ = 0;
+  double harmonic_seconds_ = 0, total_seconds_ = 0;
+};
+
+} // namespace CGAL
+
+#endif // CGAL_MANIFOLD_SPLINES_HARMONIC_ONE_FORM_BASIS_H

@@ -1,0 +1,1037 @@
+// Copyright (c) 2026 Manifold_splines contributors.
+// SPDX-License-Identifier: LGPL-3.0-or-later OR LicenseRef-Commercial
+#ifndef CGAL_MANIFOLD_SPLINES_HOLOMORPHIC_ONE_FORM_H
+#define CGAL_MANIFOLD_SPLINES_HOLOMORPHIC_ONE_FORM_H
+
+/// \file Holomorphic_one_form.h
+/// Holomorphic 1-forms on a closed triangle mesh of genus g ≥ 1 (ALGORITHMS.md §1.6–1.8): conjugate
+/// of the harmonic basis by the wedge/Galerkin projection `L = W⁻¹G`, holomorphic basis
+/// `φ_k = γ_k + i⋆γ_k`, canonical (symplectic) homology basis and period matrix τ, the choice of one
+/// form by a distortion energy (or user coefficients), and its zeros. Genus 0 has no holomorphic
+/// form: `CGAL::Two_pole_one_form` implements the two-pole route of §1.10b (also for annuli).
+
+#include <CGAL/Manifold_splines/Discrete_one_form.h>
+#include <CGAL/Manifold_splines/Exceptions.h>
+#include <CGAL/Manifold_splines/Harmonic_one_form_basis.h>
+#include <CGAL/Manifold_splines/Homology_basis.h>
+#include <CGAL/Manifold_splines/Mesh_validation.h>
+#include <CGAL/Manifold_splines/One_form_zeros.h>
+
+#include <CGAL/Default.h>
+#include <CGAL/Kernel_traits.h>
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <complex>
+#include <deque>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace CGAL {
+namespace Manifold_splines {
+
+/// \ingroup PkgManifoldSplinesRef
+/// Thrown when the surface carries no (non-trivial) holomorphic 1-form of the requested kind:
+/// closed genus 0 (use `CGAL::Two_pole_one_form`), a topological disk (no form is needed: a single
+/// planar chart, e.g. from `CGAL::Surface_mesh_parameterization`), or a case the package does not
+/// handle (several components, surfaces with boundary other than an annulus).
+class No_holomorphic_one_form : public Invalid_input
+{
+public:
+  No_holomorphic_one_form(const std::string& what, long genus, std::size_t boundary_loops)
+    : Invalid_input(what), genus_(genus), boundary_loops_(boundary_loops) {}
+  /// genus of the input
+  long genus() const { return genus_; }
+  /// number of boundary loops of the input
+  std::size_t boundary_loops() const { return boundary_loops_; }
+
+private:
+  long genus_;
+  std::size_t boundary_loops_;
+};
+
+/// \ingroup PkgManifoldSplinesRef
+/// How the holomorphic form is chosen among the `2g`-dimensional real space `ω_c = Σ c_k φ_k`.
+enum class Form_selection
+{
+  /// minimise the distortion energy of ALGORITHMS.md §1.8 (with §2.4b's exclusions), deterministic
+  MINIMAL_DISTORTION,
+  /// use `Holomorphic_one_form_options::coefficients`
+  USER_COEFFICIENTS
+};
+
+/// \ingroup PkgManifoldSplinesRef
+/// Settings of `CGAL::Holomorphic_one_form`.
+struct Holomorphic_one_form_options
+{
+  Homology_options homology;                ///< generators (short by default)
+  Form_selection selection = Form_selection::MINIMAL_DISTORTION;
+  std::vector<double> coefficients;         ///< `c ∈ ℝ^{2g}` in the basis `φ_k` (USER_COEFFICIENTS)
+  /// total budget of energy evaluations of the selection (Nelder–Mead, split among the starts)
+  int max_energy_evaluations = 160;
+  /// number of Nelder–Mead starts (the first a-normalised forms `ψ_1, ψ_2, …`), at most `g`
+  int selection_starts = 2;
+  /// during the search the energy is evaluated on a stride sample of at most this many faces
+  /// (0: all); the reported energy uses all faces
+  std::size_t selection_sample_faces = 5000;
+  Zero_options zeros;                       ///< clustering / merging of the zeros
+  /// validate the input first (`require_valid_mesh`, without the optional self-intersection test)
+  bool validate_input = true;
+  /// throw `Numerical_failure` when the zero checks fail after repair (otherwise only report it)
+  bool throw_on_failed_zero_check = true;
+};
+
+/// \ingroup PkgManifoldSplinesRef
+/// Seconds spent in each stage.
+struct One_form_timings
+{
+  double validation = 0, indexing = 0, homology = 0, assembly = 0, factorization = 0, harmonic_solves = 0,
+         conjugate = 0, selection = 0, zeros = 0, total = 0;
+};
+
+namespace internal {
+
+/// `∫ x_i ∧ x_j` over the faces in the mask.
+inline Eigen::MatrixXd wedge_matrix(const Indexed_mesh& m, const std::vector<Eigen::VectorXd>& x,
+                                    const std::vector<int>& mask = {})
+{
+  const std::size_t n = x.size();
+  Eigen::MatrixXd W = Eigen::MatrixXd::Zero(n, n);
+  for(int f = 0; f < m.nf; ++f)
+  {
+    if(!mask.empty() && !mask[f]) continue;
+    const int h01 = m.face_he[f][0], h20 = m.face_he[f][2];
+    for(std::size_t i = 0; i < n; ++i)
+    {
+      const double a01 = value(x[i], h01), a02 = -value(x[i], h20);
+      if(a01 == 0 && a02 == 0) continue;
+      for(std::size_t j = 0; j < n; ++j)
+        W(i, j) += 0.5 * (a01 * (-value(x[j], h20)) - a02 * value(x[j], h01));
+    }
+  }
+  return W;
+}
+
+/// `⟨x_i, x_j⟩ = Σ_e w_e x_i(e) x_j(e)`
+inline Eigen::MatrixXd gram_matrix(const std::vector<double>& w, const std::vector<Eigen::VectorXd>& x)
+{
+  const std::size_t n = x.size();
+  Eigen::MatrixXd G(n, n);
+  const Eigen::Map<const Eigen::VectorXd> wv(w.data(), Eigen::Index(w.size()));
+  for(std::size_t i = 0; i < n; ++i)
+    for(std::size_t j = i; j < n; ++j) G(i, j) = G(j, i) = (wv.array() * x[i].array() * x[j].array()).sum();
+  return G;
+}
+
+/// Integer symplectic reduction: unimodular `S` with `Sᵀ W S = J = [[0, I], [−I, 0]]` for an integer
+/// antisymmetric unimodular `W` (symplectic Gram–Schmidt with Euclid steps; every step is an
+/// integer unimodular column operation).
+inline Eigen::MatrixXi symplectic_basis(const Eigen::MatrixXi& W)
+{
+  const int n = int(W.rows());
+  if(n % 2 != 0) throw Numerical_failure("intersection form of odd size");
+  auto pair = [&](const Eigen::VectorXi& x, const Eigen::VectorXi& y) { return long((x.transpose() * W * y)(0, 0)); };
+  std::vector<Eigen::VectorXi> rest;
+  for(int i = 0; i < n; ++i) rest.push_back(Eigen::VectorXi::Unit(n, i));
+  std::vector<Eigen::VectorXi> es, fs;
+  while(!rest.empty())
+  {
+    Eigen::VectorXi e = rest.front();
+    rest.erase(rest.begin());
+    // Euclid on the pairings with e until one vector pairs to ±1 and the others to 0
+    for(;;)
+    {
+      int best = -1, nz = 0;
+      for(std::size_t k = 0; k < rest.size(); ++k)
+      {
+        const long p = pair(e, rest[k]);
+        if(p == 0) continue;
+        ++nz;
+        if(best < 0 || std::abs(p) < std::abs(pair(e, rest[best]))) best = int(k);
+      }
+      if(best < 0) throw Numerical_failure("intersection form is degenerate (not unimodular)");
+      const long pb = pair(e, rest[best]);
+      if(nz == 1 && std::abs(pb) == 1) break;
+      for(std::size_t k = 0; k < rest.size(); ++k)
+      {
+        if(int(k) == best) continue;
+        const long q = pair(e, rest[k]) / pb;
+        if(q != 0) rest[k] -= int(q) * rest[best];
+      }
+      if(std::abs(pb) != 1)
+      {
+        bool changed = false;
+        for(std::size_t k = 0; k < rest.size(); ++k)
+          if(int(k) != best && pair(e, rest[k]) != 0) changed = true;
+        if(!changed) throw Numerical_failure("intersection form is not unimodular");
+      }
+    }
+    int fi = -1;
+    for(std::size_t k = 0; k < rest.size(); ++k)
+      if(pair(e, rest[k]) != 0) fi = int(k);
+    Eigen::VectorXi f = rest[fi];
+    rest.erase(rest.begin() + fi);
+    if(pair(e, f) < 0) f = -f;
+    for(auto& u : rest)
+    {
+      const long ue = pair(u, e), uf = pair(u, f);
+      u = u - int(uf) * e + int(ue) * f;
+    }
+    es.push_back(e);
+    fs.push_back(f);
+  }
+  const int g = n / 2;
+  Eigen::MatrixXi S(n, n);
+  for(int j = 0; j < g; ++j) { S.col(j) = es[j]; S.col(g + j) = fs[j]; }
+  return S;
+}
+
+/// Nelder–Mead on ℝⁿ (deterministic), `f` evaluated at most `budget` times.
+template <class F>
+double nelder_mead(F&& f, Eigen::VectorXd& x, double step, int budget)
+{
+  const int n = int(x.size());
+  std::vector<Eigen::VectorXd> p(n + 1, x);
+  std::vector<double> v(n + 1);
+  for(int i = 0; i < n; ++i) p[i + 1][i] += step;
+  int evals = 0;
+  for(int i = 0; i <= n; ++i) { v[i] = f(p[i]); ++evals; }
+  while(evals < budget)
+  {
+    std::vector<int> o(n + 1);
+    std::iota(o.begin(), o.end(), 0);
+    std::sort(o.begin(), o.end(), [&](int a, int b) { return v[a] < v[b]; });
+    const int best = o[0], worst = o[n], second = o[n - 1];
+    if(std::abs(v[worst] - v[best]) <= 1e-10 * (1 + std::abs(v[best]))) break;
+    Eigen::VectorXd c = Eigen::VectorXd::Zero(n);
+    for(int i = 0; i <= n; ++i) if(i != worst) c += p[i];
+    c /= n;
+    const Eigen::VectorXd xr = c + (c - p[worst]);
+    const double fr = f(xr); ++evals;
+    if(fr < v[best])
+    {
+      const Eigen::VectorXd xe = c + 2 * (c - p[worst]);
+      const double fe = f(xe); ++evals;
+      if(fe < fr) { p[worst] = xe; v[worst] = fe; } else { p[worst] = xr; v[worst] = fr; }
+    }
+    else if(fr < v[second]) { p[worst] = xr; v[worst] = fr; }
+    else
+    {
+      const Eigen::VectorXd xc = c + 0.5 * (p[worst] - c);
+      const double fc = f(xc); ++evals;
+      if(fc < v[worst]) { p[worst] = xc; v[worst] = fc; }
+      else
+        for(int i = 0; i <= n; ++i)
+          if(i != best) { p[i] = p[best] + 0.5 * (p[i] - p[best]); v[i] = f(p[i]); ++evals; }
+    }
+  }
+  int b = int(std::min_element(v.begin(), v.end()) - v.begin());
+  x = p[b];
+  return v[b];
+}
+
+/// Distortion energy of §1.8 on precomputed face data: `E = Σ A_f (log λ_f − μ)² / Σ A_f` over the
+/// faces whose image is positively oriented and none of whose edge neighbours is flipped (so the
+/// zero clusters and flip pairs are excluded, §2.4b). Scale invariant. During the search it is
+/// evaluated on a deterministic stride sample of the faces.
+struct Distortion_energy
+{
+  const Indexed_mesh* m = nullptr;
+  std::vector<double> area;
+  int n = 0;                                  // number of basis forms
+  std::vector<std::complex<double>> z1, z2;   // per face × n: φ_k(h01), φ_k(h02)
+  std::vector<int> sample;                    // faces evaluated (all, or a deterministic stride sample)
+  mutable std::vector<double> logl;
+  mutable std::vector<signed char> state;     // -1 unknown, 0 positive, 1 flipped/degenerate
+  mutable int last_excluded = 0;
+  bool check_neighbours = true;               // off during the search (cost), on for the reported energy
+
+  void use_sample(std::size_t max_faces)
+  {
+    sample.clear();
+    const std::size_t nf = std::size_t(m->nf);
+    const std::size_t stride = max_faces == 0 || nf <= max_faces ? 1 : (nf + max_faces - 1) / max_faces;
+    for(std::size_t f = 0; f < nf; f += stride) sample.push_back(int(f));
+  }
+
+  double image_area(const Eigen::VectorXd& c, int f) const
+  {
+    std::complex<double> a(0, 0), b(0, 0);
+    const std::complex<double>* p1 = &z1[std::size_t(f) * n];
+    const std::complex<double>* p2 = &z2[std::size_t(f) * n];
+    for(int k = 0; k < n; ++k) { a += c[k] * p1[k]; b += c[k] * p2[k]; }
+    return 0.5 * (std::conj(a) * b).imag();
+  }
+
+  double operator()(const Eigen::VectorXd& c) const
+  {
+    const double cn2 = c.squaredNorm();
+    if(!(cn2 > 0)) return std::numeric_limits<double>::max();
+    if(check_neighbours) state.assign(m->nf, -1);
+    else state.resize(m->nf);
+    auto flipped = [&](int f) {
+      if(state[f] < 0) state[f] = image_area(c, f) > 0 ? 0 : 1;
+      return state[f] == 1;
+    };
+    double sw = 0, s1 = 0, s2 = 0;
+    last_excluded = 0;
+    for(int f : sample)
+    {
+      const double img = image_area(c, f);
+      state[f] = img > 0 ? 0 : 1;
+      bool ex = !(img > 0);
+      for(int k = 0; k < 3 && !ex && check_neighbours; ++k)
+      {
+        const int o = m->face(m->face_he[f][k] ^ 1);
+        if(o >= 0 && flipped(o)) ex = true;
+      }
+      if(ex) { ++last_excluded; continue; }
+      const double l = std::log(img / (cn2 * area[f]));
+      sw += area[f]; s1 += area[f] * l; s2 += area[f] * l * l;
+    }
+    if(!(sw > 0)) return std::numeric_limits<double>::max();
+    const double mu = s1 / sw;
+    return std::max(0., s2 / sw - mu * mu);
+  }
+};
+
+} // namespace internal
+} // namespace Manifold_splines
+
+/// \ingroup PkgManifoldSplinesRef
+/// The holomorphic 1-forms of a closed, connected triangle mesh of genus `g ≥ 1`, and one chosen
+/// form with its zeros.
+///
+/// Construction (ALGORITHMS.md §1): tree–cotree generators, harmonic basis `γ_1..γ_2g` (one
+/// factorization), wedge matrix `W_ik = ∫γ_i∧γ_k` (integer, unimodular), Gram matrix
+/// `G_ij = ⟨γ_i,γ_j⟩`, conjugation `⋆γ_j = Σ_k L_kj γ_k` with `L = W⁻¹G`, holomorphic basis
+/// `φ_k = γ_k + i⋆γ_k` (every holomorphic form is `Σ c_k φ_k` with real `c`), canonical basis
+/// (integer symplectic reduction of `W`), a-normalised forms `ψ_m` and the period matrix
+/// `τ_jm = ∫_{b_j} ψ_m` (b-cycles oriented so that Im τ is positive definite).
+///
+/// The chosen form `ω = e^{iθ} Σ c_k φ_k` minimises the distortion energy
+/// `Σ_f A_f (log λ_f − μ)²/Σ A_f`, `λ_f = Â_f/A_f` (image area over area), over the faces outside
+/// flipped image faces and their edge neighbours (the zero clusters, §2.4b), by Nelder–Mead on
+/// `c ∈ ℝ^{2g}` from the `g` a-normalised forms (and, when the best result has spurious zero
+/// clusters, the next best candidates are tried: "another combination" repair). The rotation gauge is
+/// fixed by making the period of `ω` on `a_1` real and positive, the scale by `Σ Â_f = Σ A_f`.
+/// Everything is deterministic.
+///
+/// \tparam TriangleMesh a model of `FaceListGraph` and `HalfedgeListGraph` (triangles)
+/// \tparam VertexPointMap a readable property map from vertices to points; `Default`: the internal one
+/// \tparam GeomTraits the kernel of the points (coordinates are read through `to_double`); `Default`:
+///         deduced from the point type
+/// \tparam SolverTraits a model of `SparseLinearAlgebraTraits_d`; `Default`: Eigen SimplicialLDLT
+template <class TriangleMesh, class VertexPointMap = Default, class GeomTraits = Default, class SolverTraits = Default>
+class Holomorphic_one_form
+{
+public:
+  using VPM = typename Default::Get<VertexPointMap,
+                                    typename boost::property_map<TriangleMesh, CGAL::vertex_point_t>::const_type>::type;
+  using Point = typename boost::property_traits<VPM>::value_type;
+  using Geom_traits = typename Default::Get<GeomTraits, typename CGAL::Kernel_traits<Point>::Kernel>::type;
+  using Index = Manifold_splines::internal::Face_graph_index<TriangleMesh>;
+  using Homology = Homology_basis<TriangleMesh, VertexPointMap>;
+  using Harmonic = Harmonic_one_form_basis<TriangleMesh, SolverTraits>;
+  using Real_form = Discrete_one_form<TriangleMesh, double>;
+  using Complex_form = Discrete_one_form<TriangleMesh, std::complex<double>>;
+  using Zeros = One_form_zeros<TriangleMesh>;
+  using halfedge_descriptor = typename boost::graph_traits<TriangleMesh>::halfedge_descriptor;
+
+  /// Computes everything. Named parameters: `vertex_point_map`.
+  /// \throws Manifold_splines::Invalid_mesh (invalid input), Manifold_splines::No_holomorphic_one_form
+  ///         (genus 0, disk, surfaces with boundary, several components),
+  ///         Manifold_splines::Numerical_failure (a self-check failed)
+  template <class NamedParameters = parameters::Default_named_parameters>
+  explicit Holomorphic_one_form(const TriangleMesh& tm,
+                                const Manifold_splines::Holomorphic_one_form_options& options = {},
+                                const NamedParameters& np = parameters::default_values())
+    : options_(options)
+  {
+    using namespace Manifold_splines;
+    using Manifold_splines::internal::seconds_since;
+    const auto t_start = std::chrono::steady_clock::now();
+    if(options.validate_input)
+    {
+      Mesh_validation_options vo;
+      vo.check_self_intersections = false; // a warning only, and it would dominate the run time
+      require_valid_mesh(tm, vo, np);
+    }
+    timings_.validation = seconds_since(t_start);
+    auto t = std::chrono::steady_clock::now();
+    index_ = std::make_shared<Index>(tm, Manifold_splines::internal::vertex_point_map_of(tm, np));
+    timings_.indexing = seconds_since(t);
+    t = std::chrono::steady_clock::now();
+    homology_ = std::make_unique<Homology>(index_, options.homology);
+    timings_.homology = seconds_since(t);
+    refuse_unsupported(*homology_);
+    const auto& m = index_->mesh;
+    dec_ = std::make_unique<Discrete_exterior_calculus<TriangleMesh>>(index_);
+    harmonic_ = std::make_unique<Harmonic>(*homology_, *dec_);
+    timings_.assembly = harmonic_->assembly_seconds();
+    timings_.factorization = harmonic_->factorization_seconds();
+    timings_.harmonic_solves = harmonic_->solve_seconds();
+
+    // ---- conjugate by the wedge / Galerkin projection
+    t = std::chrono::steady_clock::now();
+    const std::size_t n = harmonic_->size();
+    g_ = long(n / 2);
+    std::vector<Eigen::VectorXd> om(n), ga(n);
+    for(std::size_t i = 0; i < n; ++i) { om[i] = harmonic_->cocycle(i).values(); ga[i] = harmonic_->harmonic(i).values(); }
+    W_cocycles_ = Manifold_splines::internal::wedge_matrix(m, om);
+    W_ = Manifold_splines::internal::wedge_matrix(m, ga);
+    G_ = Manifold_splines::internal::gram_matrix(dec_->geometry().cotan_weight, ga);
+    Wi_ = W_cocycles_.array().round().cast<int>().matrix();
+    if((W_cocycles_ - Wi_.cast<double>()).cwiseAbs().maxCoeff() > 1e-12)
+      throw Numerical_failure("wedge matrix of the cocycles is not integer");
+    if(std::abs(std::llround(Wi_.cast<double>().determinant())) != 1)
+      throw Numerical_failure("wedge matrix of the cocycles is not unimodular (det = " +
+                              std::to_string(Wi_.cast<double>().determinant()) + ")");
+    L_ = W_cocycles_.fullPivLu().solve(G_); // W is exact, W(γ) = W(ω) up to round-off
+    conjugation_defect_ = (L_ * L_ + Eigen::MatrixXd::Identity(n, n)).cwiseAbs().maxCoeff();
+    phi_.resize(n);
+    for(std::size_t j = 0; j < n; ++j)
+    {
+      Eigen::VectorXd s = Eigen::VectorXd::Zero(m.ne);
+      for(std::size_t k = 0; k < n; ++k) s += L_(k, j) * ga[k];
+      Eigen::VectorXcd p(m.ne);
+      p.real() = ga[j];
+      p.imag() = s;
+      phi_[j] = std::move(p);
+    }
+    for(std::size_t j = 0; j < n; ++j)
+    {
+      Complex_form cf(index_, phi_[j]);
+      conjugate_closedness_ = std::max(conjugate_closedness_, cf.closedness_residual());
+      const Eigen::VectorXd im = phi_[j].imag();
+      conjugate_coclosedness_ =
+        std::max(conjugate_coclosedness_, Manifold_splines::internal::codifferential(m, dec_->geometry().cotan_weight, im).cwiseAbs().maxCoeff());
+    }
+    // ---- canonical basis and period matrix. Periods of φ_k on primal loop i: δ_ik + i L_ik.
+    S_ = Manifold_splines::internal::symplectic_basis(Wi_);
+    const Eigen::MatrixXd Sinv = S_.cast<double>().inverse();
+    Eigen::MatrixXcd Pi(n, n);
+    Pi.real() = Eigen::MatrixXd::Identity(n, n);
+    Pi.imag() = L_;
+    Eigen::MatrixXcd Pc = Sinv.cast<std::complex<double>>() * Pi; // rows: a_1..a_g, b_1..b_g
+    compute_period_matrix(Pc);
+    if(tau_.imag().trace() < 0)
+    {
+      // orient the b-cycles so that Im τ > 0 (fixes the sign convention of the intersection pairing)
+      S_.rightCols(g_) *= -1;
+      Pc.bottomRows(g_) *= -1;
+      compute_period_matrix(Pc);
+    }
+    Pc_ = Pc;
+    timings_.conjugate = seconds_since(t);
+
+    // ---- selection
+    t = std::chrono::steady_clock::now();
+    select_form(m);
+    timings_.selection = seconds_since(t) - timings_.zeros;
+    timings_.total = seconds_since(t_start);
+  }
+
+  /// genus `g`
+  long genus() const { return g_; }
+  /// the homology generators
+  const Homology& homology() const { return *homology_; }
+  /// the harmonic basis `γ`
+  const Harmonic& harmonic_basis() const { return *harmonic_; }
+  /// the DEC operators
+  const Discrete_exterior_calculus<TriangleMesh>& calculus() const { return *dec_; }
+  /// `W = [∫ω_i∧ω_j]` of the cocycles (integer, antisymmetric, det 1)
+  const Eigen::MatrixXd& cocycle_wedge_matrix() const { return W_cocycles_; }
+  /// `W = [∫γ_i∧γ_j]` of the harmonic forms (equal to the cocycles' up to round-off)
+  const Eigen::MatrixXd& wedge_matrix() const { return W_; }
+  /// `G = [⟨γ_i,γ_j⟩]`
+  const Eigen::MatrixXd& gram_matrix() const { return G_; }
+  /// conjugation matrix `L = W⁻¹G` (`⋆γ_j = Σ_k L_kj γ_k`)
+  const Eigen::MatrixXd& conjugation_matrix() const { return L_; }
+  /// `max |L² + I|` (discretisation diagnostic, → 0 under refinement)
+  double conjugation_defect() const { return conjugation_defect_; }
+  /// `max |d1 φ_k|` (the conjugates are exactly combinations of closed forms)
+  double conjugate_closedness_residual() const { return conjugate_closedness_; }
+  /// `max |d0ᵀ⋆1 Im φ_k|`, how far the conjugates are from co-closed (a discretisation effect)
+  double conjugate_coclosedness_residual() const { return conjugate_coclosedness_; }
+  /// holomorphic basis form `φ_k`
+  Complex_form basis_form(std::size_t k) const { return Complex_form(index_, phi_[k]); }
+  /// integer change of basis `S` with `Sᵀ W S = ±J` (columns: α_1..α_g, β_1..β_g in the cocycle basis)
+  const Eigen::MatrixXi& symplectic_change_of_basis() const { return S_; }
+  /// periods of `φ_k` (columns) on the canonical cycles `a_1..a_g, b_1..b_g` (rows)
+  const Eigen::MatrixXcd& canonical_periods() const { return Pc_; }
+  /// the period matrix τ (symmetric, Im τ positive definite up to discretisation)
+  const Eigen::MatrixXcd& period_matrix() const { return tau_; }
+  /// real coefficients (in the `φ` basis) of the a-normalised form `ψ_m` (column m)
+  const Eigen::MatrixXd& normalized_coefficients() const { return C_; }
+  /// a-normalised holomorphic form `ψ_m` (`∫_{a_j} ψ_m = δ_jm`)
+  Complex_form canonical_form(std::size_t m) const { return Complex_form(index_, combine(C_.col(m))); }
+  /// coefficients `c` of the chosen form (before the rotation gauge)
+  const Eigen::VectorXd& coefficients() const { return c_; }
+  /// rotation θ of the gauge: `ω = e^{iθ} Σ c_k φ_k`
+  std::complex<double> gauge() const { return gauge_; }
+  /// the chosen holomorphic form
+  Complex_form form() const { return Complex_form(index_, omega_); }
+  /// its energy (§1.8)
+  double selection_energy() const { return energy_; }
+  /// number of candidate combinations tried by the spurious-cluster repair
+  int candidates_tried() const { return candidates_tried_; }
+  /// spurious clusters of the first (lowest-energy) candidate, before any repair
+  int spurious_clusters_first_candidate() const { return spurious_first_; }
+  /// zeros of the chosen form
+  const Zeros& zeros() const { return *zeros_; }
+  /// `2g − 2`
+  long expected_zero_total() const { return 2 * g_ - 2; }
+  /// time per stage
+  const Manifold_splines::One_form_timings& timings() const { return timings_; }
+  /// \cond INTERNAL
+  const std::shared_ptr<const Index>& shared_index() const { return index_; }
+  const Eigen::VectorXcd& omega_values() const { return omega_; }
+  /// \endcond
+
+private:
+  void refuse_unsupported(const Homology& h)
+  {
+    using Manifold_splines::No_holomorphic_one_form;
+    if(h.number_of_components() != 1)
+      throw No_holomorphic_one_form("the mesh has " + std::to_string(h.number_of_components()) +
+                                    " connected components: process them one by one "
+                                    "(CGAL::Polygon_mesh_processing::split_connected_components)",
+                                    h.genus(), h.number_of_boundary_loops());
+    const long g = h.genus();
+    const std::size_t b = h.number_of_boundary_loops();
+    if(b == 0 && g == 0)
+      throw No_holomorphic_one_form(
+        "a closed genus-0 surface carries no non-zero holomorphic 1-form (H^1 = 0): use the two-pole "
+        "route, CGAL::Two_pole_one_form, which removes two small disks and builds the zero-free form "
+        "du + i*du on the resulting annulus (ALGORITHMS.md 1.10b)", g, b);
+    if(b == 1 && g == 0)
+      throw No_holomorphic_one_form(
+        "a topological disk needs no holomorphic 1-form: one planar chart covers it (a conformal "
+        "disk map such as CGAL::Surface_mesh_parameterization's LSCM or discrete conformal map)", g, b);
+    if(b == 2 && g == 0)
+      throw No_holomorphic_one_form(
+        "an annulus has the zero-free form du + i*du: use CGAL::Two_pole_one_form (its boundary loops "
+        "serve as the two holes)", g, b);
+    if(b > 0)
+      throw No_holomorphic_one_form(
+        "surfaces with boundary (genus " + std::to_string(g) + ", " + std::to_string(b) +
+        " boundary loops) need the double cover of ALGORITHMS.md 1.9, which is not implemented yet; "
+        "the real harmonic basis (CGAL::Harmonic_one_form_basis, 2g+b-1 forms) is available", g, b);
+  }
+
+  Eigen::VectorXcd combine(const Eigen::VectorXd& c) const
+  {
+    Eigen::VectorXcd r = Eigen::VectorXcd::Zero(index_->mesh.ne);
+    for(std::size_t k = 0; k < phi_.size(); ++k) r += c[k] * phi_[k];
+    return r;
+  }
+
+  void compute_period_matrix(const Eigen::MatrixXcd& Pc)
+  {
+    const long g = g_, n = 2 * g;
+    const Eigen::MatrixXcd A = Pc.topRows(g), B = Pc.bottomRows(g);
+    Eigen::MatrixXd M(n, n);
+    M.topRows(g) = A.real();
+    M.bottomRows(g) = A.imag();
+    Eigen::MatrixXd R = Eigen::MatrixXd::Zero(n, g);
+    R.topRows(g) = Eigen::MatrixXd::Identity(g, g);
+    C_ = M.fullPivLu().solve(R);
+    tau_ = B * C_.cast<std::complex<double>>();
+  }
+
+  void select_form(const Manifold_splines::internal::Indexed_mesh& m)
+  {
+    using namespace Manifold_splines;
+    const int n = int(phi_.size());
+    std::vector<Eigen::VectorXd> candidates;
+    Manifold_splines::internal::Distortion_energy E;
+    E.m = &m;
+    E.area = dec_->geometry().face_area;
+    E.n = n;
+    E.use_sample(0);
+    E.z1.resize(std::size_t(m.nf) * n);
+    E.z2.resize(std::size_t(m.nf) * n);
+    for(int f = 0; f < m.nf; ++f)
+      for(int k = 0; k < n; ++k)
+      {
+        E.z1[std::size_t(f) * n + k] = Manifold_splines::internal::value(phi_[k], m.face_he[f][0]);
+        E.z2[std::size_t(f) * n + k] = -Manifold_splines::internal::value(phi_[k], m.face_he[f][2]);
+      }
+    std::vector<std::pair<double, Eigen::VectorXd>> results;
+    if(options_.selection == Form_selection::USER_COEFFICIENTS)
+    {
+      if(int(options_.coefficients.size()) != n)
+        throw Invalid_input("user coefficients: " + std::to_string(n) + " real numbers expected (2g), got " +
+                            std::to_string(options_.coefficients.size()));
+      Eigen::VectorXd c = Eigen::Map<const Eigen::VectorXd>(options_.coefficients.data(), n);
+      if(!(c.norm() > 0) || !c.allFinite()) throw Invalid_input("user coefficients must be finite and not all zero");
+      results.push_back({E(c), c});
+    }
+    else if(g_ == 1)
+    {
+      // one form up to rotation and scale: nothing to choose
+      const Eigen::VectorXd c = C_.col(0);
+      results.push_back({E(c), c});
+    }
+    else
+    {
+      const int starts = int(std::max(1L, std::min<long>(g_, options_.selection_starts)));
+      const int budget = std::max(2 * n + 2, options_.max_energy_evaluations / starts);
+      E.use_sample(options_.selection_sample_faces);
+      E.check_neighbours = false;
+      for(int s = 0; s < starts; ++s)
+      {
+        Eigen::VectorXd c = C_.col(s).normalized();
+        Manifold_splines::internal::nelder_mead(E, c, 0.3, budget);
+        results.push_back({0., c.normalized()});
+      }
+      E.use_sample(0);
+      E.check_neighbours = true;
+      for(auto& r : results) r.first = E(r.second);
+      std::stable_sort(results.begin(), results.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    }
+    // repair "another combination": the lowest-energy candidate without spurious clusters
+    const auto tz = std::chrono::steady_clock::now();
+    int chosen = -1;
+    std::vector<std::unique_ptr<Zeros>> zs;
+    for(std::size_t i = 0; i < results.size(); ++i)
+    {
+      const Eigen::VectorXcd w = gauged(results[i].second);
+      zs.push_back(std::make_unique<Zeros>(index_, w, std::vector<int>{}, options_.zeros));
+      ++candidates_tried_;
+      if(i == 0) spurious_first_ = zs.back()->spurious_clusters_found();
+      if(zs.back()->is_valid()) { chosen = int(i); break; }
+    }
+    if(chosen < 0) chosen = 0;
+    timings_.zeros = Manifold_splines::internal::seconds_since(tz);
+    c_ = results[chosen].second;
+    energy_ = results[chosen].first;
+    omega_ = gauged(c_);
+    zeros_ = std::move(zs[chosen]);
+    if(options_.throw_on_failed_zero_check) zeros_->check();
+  }
+
+  /// `e^{iθ} s Σ c_k φ_k` with the period on a_1 real positive and `Σ Â_f = Σ A_f`
+  Eigen::VectorXcd gauged(const Eigen::VectorXd& c)
+  {
+    const auto& m = index_->mesh;
+    Eigen::VectorXcd w = combine(c);
+    std::complex<double> pa(0, 0);
+    for(std::size_t k = 0; k < phi_.size(); ++k) pa += Pc_(0, k) * c[k];
+    std::complex<double> rot = std::abs(pa) > 0 ? std::conj(pa) / std::abs(pa) : std::complex<double>(1, 0);
+    double img = 0, area = 0;
+    for(int f = 0; f < m.nf; ++f)
+    {
+      const std::complex<double> z1 = Manifold_splines::internal::value(w, m.face_he[f][0]);
+      const std::complex<double> z2 = -Manifold_splines::internal::value(w, m.face_he[f][2]);
+      img += 0.5 * (std::conj(z1) * z2).imag();
+      area += dec_->geometry().face_area[f];
+    }
+    const double s = img > 0 ? std::sqrt(area / img) : 1.;
+    gauge_ = rot * s;
+    return w * gauge_;
+  }
+
+  Manifold_splines::Holomorphic_one_form_options options_;
+  Manifold_splines::One_form_timings timings_;
+  std::shared_ptr<const Index> index_;
+  std::unique_ptr<Homology> homology_;
+  std::unique_ptr<Discrete_exterior_calculus<TriangleMesh>> dec_;
+  std::unique_ptr<Harmonic> harmonic_;
+  long g_ = 0;
+  Eigen::MatrixXd W_cocycles_, W_, G_, L_, C_;
+  Eigen::MatrixXi Wi_, S_;
+  Eigen::MatrixXcd Pc_, tau_;
+  double conjugation_defect_ = 0, conjugate_closedness_ = 0, conjugate_coclosedness_ = 0;
+  std::vector<Eigen::VectorXcd> phi_;
+  Eigen::VectorXd c_;
+  std::complex<double> gauge_{1, 0};
+  Eigen::VectorXcd omega_;
+  double energy_ = 0;
+  int candidates_tried_ = 0, spurious_first_ = 0;
+  std::unique_ptr<Zeros> zeros_;
+};
+
+} // namespace CGAL
+
+namespace CGAL {
+namespace Manifold_splines {
+
+/// \ingroup PkgManifoldSplinesRef
+/// Settings of `CGAL::Two_pole_one_form`.
+struct Two_pole_options
+{
+  /// the two pole vertices, as positions in the iteration order of `vertices(tm)`; empty: automatic
+  /// (the two extreme vertices along the longest principal axis of the vertex cloud)
+  std::vector<std::size_t> poles;
+  /// the hole around a pole is made of the faces incident to the vertices at graph distance
+  /// `< hole_rings` from it (1: the pole's 1-ring)
+  int hole_rings = 2;
+  Zero_options zeros;
+  bool validate_input = true;
+  /// throw `Numerical_failure` when the zero-free check fails (flipped faces remain)
+  bool throw_on_failed_zero_check = true;
+};
+
+} // namespace Manifold_splines
+
+/// \ingroup PkgManifoldSplinesRef
+/// The two-pole route for closed genus-0 surfaces (ALGORITHMS.md §1.10b), also used for annuli.
+///
+/// Two small disks around two poles are removed (the input is not modified: a face mask marks the
+/// annulus that remains); `u` is the harmonic function (cotan Laplacian, Dirichlet) equal to 0 on the
+/// first hole and 1 on the second; its conjugate `⋆du` is the multiple `s γ` of the harmonic Neumann
+/// form `γ` of the annulus (dual to a hole-to-hole dual path, harmonic projection) that is closest to the
+/// 90°-rotated face vectors of `du` in L². `ω = du + i s γ` is exactly closed on the annulus, has no
+/// zeros, and develops the annulus onto the strip `0 ≤ Re z ≤ 1`, periodic with period `i s`.
+/// For an annulus mesh (genus 0, two boundary loops) the boundary loops are the holes.
+///
+/// \tparam TriangleMesh a model of `FaceListGraph` and `HalfedgeListGraph` (triangles)
+/// \tparam VertexPointMap, GeomTraits, SolverTraits as in `CGAL::Holomorphic_one_form`
+template <class TriangleMesh, class VertexPointMap = Default, class GeomTraits = Default, class SolverTraits = Default>
+class Two_pole_one_form
+{
+public:
+  using Index = Manifold_splines::internal::Face_graph_index<TriangleMesh>;
+  using Solver = typename Default::Get<SolverTraits, Manifold_splines::Default_laplacian_solver>::type;
+  using Complex_form = Discrete_one_form<TriangleMesh, std::complex<double>>;
+  using Zeros = One_form_zeros<TriangleMesh>;
+  using vertex_descriptor = typename boost::graph_traits<TriangleMesh>::vertex_descriptor;
+  using face_descriptor = typename boost::graph_traits<TriangleMesh>::face_descriptor;
+
+  /// Computes the form. Named parameters: `vertex_point_map`.
+  /// \throws Manifold_splines::Invalid_mesh, Manifold_splines::No_holomorphic_one_form (not genus 0 closed
+  ///         nor an annulus), Manifold_splines::Invalid_input (holes that are not disjoint disks),
+  ///         Manifold_splines::Numerical_failure
+  template <class NamedParameters = parameters::Default_named_parameters>
+  explicit Two_pole_one_form(const TriangleMesh& tm, const Manifold_splines::Two_pole_options& options = {},
+                             const NamedParameters& np = parameters::default_values())
+  {
+    using namespace Manifold_splines;
+    using Manifold_splines::internal::seconds_since;
+    const auto t_start = std::chrono::steady_clock::now();
+    if(options.validate_input)
+    {
+      Mesh_validation_options vo;
+      vo.check_self_intersections = false;
+      require_valid_mesh(tm, vo, np);
+    }
+    timings_.validation = seconds_since(t_start);
+    auto t = std::chrono::steady_clock::now();
+    index_ = std::make_shared<Index>(tm, Manifold_splines::internal::vertex_point_map_of(tm, np));
+    timings_.indexing = seconds_since(t);
+    t = std::chrono::steady_clock::now();
+    const auto& m = index_->mesh;
+    Homology_basis<TriangleMesh, VertexPointMap> hb(index_, Homology_options{Generator_tree::BREADTH_FIRST});
+    timings_.homology = seconds_since(t);
+    if(hb.number_of_components() != 1)
+      throw No_holomorphic_one_form("two-pole route: the mesh has " + std::to_string(hb.number_of_components()) +
+                                    " components; process them one by one", hb.genus(), hb.number_of_boundary_loops());
+    const long g = hb.genus();
+    const std::size_t b = hb.number_of_boundary_loops();
+    const bool annulus_input = (g == 0 && b == 2);
+    if(!(g == 0 && (b == 0 || b == 2)))
+      throw No_holomorphic_one_form("two-pole route: for closed genus-0 surfaces and annuli only (genus " +
+                                    std::to_string(g) + ", " + std::to_string(b) + " boundary loops)", g, b);
+    // ---- holes: hole[v] = 1 or 2 for the vertices of the removed disks (or of the boundary loops)
+    side_.assign(m.nv, 0);
+    mask_.assign(m.nf, 1);
+    if(annulus_input)
+    {
+      for(int i = 0; i < 2; ++i)
+        for(int h : hb.tree_cotree().boundary_loops[i]) side_[m.target(h)] = char(i + 1);
+    }
+    else
+    {
+      choose_poles(m, options);
+      const int rings = std::max(1, options.hole_rings);
+      std::vector<int> face_hole(m.nf, 0);
+      for(int i = 0; i < 2; ++i)
+      {
+        std::vector<int> dist(m.nv, -1), q{poles_[i]};
+        dist[poles_[i]] = 0;
+        for(std::size_t qi = 0; qi < q.size(); ++qi)
+        {
+          const int v = q[qi];
+          if(dist[v] + 1 >= rings) continue;
+          int gh = m.vertex_out[v];
+          do { const int u = m.target(gh); if(dist[u] < 0) { dist[u] = dist[v] + 1; q.push_back(u); } gh = m.rotate_cw(gh); }
+          while(gh != m.vertex_out[v]);
+        }
+        for(int v : q)
+        {
+          int gh = m.vertex_out[v];
+          do {
+            const int f = m.face(gh);
+            if(f >= 0)
+            {
+              if(face_hole[f] != 0 && face_hole[f] != i + 1)
+                throw Invalid_input("two-pole route: the holes around the two poles overlap; use fewer hole_rings");
+              face_hole[f] = i + 1;
+            }
+            gh = m.rotate_cw(gh);
+          } while(gh != m.vertex_out[v]);
+        }
+      }
+      for(int f = 0; f < m.nf; ++f)
+      {
+        if(face_hole[f] == 0) continue;
+        mask_[f] = 0;
+        for(int k = 0; k < 3; ++k)
+        {
+          const int v = m.face_vertex(f, k);
+          if(side_[v] != 0 && side_[v] != face_hole[f])
+            throw Invalid_input("two-pole route: the holes around the two poles touch; use fewer hole_rings");
+          side_[v] = char(face_hole[f]);
+        }
+      }
+    }
+    // faces whose three corners lie on one hole would have a degenerate image (u constant on them):
+    // they join the hole (ears) until there are none
+    for(bool again = true; again;)
+    {
+      again = false;
+      for(int f = 0; f < m.nf; ++f)
+      {
+        if(!mask_[f]) continue;
+        const char s0 = side_[m.face_vertex(f, 0)];
+        if(s0 != 0 && side_[m.face_vertex(f, 1)] == s0 && side_[m.face_vertex(f, 2)] == s0) { mask_[f] = 0; again = true; }
+      }
+    }
+    for(int f = 0; f < m.nf; ++f) if(!mask_[f]) removed_.push_back(f);
+    // ---- the remaining complex must be an annulus: χ = 0
+    {
+      std::vector<char> vk(m.nv, 0);
+      long V = 0, E = 0, F = 0;
+      for(int f = 0; f < m.nf; ++f)
+        if(mask_[f]) { ++F; for(int k = 0; k < 3; ++k) vk[m.face_vertex(f, k)] = 1; }
+      for(int v = 0; v < m.nv; ++v) V += vk[v];
+      for(int e = 0; e < m.ne; ++e) E += (kept(m.face(2 * e)) || kept(m.face(2 * e + 1)));
+      if(V - E + F != 0)
+        throw Invalid_input("two-pole route: removing the holes does not leave an annulus (Euler characteristic " +
+                            std::to_string(V - E + F) + "); the holes are not disks, use fewer hole_rings");
+    }
+    dec_ = std::make_unique<Discrete_exterior_calculus<TriangleMesh>>(index_);
+    geometry_.compute(m, mask_);
+    const auto& w = geometry_.cotan_weight;
+    // ---- Dirichlet problem u = 0 / 1 on the holes
+    t = std::chrono::steady_clock::now();
+    std::vector<char> fixed(m.nv, 0);
+    Eigen::VectorXd values = Eigen::VectorXd::Zero(m.nv);
+    for(int v = 0; v < m.nv; ++v)
+      if(side_[v] != 0) { fixed[v] = 1; values[v] = side_[v] == 2 ? 1. : 0.; }
+    Manifold_splines::internal::Cotan_laplacian_solver<Solver> dirichlet(m, w, fixed);
+    timings_.assembly += dirichlet.assembly_seconds;
+    timings_.factorization += dirichlet.factorization_seconds;
+    u_ = dirichlet.solve(Eigen::VectorXd::Zero(m.nv), values);
+    timings_.harmonic_solves += dirichlet.solve_seconds;
+    Eigen::VectorXd du(m.ne);
+    for(int e = 0; e < m.ne; ++e) du[e] = edge_kept(e) ? u_[m.target(2 * e)] - u_[m.source(2 * e)] : 0.;
+    // ---- γ: harmonic Neumann form of the annulus dual to a hole-to-hole dual path
+    const Eigen::VectorXd om = hole_to_hole_cocycle(m);
+    std::vector<char> fixed_n(m.nv, 1);
+    for(int f = 0; f < m.nf; ++f)
+      if(mask_[f]) for(int k = 0; k < 3; ++k) fixed_n[m.face_vertex(f, k)] = 0;
+    for(int v = 0; v < m.nv; ++v) if(!fixed_n[v]) { fixed_n[v] = 1; break; } // pin one vertex
+    Manifold_splines::internal::Cotan_laplacian_solver<Solver> neumann(m, w, fixed_n);
+    timings_.assembly += neumann.assembly_seconds;
+    timings_.factorization += neumann.factorization_seconds;
+    const Eigen::VectorXd alpha = neumann.solve(Manifold_splines::internal::codifferential(m, w, om), Eigen::VectorXd::Zero(m.nv));
+    timings_.harmonic_solves += neumann.solve_seconds;
+    Eigen::VectorXd ga(m.ne);
+    for(int e = 0; e < m.ne; ++e) ga[e] = edge_kept(e) ? om[e] - (alpha[m.target(2 * e)] - alpha[m.source(2 * e)]) : 0.;
+    // ---- conjugate: ⋆du ≈ s γ, L² projection of the rotated face vectors
+    t = std::chrono::steady_clock::now();
+    double num = 0, den = 0;
+    for(int f = 0; f < m.nf; ++f)
+    {
+      if(!mask_[f]) continue;
+      const auto gu = dec_->face_vector(du, f), gg = dec_->face_vector(ga, f);
+      const auto ju = Manifold_splines::internal::Mesh_geometry::cross(geometry_.normal[f], gu);
+      num += geometry_.face_area[f] * Manifold_splines::internal::Mesh_geometry::dot(ju, gg);
+      den += geometry_.face_area[f] * Manifold_splines::internal::Mesh_geometry::dot(gg, gg);
+    }
+    if(!(den > 0)) throw Numerical_failure("two-pole route: the harmonic Neumann form vanishes");
+    s_ = num / den;
+    omega_.resize(m.ne);
+    omega_.real() = du;
+    omega_.imag() = s_ * ga;
+    timings_.conjugate = seconds_since(t);
+    // ---- residuals
+    Complex_form cf(index_, omega_);
+    const Eigen::VectorXcd d1 = cf.d1();
+    for(int f = 0; f < m.nf; ++f) if(mask_[f]) closedness_ = std::max(closedness_, std::abs(d1[f]));
+    const Eigen::VectorXd cu = Manifold_splines::internal::codifferential(m, w, du), cg = Manifold_splines::internal::codifferential(m, w, ga);
+    for(int v = 0; v < m.nv; ++v)
+    {
+      if(!fixed[v]) coclosedness_ = std::max(coclosedness_, std::abs(cu[v]));
+      if(is_kept_vertex(m, v)) neumann_coclosedness_ = std::max(neumann_coclosedness_, std::abs(cg[v]));
+    }
+    // ---- zeros (there must be none)
+    t = std::chrono::steady_clock::now();
+    zeros_ = std::make_unique<Zeros>(index_, omega_, mask_, options.zeros);
+    timings_.zeros = seconds_since(t);
+    timings_.total = seconds_since(t_start);
+    if(options.throw_on_failed_zero_check && !is_zero_free())
+      throw Numerical_failure("two-pole route: the form du + i*du has " + std::to_string(zeros_->number_of_flipped_faces()) +
+                              " flipped and " + std::to_string(zeros_->number_of_degenerate_faces()) +
+                              " degenerate image faces (" + std::to_string(zeros_->number_of_clusters()) +
+                              " clusters); try other poles or a finer mesh");
+  }
+
+  /// the form on the annulus (0 on the edges of the removed disks)
+  Complex_form form() const { return Complex_form(index_, omega_); }
+  /// the harmonic function `u` (0 on the first hole, 1 on the second), per vertex in the package numbering
+  const Eigen::VectorXd& harmonic_function() const { return u_; }
+  /// `s`: the period of `ω` around the annulus is `± i s` (the flux of `du`)
+  double period() const { return s_; }
+  /// the pole vertices (empty for an annulus input)
+  std::vector<vertex_descriptor> poles() const
+  {
+    std::vector<vertex_descriptor> r;
+    for(int p : poles_) r.push_back(index_->vertices[p]);
+    return r;
+  }
+  /// faces removed around the poles
+  std::vector<face_descriptor> removed_faces() const
+  {
+    std::vector<face_descriptor> r;
+    for(int f : removed_) r.push_back(index_->faces[f]);
+    return r;
+  }
+  /// `true` if face `f` belongs to the annulus
+  bool in_annulus(face_descriptor f) const { return mask_[index_->face_index(f)] != 0; }
+  /// zero analysis on the annulus
+  const Zeros& zeros() const { return *zeros_; }
+  /// no flipped or degenerate image face and no irregular vertex on the annulus
+  bool is_zero_free() const
+  {
+    return zeros_->number_of_flipped_faces() == 0 && zeros_->number_of_degenerate_faces() == 0 &&
+           zeros_->number_of_clusters() == 0;
+  }
+  /// `max |d1 ω|` over the annulus faces
+  double closedness_residual() const { return closedness_; }
+  /// `max |d0ᵀ⋆1 du|` over the free vertices
+  double coclosedness_residual() const { return coclosedness_; }
+  /// `max |d0ᵀ⋆1 γ|` over the annulus vertices (Neumann form)
+  double neumann_coclosedness_residual() const { return neumann_coclosedness_; }
+  /// time per stage
+  const Manifold_splines::One_form_timings& timings() const { return timings_; }
+  /// \cond INTERNAL
+  const std::shared_ptr<const Index>& shared_index() const { return index_; }
+  const Eigen::VectorXcd& omega_values() const { return omega_; }
+  const std::vector<int>& face_mask() const { return mask_; }
+  /// \endcond
+
+private:
+  bool kept(int f) const { return f >= 0 && mask_[f] != 0; }
+  bool edge_kept(int e) const { return kept(index_->mesh.face(2 * e)) || kept(index_->mesh.face(2 * e + 1)); }
+  bool is_kept_vertex(const Manifold_splines::internal::Indexed_mesh& m, int v) const
+  {
+    int gh = m.vertex_out[v];
+    if(gh < 0) return false;
+    do { if(kept(m.face(gh))) return true; gh = m.rotate_cw(gh); } while(gh != m.vertex_out[v]);
+    return false;
+  }
+
+  void choose_poles(const Manifold_splines::internal::Indexed_mesh& m, const Manifold_splines::Two_pole_options& o)
+  {
+    poles_.clear();
+    if(!o.poles.empty())
+    {
+      if(o.poles.size() != 2 || o.poles[0] == o.poles[1] || o.poles[0] >= std::size_t(m.nv) || o.poles[1] >= std::size_t(m.nv))
+        throw Manifold_splines::Invalid_input("two-pole route: two distinct valid pole vertices expected");
+      poles_ = {int(o.poles[0]), int(o.poles[1])};
+      return;
+    }
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    int n = 0;
+    for(int v = 0; v < m.nv; ++v)
+      if(m.vertex_out[v] >= 0) { c += Eigen::Vector3d(m.point[v][0], m.point[v][1], m.point[v][2]); ++n; }
+    c /= std::max(n, 1);
+    Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+    for(int v = 0; v < m.nv; ++v)
+      if(m.vertex_out[v] >= 0)
+      {
+        const Eigen::Vector3d d = Eigen::Vector3d(m.point[v][0], m.point[v][1], m.point[v][2]) - c;
+        C += d * d.transpose();
+      }
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C);
+    const Eigen::Vector3d axis = es.eigenvectors().col(2);
+    int lo = -1, hi = -1;
+    double vlo = 0, vhi = 0;
+    for(int v = 0; v < m.nv; ++v)
+    {
+      if(m.vertex_out[v] < 0) continue;
+      const double x = axis.dot(Eigen::Vector3d(m.point[v][0], m.point[v][1], m.point[v][2]) - c);
+      if(lo < 0 || x < vlo) { lo = v; vlo = x; }
+      if(hi < 0 || x > vhi) { hi = v; vhi = x; }
+    }
+    poles_ = {lo, hi};
+  }
+
+  /// ±1 cochain of a dual path from hole 1 to hole 2 through the annulus faces (closed on them)
+  Eigen::VectorXd hole_to_hole_cocycle(const Manifold_splines::internal::Indexed_mesh& m) const
+  {
+    auto outside_side = [&](int h) -> int { // hole (1/2) on the far side of h, 0 if inside the annulus
+      const int f = m.face(h ^ 1);
+      if(kept(f)) return 0;
+      return side_[m.target(h)] != 0 ? side_[m.target(h)] : side_[m.source(h)];
+    };
+    std::vector<int> parent(m.nf, -2);
+    std::deque<int> q;
+    for(int f = 0; f < m.nf; ++f)
+    {
+      if(!kept(f)) continue;
+      for(int k = 0; k < 3; ++k)
+        if(outside_side(m.face_he[f][k]) == 1 && parent[f] == -2) { parent[f] = m.face_he[f][k] ^ 1; q.push_back(f); }
+    }
+    while(!q.empty())
+    {
+      const int f = q.front(); q.pop_front();
+      for(int k = 0; k < 3; ++k)
+      {
+        const int h = m.face_he[f][k];
+        if(outside_side(h) == 2)
+        {
+          Eigen::VectorXd w = Eigen::VectorXd::Zero(m.ne);
+          w[h >> 1] += Manifold_splines::internal::Indexed_mesh::sign(h);
+          int g = f;
+          for(;;)
+          {
+            const int ph = parent[g]; // crossed from face(ph) (or the hole) into g
+            w[ph >> 1] += Manifold_splines::internal::Indexed_mesh::sign(ph);
+            const int pf = m.face(ph);
+            if(!kept(pf)) break;
+            g = pf;
+          }
+          return w;
+        }
+        const int o = m.face(h ^ 1);
+        if(kept(o) && parent[o] == -2) { parent[o] = h; q.push_back(o); }
+      }
+    }
+    throw Manifold_splines::Numerical_failure("two-pole route: the holes are not connected through the annulus");
+  }
+
+  Manifold_splines::One_form_timings timings_;
+  std::shared_ptr<const Index> index_;
+  std::unique_ptr<Discrete_exterior_calculus<TriangleMesh>> dec_;
+  Manifold_splines::internal::Mesh_geometry geometry_;
+  std::vector<int> mask_, poles_, removed_;
+  std::vector<char> side_;
+  Eigen::VectorXd u_;
+  Eigen::VectorXcd omega_;
+  double s_ = 0, closedness_ = 0, coclosedness_ = 0, neumann_coclosedness_ = 0;
+  std::unique_ptr<Zeros> zeros_;
+};
+
+} // namespace CGAL
+
+#endif // CGAL_MANIFOLD_SPLINES_HOLOMORPHIC_ONE_FORM_H

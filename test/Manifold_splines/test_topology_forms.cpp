@@ -1,0 +1,659 @@
+// Tests of Homology_basis, Discrete_one_form, Harmonic_one_form_basis, Holomorphic_one_form,
+// Two_pole_one_form and One_form_zeros: the invariants of ALGORITHMS.md §11 (sections 1 and 2).
+#include "test_support.h"
+
+#include <CGAL/Manifold_splines/Holomorphic_one_form.h>
+#include <CGAL/Manifold_splines/Mesh_validation.h>
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polyhedron_3.h>
+#include <CGAL/Simple_cartesian.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/boost/graph/generators.h>
+#include <CGAL/boost/graph/helpers.h>
+
+#include <Eigen/Eigenvalues>
+
+#include <cmath>
+#include <complex>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+namespace {
+
+using EPICK = CGAL::Exact_predicates_inexact_constructions_kernel;
+using SC = CGAL::Simple_cartesian<double>;
+using Mesh = CGAL::Surface_mesh<EPICK::Point_3>;
+using Mesh_sc = CGAL::Surface_mesh<SC::Point_3>;
+using Poly = CGAL::Polyhedron_3<EPICK>;
+namespace MS = CGAL::Manifold_splines;
+
+struct Soup
+{
+  std::vector<std::array<double, 3>> p;
+  std::vector<std::array<int, 3>> f;
+};
+
+template <class TM>
+TM to_mesh(const Soup& s)
+{
+  using Point = typename boost::property_traits<typename boost::property_map<TM, CGAL::vertex_point_t>::type>::value_type;
+  TM tm;
+  std::vector<typename boost::graph_traits<TM>::vertex_descriptor> vs;
+  for(const auto& q : s.p) { auto v = add_vertex(tm); put(get(CGAL::vertex_point, tm), v, Point(q[0], q[1], q[2])); vs.push_back(v); }
+  for(const auto& t : s.f)
+  {
+    auto fd = CGAL::Euler::add_face(std::vector<typename boost::graph_traits<TM>::vertex_descriptor>{vs[t[0]], vs[t[1]], vs[t[2]]}, tm);
+    EXPECT_TRUE(fd != boost::graph_traits<TM>::null_face());
+  }
+  return tm;
+}
+
+Soup torus(int nu, int nv, double R = 2, double r = 1)
+{
+  Soup s;
+  auto idx = [&](int i, int j) { return ((i % nu + nu) % nu) * nv + ((j % nv + nv) % nv); };
+  for(int i = 0; i < nu; ++i)
+    for(int j = 0; j < nv; ++j)
+    {
+      const double u = 2 * M_PI * i / nu, v = 2 * M_PI * j / nv;
+      s.p.push_back({(R + r * std::cos(v)) * std::cos(u), (R + r * std::cos(v)) * std::sin(u), r * std::sin(v)});
+    }
+  for(int i = 0; i < nu; ++i)
+    for(int j = 0; j < nv; ++j)
+    {
+      const int a = idx(i, j), b = idx(i + 1, j), c = idx(i + 1, j + 1), d = idx(i, j + 1);
+      s.f.push_back({a, b, c});
+      s.f.push_back({a, c, d});
+    }
+  return s;
+}
+
+// Two tori joined by a tube through one quad of each outer equator (genus 2).
+Soup genus2(int nu, int nv, int segments = 3)
+{
+  const Soup A = torus(nu, nv);
+  Soup s;
+  const int n = int(A.p.size());
+  const double T = 7.0; // B = rotation of A by π about z, translated by T along x
+  s.p = A.p;
+  for(const auto& q : A.p) s.p.push_back({T - q[0], -q[1], q[2]});
+  auto ia = [&](int i, int j) { return ((i % nu + nu) % nu) * nv + ((j % nv + nv) % nv); };
+  // remove the quad (0,0)-(1,1) of A and the quad (nu-1,0)-(0,1) of B (faces 0,1 and 2*((nu-1)*nv)+0,1)
+  const int qa = 0, qb = (nu - 1) * nv;
+  for(std::size_t k = 0; k < A.f.size(); ++k)
+    if(int(k / 2) != qa) s.f.push_back(A.f[k]);
+  for(std::size_t k = 0; k < A.f.size(); ++k)
+    if(int(k / 2) != qb) s.f.push_back({A.f[k][0] + n, A.f[k][1] + n, A.f[k][2] + n});
+  const int la[4] = {ia(0, 0), ia(1, 0), ia(1, 1), ia(0, 1)};
+  const int lb[4] = {ia(0, 0) + n, ia(nu - 1, 0) + n, ia(nu - 1, 1) + n, ia(0, 1) + n};
+  std::vector<std::array<int, 4>> rings;
+  rings.push_back({la[0], la[1], la[2], la[3]});
+  for(int sgm = 1; sgm < segments; ++sgm)
+  {
+    std::array<int, 4> r;
+    const double t = double(sgm) / segments;
+    for(int k = 0; k < 4; ++k)
+    {
+      const auto& a = s.p[la[k]];
+      const auto& b = s.p[lb[k]];
+      r[k] = int(s.p.size());
+      s.p.push_back({(1 - t) * a[0] + t * b[0], (1 - t) * a[1] + t * b[1], (1 - t) * a[2] + t * b[2]});
+    }
+    rings.push_back(r);
+  }
+  rings.push_back({lb[0], lb[1], lb[2], lb[3]});
+  for(std::size_t sgm = 0; sgm + 1 < rings.size(); ++sgm)
+    for(int k = 0; k < 4; ++k)
+    {
+      const int p0 = rings[sgm][k], p1 = rings[sgm][(k + 1) % 4], p2 = rings[sgm + 1][(k + 1) % 4], p3 = rings[sgm + 1][k];
+      s.f.push_back({p0, p1, p2});
+      s.f.push_back({p0, p2, p3});
+    }
+  return s;
+}
+
+Soup disk(int n)
+{
+  Soup s;
+  for(int i = 0; i <= n; ++i)
+    for(int j = 0; j <= n; ++j) s.p.push_back({double(i) / n, double(j) / n, 0.});
+  for(int i = 0; i < n; ++i)
+    for(int j = 0; j < n; ++j)
+    {
+      const int a = i * (n + 1) + j, b = (i + 1) * (n + 1) + j, c = b + 1, d = a + 1;
+      s.f.push_back({a, b, c});
+      s.f.push_back({a, c, d});
+    }
+  return s;
+}
+
+Soup annulus(int nt, int nr, double r0 = 1, double r1 = 2)
+{
+  Soup s;
+  for(int i = 0; i < nt; ++i)
+    for(int j = 0; j <= nr; ++j)
+    {
+      const double r = r0 * std::pow(r1 / r0, double(j) / nr), t = 2 * M_PI * i / nt;
+      s.p.push_back({r * std::cos(t), r * std::sin(t), 0.});
+    }
+  for(int i = 0; i < nt; ++i)
+    for(int j = 0; j < nr; ++j)
+    {
+      const int a = i * (nr + 1) + j, b = ((i + 1) % nt) * (nr + 1) + j, c = b + 1, d = a + 1;
+      s.f.push_back({a, d, c});
+      s.f.push_back({a, c, b});
+    }
+  return s;
+}
+
+Soup sphere(int nu, int nv)
+{
+  Soup s;
+  s.p.push_back({0, 0, 1});
+  for(int j = 1; j < nv; ++j)
+    for(int i = 0; i < nu; ++i)
+    {
+      const double th = M_PI * j / nv, ph = 2 * M_PI * i / nu;
+      s.p.push_back({std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th)});
+    }
+  s.p.push_back({0, 0, -1});
+  const int south = int(s.p.size()) - 1;
+  auto id = [&](int j, int i) { return 1 + (j - 1) * nu + ((i % nu) + nu) % nu; };
+  for(int i = 0; i < nu; ++i) s.f.push_back({0, id(1, i), id(1, i + 1)});
+  for(int j = 1; j < nv - 1; ++j)
+    for(int i = 0; i < nu; ++i)
+    {
+      s.f.push_back({id(j, i), id(j + 1, i), id(j + 1, i + 1)});
+      s.f.push_back({id(j, i), id(j + 1, i + 1), id(j, i + 1)});
+    }
+  for(int i = 0; i < nu; ++i) s.f.push_back({south, id(nv - 1, i + 1), id(nv - 1, i)});
+  return s;
+}
+
+// Reduce a torus modulus to the standard fundamental domain of SL(2,Z) (Im > 0).
+std::complex<double> reduce_modulus(std::complex<double> t)
+{
+  if(t.imag() < 0) t = std::conj(t);
+  for(int it = 0; it < 100; ++it)
+  {
+    t -= std::floor(t.real() + 0.5);
+    if(std::abs(t) < 1 - 1e-12) t = -1. / t;
+    else break;
+  }
+  return t;
+}
+
+template <class HF>
+void expect_section1_invariants(const HF& hf, bool closed = true)
+{
+  const auto& hb = hf.harmonic_basis();
+  const std::size_t n = hb.size();
+  const auto& hom = hf.homology();
+  // tree–cotree counts
+  const auto& c = hom.component(0);
+  EXPECT_EQ(hom.primal_tree_size(), c.vertices - 1);
+  EXPECT_EQ(hom.dual_tree_size(), closed ? c.faces - 1 : c.faces);
+  EXPECT_EQ(n, std::size_t(2 * hf.genus()));
+  // cocycles exactly closed
+  for(std::size_t i = 0; i < n; ++i) EXPECT_EQ(hb.cocycle(i).closedness_residual(), 0.);
+  // W integer antisymmetric det 1, unchanged by the projection
+  const Eigen::MatrixXd& W0 = hf.cocycle_wedge_matrix();
+  EXPECT_EQ((W0 - W0.array().round().matrix()).cwiseAbs().maxCoeff(), 0.);
+  EXPECT_EQ((W0 + W0.transpose()).cwiseAbs().maxCoeff(), 0.);
+  EXPECT_NEAR(W0.determinant(), 1., 1e-9);
+  EXPECT_LT((hf.wedge_matrix() - W0).cwiseAbs().maxCoeff(), 1e-12);
+  // harmonic
+  EXPECT_LT(hb.coclosedness_residual(), 1e-10);
+  EXPECT_LT(hb.closedness_residual(), 1e-12);
+  EXPECT_LT(hb.period_residual(), 1e-12);
+  // conjugates closed (combinations of closed forms)
+  EXPECT_LT(hf.conjugate_closedness_residual(), 1e-12);
+  // period matrix symmetric, Im τ PD
+  const Eigen::MatrixXcd& tau = hf.period_matrix();
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (tau.imag() + tau.imag().transpose()));
+  EXPECT_GT(es.eigenvalues().minCoeff(), 0.);
+}
+
+template <class Z>
+void expect_section2_invariants(const Z& z, long g, long chi)
+{
+  // winding identity Σ(w_v − 1) + F₋ = 2g − 2 (no degenerate image face)
+  EXPECT_EQ(z.number_of_degenerate_faces(), 0);
+  EXPECT_EQ(z.winding_excess() + z.number_of_flipped_faces(), 2 * g - 2);
+  // GGT: Σ_v ind + Σ_f ind = χ for four θ; faces of a closed form carry 2 sign changes
+  for(int t = 0; t < 4; ++t)
+  {
+    EXPECT_EQ(z.twice_vertex_index_sum(t) + z.twice_face_index_sum(t), 2 * chi);
+  }
+  // clusters: multiplicity ≥ 1 each, total 2g − 2, nothing singular outside
+  EXPECT_EQ(z.flipped_faces_outside_zeros(), 0);
+  EXPECT_LE(long(z.number_of_clusters()), std::max(0L, 2 * g - 2));
+  for(const auto& c : z.clusters()) EXPECT_GE(c.multiplicity, 1);
+  EXPECT_EQ(z.multiplicity_total(), 2 * g - 2);
+  EXPECT_NO_THROW(z.check());
+}
+
+// ------------------------------------------------------------------------------------------- torus
+
+TEST(GeneratedTorus, Homology_counts_both_trees)
+{
+  const Mesh tm = to_mesh<Mesh>(torus(40, 20));
+  for(auto mode : {MS::Generator_tree::BREADTH_FIRST, MS::Generator_tree::SHORTEST_PATH})
+  {
+    CGAL::Homology_basis<Mesh> hb(tm, MS::Homology_options{mode});
+    ASSERT_EQ(hb.number_of_components(), 1u);
+    EXPECT_EQ(hb.component(0).euler_characteristic, 0);
+    EXPECT_EQ(hb.component(0).genus, 1);
+    EXPECT_EQ(hb.number_of_boundary_loops(), 0u);
+    EXPECT_EQ(hb.number_of_generators(), 2u);
+    EXPECT_EQ(hb.primal_tree_size(), num_vertices(tm) - 1);
+    EXPECT_EQ(hb.dual_tree_size(), num_faces(tm) - 1);
+    for(std::size_t i = 0; i < 2; ++i)
+    {
+      const auto loop = hb.primal_loop(i);
+      for(std::size_t k = 0; k < loop.size(); ++k)
+        EXPECT_EQ(target(loop[k], tm), source(loop[(k + 1) % loop.size()], tm)); // closed cycle
+      for(auto h : hb.dual_loop(i)) EXPECT_FALSE(CGAL::is_border(h, tm));
+    }
+  }
+}
+
+TEST(GeneratedTorus, Forms_modulus_and_no_zeros)
+{
+  const Mesh tm = to_mesh<Mesh>(torus(40, 20));
+  CGAL::Holomorphic_one_form<Mesh> hf(tm);
+  expect_section1_invariants(hf);
+  ASSERT_EQ(hf.genus(), 1);
+  const std::complex<double> t = reduce_modulus(hf.period_matrix()(0, 0));
+  std::printf("torus 40x20: tau = %.6f %+.6fi, reduced %.6f %+.6fi, |L^2+I| = %.4g\n", hf.period_matrix()(0, 0).real(),
+              hf.period_matrix()(0, 0).imag(), t.real(), t.imag(), hf.conjugation_defect());
+  EXPECT_NEAR(t.real(), 0., 0.01 * std::sqrt(3.));
+  EXPECT_NEAR(t.imag(), std::sqrt(3.), 0.01 * std::sqrt(3.));
+  const auto& z = hf.zeros();
+  EXPECT_EQ(z.number_of_flipped_faces(), 0);
+  EXPECT_EQ(z.number_of_clusters(), 0u);
+  for(auto v : vertices(tm)) EXPECT_EQ(z.winding(v), 1);
+  for(int th = 0; th < 4; ++th) EXPECT_EQ(z.number_of_saddles(th) + z.number_of_extrema(th), 0);
+  expect_section2_invariants(z, 1, 0);
+  // Discrete_one_form access: halfedge sign and integration
+  const auto w = hf.form();
+  for(auto h : halfedges(tm)) EXPECT_EQ(w(h), -w(opposite(h, tm)));
+  for(std::size_t i = 0; i < 2; ++i)
+  {
+    const auto p = hf.harmonic_basis().harmonic(0).integrate(hf.homology().primal_loop(i));
+    EXPECT_NEAR(p, i == 0 ? 1. : 0., 1e-12);
+  }
+  // face vectors reproduce the edge values
+  const auto& dec = hf.calculus();
+  const auto& g0 = hf.harmonic_basis().harmonic(0);
+  for(auto f : faces(tm))
+  {
+    const auto gv = dec.face_vector(g0, f);
+    auto h = halfedge(f, tm);
+    const auto& p0 = tm.point(source(h, tm));
+    const auto& p1 = tm.point(target(h, tm));
+    const double d = gv[0] * (p1.x() - p0.x()) + gv[1] * (p1.y() - p0.y()) + gv[2] * (p1.z() - p0.z());
+    EXPECT_NEAR(d, g0(h), 1e-12);
+  }
+}
+
+TEST(GeneratedTorus, Conjugation_defect_decreases_under_refinement)
+{
+  double prev = 1e9;
+  for(int k : {1, 2, 4})
+  {
+    const Mesh tm = to_mesh<Mesh>(torus(20 * k, 10 * k));
+    CGAL::Holomorphic_one_form<Mesh> hf(tm);
+    const double d = hf.conjugation_defect();
+    std::printf("torus %dx%d: |L^2+I|_max = %.5g\n", 20 * k, 10 * k, d);
+    EXPECT_LT(d, prev);
+    if(k > 1) EXPECT_LT(d, 0.5 * prev); // roughly ×4 per halving on a smooth surface
+    prev = d;
+  }
+}
+
+// ------------------------------------------------------------------------------------------ genus 2
+
+TEST(GeneratedGenus2, Section1_and_zeros)
+{
+  const Mesh tm = to_mesh<Mesh>(genus2(40, 20));
+  CGAL::Holomorphic_one_form<Mesh> hf(tm);
+  ASSERT_EQ(hf.genus(), 2);
+  expect_section1_invariants(hf);
+  const Eigen::MatrixXcd& tau = hf.period_matrix();
+  const double asym = (tau - tau.transpose()).cwiseAbs().maxCoeff() / tau.cwiseAbs().maxCoeff();
+  std::printf("genus 2: |L^2+I| = %.4g, tau asym = %.3g, zeros %zu, flips %d\n", hf.conjugation_defect(), asym,
+              hf.zeros().number_of_clusters(), hf.zeros().number_of_flipped_faces());
+  EXPECT_LT(asym, 0.05);
+  // Sᵀ W S = J
+  const Eigen::MatrixXi S = hf.symplectic_change_of_basis();
+  const Eigen::MatrixXi W = hf.cocycle_wedge_matrix().array().round().cast<int>().matrix();
+  const Eigen::MatrixXi J = S.transpose() * W * S;
+  EXPECT_EQ(std::abs(std::llround(S.cast<double>().determinant())), 1);
+  for(int i = 0; i < 4; ++i)
+    for(int j = 0; j < 4; ++j)
+      EXPECT_EQ(std::abs(J(i, j)), (std::abs(i - j) == 2) ? 1 : 0);
+  // a-normalised forms
+  for(long m = 0; m < 2; ++m)
+    for(long j = 0; j < 2; ++j)
+    {
+      std::complex<double> p(0, 0);
+      for(long k = 0; k < 4; ++k) p += hf.canonical_periods()(j, k) * hf.normalized_coefficients()(k, m);
+      EXPECT_NEAR(std::abs(p - std::complex<double>(j == m ? 1. : 0., 0.)), 0., 1e-10);
+    }
+  expect_section2_invariants(hf.zeros(), 2, -2);
+  // gauge: the first a-period is real and positive
+  std::complex<double> pa(0, 0);
+  for(long k = 0; k < 4; ++k) pa += hf.canonical_periods()(0, k) * hf.coefficients()[k];
+  pa *= hf.gauge();
+  EXPECT_NEAR(pa.imag(), 0., 1e-10 * std::abs(pa));
+  EXPECT_GT(pa.real(), 0.);
+}
+
+TEST(GeneratedGenus2, Deterministic_and_user_coefficients)
+{
+  const Mesh tm = to_mesh<Mesh>(genus2(24, 12));
+  CGAL::Holomorphic_one_form<Mesh> a(tm), b(tm);
+  EXPECT_EQ((a.omega_values() - b.omega_values()).cwiseAbs().maxCoeff(), 0.);
+  MS::Holomorphic_one_form_options o;
+  o.selection = MS::Form_selection::USER_COEFFICIENTS;
+  o.coefficients = {1., 0., 0., 0.};
+  o.throw_on_failed_zero_check = false;
+  CGAL::Holomorphic_one_form<Mesh> u(tm, o);
+  EXPECT_EQ(u.coefficients()[0], 1.);
+  // identity and GGT hold for any holomorphic form, spurious clusters or not
+  const auto& z = u.zeros();
+  EXPECT_EQ(z.winding_excess() + z.number_of_flipped_faces(), 2);
+  EXPECT_EQ(z.multiplicity_total(), 2);
+  o.coefficients = {1., 0.};
+  EXPECT_THROW(CGAL::Holomorphic_one_form<Mesh>(tm, o), MS::Invalid_input);
+}
+
+TEST(GeneratedGenus2, Mesh_types_and_kernels_agree)
+{
+  const Soup s = genus2(24, 12);
+  const Mesh a = to_mesh<Mesh>(s);
+  const Mesh_sc b = to_mesh<Mesh_sc>(s);
+  const Poly c = to_mesh<Poly>(s);
+  CGAL::Holomorphic_one_form<Mesh> ha(a);
+  CGAL::Holomorphic_one_form<Mesh_sc> hb(b);
+  CGAL::Holomorphic_one_form<Poly> hc(c);
+  ASSERT_EQ(hb.genus(), 2);
+  ASSERT_EQ(hc.genus(), 2);
+  EXPECT_LT((ha.period_matrix() - hb.period_matrix()).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((ha.period_matrix() - hc.period_matrix()).cwiseAbs().maxCoeff(), 1e-9);
+  expect_section1_invariants(hc);
+  EXPECT_EQ(ha.zeros().number_of_clusters(), hc.zeros().number_of_clusters());
+  EXPECT_EQ(ha.zeros().multiplicity_total(), hc.zeros().multiplicity_total());
+  // a non-default vertex point map and the BFS trees
+  MS::Holomorphic_one_form_options o;
+  o.homology.tree = MS::Generator_tree::BREADTH_FIRST;
+  CGAL::Holomorphic_one_form<Poly> hd(c, o, CGAL::parameters::vertex_point_map(get(CGAL::vertex_point, c)));
+  expect_section1_invariants(hd);
+  // other generators change the bases by integer unimodular matrices: det G is invariant
+  EXPECT_NEAR(hd.gram_matrix().determinant() / hc.gram_matrix().determinant(), 1., 1e-8);
+}
+
+// --------------------------------------------------------------------------------- boundary, genus 0
+
+TEST(GeneratedDisk, No_form_needed)
+{
+  const Mesh tm = to_mesh<Mesh>(disk(10));
+  CGAL::Homology_basis<Mesh> hb(tm);
+  EXPECT_EQ(hb.number_of_generators(), 0u);
+  EXPECT_EQ(hb.number_of_boundary_loops(), 1u);
+  EXPECT_EQ(hb.dual_tree_size(), num_faces(tm));
+  try { CGAL::Holomorphic_one_form<Mesh> hf(tm); FAIL() << "no exception"; }
+  catch(const MS::No_holomorphic_one_form& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("Surface_mesh_parameterization"), std::string::npos);
+  }
+}
+
+TEST(GeneratedAnnulus, Homology_and_zero_free_form)
+{
+  const Mesh tm = to_mesh<Mesh>(annulus(64, 16));
+  CGAL::Homology_basis<Mesh> hb(tm);
+  EXPECT_EQ(hb.number_of_generators(), 1u);
+  EXPECT_EQ(hb.number_of_boundary_loops(), 2u);
+  EXPECT_EQ(hb.dual_tree_size(), num_faces(tm));
+  EXPECT_THROW(CGAL::Holomorphic_one_form<Mesh>{tm}, MS::No_holomorphic_one_form);
+  CGAL::Two_pole_one_form<Mesh> tp(tm);
+  EXPECT_TRUE(tp.is_zero_free());
+  EXPECT_LT(tp.closedness_residual(), 1e-12);
+  EXPECT_LT(tp.coclosedness_residual(), 1e-10);
+  EXPECT_LT(tp.neumann_coclosedness_residual(), 1e-10);
+  // u = log(r)/log 2, ⋆du = dθ / log 2: period 2π / log 2
+  std::printf("annulus: period %.6f (exact %.6f)\n", tp.period(), 2 * M_PI / std::log(2.));
+  EXPECT_NEAR(std::abs(tp.period()), 2 * M_PI / std::log(2.), 0.01 * 2 * M_PI / std::log(2.));
+}
+
+TEST(GeneratedBoundary, Harmonic_basis_with_boundary)
+{
+  // a torus with one quad removed: genus 1, one boundary loop, 2g + b − 1 = 2 Neumann forms
+  Soup s = torus(30, 15);
+  s.f.erase(s.f.begin(), s.f.begin() + 2);
+  const Mesh tm = to_mesh<Mesh>(s);
+  CGAL::Homology_basis<Mesh> hb(tm);
+  EXPECT_EQ(hb.component(0).genus, 1);
+  EXPECT_EQ(hb.number_of_generators(), 2u);
+  CGAL::Discrete_exterior_calculus<Mesh> dec(hb.shared_index());
+  CGAL::Harmonic_one_form_basis<Mesh> hf(hb, dec);
+  EXPECT_LT(hf.coclosedness_residual(), 1e-10);
+  EXPECT_LT(hf.period_residual(), 1e-12);
+  for(std::size_t i = 0; i < hf.size(); ++i) EXPECT_EQ(hf.cocycle(i).closedness_residual(), 0.);
+  EXPECT_THROW(CGAL::Holomorphic_one_form<Mesh>{tm}, MS::No_holomorphic_one_form);
+}
+
+TEST(GeneratedSphere, Two_pole_route)
+{
+  const Mesh tm = to_mesh<Mesh>(sphere(32, 16));
+  try { CGAL::Holomorphic_one_form<Mesh> hf(tm); FAIL() << "no exception"; }
+  catch(const MS::No_holomorphic_one_form& e)
+  {
+    EXPECT_EQ(e.genus(), 0);
+    EXPECT_NE(std::string(e.what()).find("Two_pole_one_form"), std::string::npos);
+  }
+  CGAL::Two_pole_one_form<Mesh> tp(tm);
+  EXPECT_TRUE(tp.is_zero_free());
+  EXPECT_EQ(tp.poles().size(), 2u);
+  EXPECT_LT(tp.closedness_residual(), 1e-12);
+  EXPECT_LT(tp.coclosedness_residual(), 1e-10);
+  const Poly p = to_mesh<Poly>(sphere(32, 16));
+  CGAL::Two_pole_one_form<Poly> tq(p);
+  EXPECT_NEAR(tq.period(), tp.period(), 1e-9);
+}
+
+TEST(GeneratedInvalid, Typed_exceptions)
+{
+  // two components
+  Soup s = torus(12, 6);
+  Soup t = torus(12, 6);
+  const int n = int(s.p.size());
+  for(auto q : t.p) s.p.push_back({q[0] + 10, q[1], q[2]});
+  for(auto f : t.f) s.f.push_back({f[0] + n, f[1] + n, f[2] + n});
+  const Mesh tm = to_mesh<Mesh>(s);
+  EXPECT_THROW(CGAL::Holomorphic_one_form<Mesh>{tm}, MS::Invalid_input);
+  MS::Holomorphic_one_form_options o;
+  o.validate_input = false;
+  EXPECT_THROW(CGAL::Holomorphic_one_form<Mesh>(tm, o), MS::No_holomorphic_one_form);
+  CGAL::Homology_basis<Mesh> hb(tm);
+  EXPECT_EQ(hb.number_of_components(), 2u);
+  EXPECT_EQ(hb.number_of_generators(), 4u);
+  EXPECT_EQ(hb.genus(), 2);
+}
+
+// ------------------------------------------------------------------------------------------ real meshes
+
+template <class TM>
+bool load(const std::string& path, TM& tm)
+{
+  MS::Mesh_reading_options o;
+  o.validation.check_self_intersections = false;
+  MS::read_triangle_mesh(path, tm, o);
+  return true;
+}
+
+void print_stats(const std::string& name, long g, std::size_t b, std::size_t nz, int mult, double closed, double coclosed,
+                 const MS::One_form_timings& t, int spurious_found, int spurious_merged, int spurious_left, int flips)
+{
+  std::printf("MESHSTAT %s genus=%ld b=%zu zeros=%zu mult=%d closed=%.3g coclosed=%.3g spurious_found=%d merged=%d left=%d "
+              "flips=%d t_val=%.3f t_hom=%.3f t_asm=%.3f t_fac=%.3f t_sol=%.3f t_conj=%.3f t_sel=%.3f t_zero=%.3f total=%.3f\n",
+              name.c_str(), g, b, nz, mult, closed, coclosed, spurious_found, spurious_merged, spurious_left, flips, t.validation,
+              t.homology, t.assembly, t.factorization, t.harmonic_solves, t.conjugate, t.selection, t.zeros, t.total);
+}
+
+class RealMeshClosed : public ::testing::TestWithParam<std::pair<const char*, int>> {};
+
+TEST_P(RealMeshClosed, Forms_and_zeros)
+{
+  MS_REQUIRE_DATA_FILE(path, GetParam().first);
+  Mesh tm;
+  load(path, tm);
+  CGAL::Holomorphic_one_form<Mesh> hf(tm);
+  const long g = GetParam().second;
+  ASSERT_EQ(hf.genus(), g);
+  expect_section1_invariants(hf);
+  const auto& z = hf.zeros();
+  expect_section2_invariants(z, g, 2 - 2 * g);
+  if(g == 1) { EXPECT_EQ(z.number_of_flipped_faces(), 0); EXPECT_EQ(z.number_of_clusters(), 0u); }
+  print_stats(GetParam().first, g, 0, z.number_of_clusters(), z.multiplicity_total(),
+              std::max(hf.harmonic_basis().closedness_residual(), hf.conjugate_closedness_residual()),
+              hf.harmonic_basis().coclosedness_residual(), hf.timings(), z.spurious_clusters_found(),
+              z.spurious_clusters_merged(), z.spurious_clusters_left(), z.number_of_flipped_faces());
+}
+
+INSTANTIATE_TEST_SUITE_P(
+  RealMesh, RealMeshClosed,
+  ::testing::Values(std::make_pair("closed_g1/cgal_torus_quad.off", 1), std::make_pair("closed_g1/cgal_pipe.off", 1),
+                    std::make_pair("closed_g1/gc_bob_small.off", 1), std::make_pair("closed_g1/cgal_knot1.off", 1),
+                    std::make_pair("closed_g1/c3d_rocker-arm.off", 1), std::make_pair("closed_g2/cgal_joint.off", 2),
+                    std::make_pair("closed_g2/cgal_eight.off", 2), std::make_pair("closed_g2/cgal_double-torus.off", 2),
+                    std::make_pair("closed_g3plus/cgal_3torus.off", 3),
+                    std::make_pair("closed_g3plus/hoppe_mechpart_ctrl.off", 3),
+                    std::make_pair("closed_g3plus/igl_3holes.off", 3),
+                    std::make_pair("closed_g3plus/igl_fertility.off", 4),
+                    std::make_pair("closed_g3plus/hoppe_mechpart_recon.off", 3),
+                    std::make_pair("closed_g3plus/mra_botijo.off", 5),
+                    std::make_pair("closed_g3plus/cgal_refined_elephant.off", 3),
+                    std::make_pair("closed_g3plus/cgal_turbine.off", 11),
+                    std::make_pair("closed_g3plus/trimesh_ADIS16480.off", 24)),
+  [](const auto& info) {
+    std::string s = info.param.first;
+    for(char& ch : s) if(!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+    return s;
+  });
+
+// Meshes on which spurious flip pairs survive the implemented repairs (merging into a neighbouring
+// zero, other combinations): the failure must be loud (Numerical_failure) and fully reported.
+class RealMeshSpuriousLeft : public ::testing::TestWithParam<std::pair<const char*, int>> {};
+
+TEST_P(RealMeshSpuriousLeft, Failure_is_loud_and_reported)
+{
+  MS_REQUIRE_DATA_FILE(path, GetParam().first);
+  Mesh tm;
+  load(path, tm);
+  EXPECT_THROW(CGAL::Holomorphic_one_form<Mesh>{tm}, MS::Numerical_failure);
+  MS::Holomorphic_one_form_options o;
+  o.throw_on_failed_zero_check = false;
+  CGAL::Holomorphic_one_form<Mesh> hf(tm, o);
+  const long g = GetParam().second;
+  ASSERT_EQ(hf.genus(), g);
+  expect_section1_invariants(hf);
+  const auto& z = hf.zeros();
+  EXPECT_FALSE(z.is_valid());
+  EXPECT_GT(z.spurious_clusters_left(), 0);
+  EXPECT_EQ(z.winding_excess() + z.number_of_flipped_faces(), 2 * g - 2);
+  EXPECT_EQ(z.multiplicity_total(), 2 * g - 2);
+  EXPECT_EQ(z.flipped_faces_outside_zeros(), 0);
+  print_stats(GetParam().first, g, 0, z.number_of_clusters(), z.multiplicity_total(),
+              std::max(hf.harmonic_basis().closedness_residual(), hf.conjugate_closedness_residual()),
+              hf.harmonic_basis().coclosedness_residual(), hf.timings(), z.spurious_clusters_found(),
+              z.spurious_clusters_merged(), z.spurious_clusters_left(), z.number_of_flipped_faces());
+}
+
+INSTANTIATE_TEST_SUITE_P(RealMesh, RealMeshSpuriousLeft,
+                         ::testing::Values(std::make_pair("closed_g2/cgal_femur.off", 2),
+                                           std::make_pair("closed_g3plus/cgal_helmet.off", 3)),
+                         [](const auto& info) {
+                           std::string s = info.param.first;
+                           for(char& ch : s) if(!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+                           return s;
+                         });
+
+class RealMeshOpen : public ::testing::TestWithParam<std::pair<const char*, int>> {};
+
+TEST_P(RealMeshOpen, Homology_and_harmonic_basis)
+{
+  MS_REQUIRE_DATA_FILE(path, GetParam().first);
+  Mesh tm;
+  load(path, tm);
+  CGAL::Homology_basis<Mesh> hb(tm);
+  ASSERT_EQ(hb.number_of_components(), 1u);
+  const auto& c = hb.component(0);
+  EXPECT_EQ(long(hb.number_of_boundary_loops()), GetParam().second);
+  EXPECT_EQ(hb.number_of_generators(), std::size_t(2 * c.genus + long(c.boundary_loops) - 1));
+  EXPECT_EQ(hb.primal_tree_size(), c.vertices - 1);
+  EXPECT_EQ(hb.dual_tree_size(), c.faces);
+  CGAL::Discrete_exterior_calculus<Mesh> dec(hb.shared_index());
+  CGAL::Harmonic_one_form_basis<Mesh> hf(hb, dec);
+  for(std::size_t i = 0; i < hf.size(); ++i) EXPECT_EQ(hf.cocycle(i).closedness_residual(), 0.);
+  EXPECT_LT(hf.coclosedness_residual(), 1e-10);
+  EXPECT_LT(hf.period_residual(), 1e-12);
+  std::printf("MESHSTAT %s genus=%ld b=%zu generators=%zu closed=%.3g coclosed=%.3g t_fac=%.3f t_sol=%.3f\n",
+              GetParam().first, c.genus, c.boundary_loops, hf.size(), hf.closedness_residual(), hf.coclosedness_residual(),
+              hf.factorization_seconds(), hf.solve_seconds());
+  if(c.genus == 0 && c.boundary_loops == 2)
+  {
+    CGAL::Two_pole_one_form<Mesh> tp(tm);
+    EXPECT_TRUE(tp.is_zero_free());
+  }
+  else
+    EXPECT_THROW(CGAL::Holomorphic_one_form<Mesh>{tm}, MS::No_holomorphic_one_form);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+  RealMesh, RealMeshOpen,
+  ::testing::Values(std::make_pair("open/gc_cat_head.off", 1), std::make_pair("open/cgal_blade.off", 2),
+                    std::make_pair("open/pmp_hole_capsule.off", 3), std::make_pair("open/cgal_head.off", 3),
+                    std::make_pair("open/cgal_lion.off", 5), std::make_pair("open/cgal_pig.off", 7),
+                    std::make_pair("open/cgal_double-torus-3-holes.off", 3),
+                    std::make_pair("open/igl_beetle.off", 11), std::make_pair("open/cgal_elephant-with-holes.off", 106)),
+  [](const auto& info) {
+    std::string s = info.param.first;
+    for(char& ch : s) if(!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+    return s;
+  });
+
+class RealMeshGenus0 : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(RealMeshGenus0, Two_pole_route)
+{
+  MS_REQUIRE_DATA_FILE(path, GetParam());
+  Mesh tm;
+  load(path, tm);
+  EXPECT_THROW(CGAL::Holomorphic_one_form<Mesh>{tm}, MS::No_holomorphic_one_form);
+  MS::Two_pole_options o;
+  o.throw_on_failed_zero_check = false;
+  CGAL::Two_pole_one_form<Mesh> tp(tm, o);
+  EXPECT_LT(tp.closedness_residual(), 1e-12);
+  EXPECT_LT(tp.coclosedness_residual(), 1e-10);
+  const auto& z = tp.zeros();
+  std::printf("MESHSTAT %s genus=0 two-pole zeros=%zu flips=%d degenerate=%d closed=%.3g coclosed=%.3g period=%.5g total=%.3f\n",
+              GetParam(), z.number_of_clusters(), z.number_of_flipped_faces(), z.number_of_degenerate_faces(),
+              tp.closedness_residual(), tp.coclosedness_residual(), tp.period(), tp.timings().total);
+  EXPECT_TRUE(tp.is_zero_free());
+}
+
+INSTANTIATE_TEST_SUITE_P(RealMesh, RealMeshGenus0,
+                         ::testing::Values("closed_g0/cgal_cactus.off", "closed_g0/npm_bunny_lowres.off",
+                                           "closed_g0/spot.off", "closed_g0/cgal_armadillo.off"),
+                         [](const auto& info) {
+                           std::string s = info.param;
+                           for(char& ch : s) if(!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+                           return s;
+                         });
+
+} // namespace

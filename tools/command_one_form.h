@@ -1,0 +1,328 @@
+// `manifold_splines one-form INPUT [--json FILE] [--output DIR]`: topology, harmonic and holomorphic
+// 1-forms, the chosen form and its zeros (genus ≥ 1), or the two-pole route (genus 0, annuli).
+#ifndef MANIFOLD_SPLINES_COMMAND_ONE_FORM_H
+#define MANIFOLD_SPLINES_COMMAND_ONE_FORM_H
+
+#include "Tool_support.h"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Manifold_splines/Holomorphic_one_form.h>
+#include <CGAL/Manifold_splines/IO/PLY_writer.h>
+#include <CGAL/Manifold_splines/Mesh_validation.h>
+#include <CGAL/Surface_mesh.h>
+
+#include <CLI/CLI.hpp>
+
+#include <complex>
+#include <functional>
+#include <memory>
+#include <numeric>
+#include <string>
+#include <vector>
+
+namespace ms_tool {
+
+struct One_form_options
+{
+  std::string input;
+  std::string json;
+  std::string output;
+  std::string trees = "shortest";
+  std::vector<double> coefficients;
+  int hole_rings = 2;
+  bool allow_spurious = false;
+};
+
+namespace one_form_detail {
+
+namespace MS = CGAL::Manifold_splines;
+using Mesh = CGAL::Surface_mesh<CGAL::Epick::Point_3>;
+
+/// Integrates `w` over a dual spanning tree of the faces in `mask` (empty: all); returns one
+/// attributed mesh whose vertices are split along the cut so every corner carries its value (u, v).
+inline MS::IO::Attributed_mesh developed_mesh(const MS::internal::Indexed_mesh& m, const Eigen::VectorXcd& w,
+                                              const std::vector<int>& mask)
+{
+  auto in = [&](int f) { return f >= 0 && (mask.empty() || mask[f] != 0); };
+  auto val = [&](int h) { return (h & 1) ? -w[h >> 1] : w[h >> 1]; };
+  std::vector<std::complex<double>> corner(3 * std::size_t(m.nf));
+  std::vector<char> seen(m.nf, 0);
+  std::vector<int> uf(3 * std::size_t(m.nf));
+  std::iota(uf.begin(), uf.end(), 0);
+  auto find = [&](int x) { while(uf[x] != x) { uf[x] = uf[uf[x]]; x = uf[x]; } return x; };
+  auto corner_of = [&](int f, int v) { for(int k = 0; k < 3; ++k) if(m.face_vertex(f, k) == v) return 3 * f + k; return -1; };
+  for(int root = 0; root < m.nf; ++root)
+  {
+    if(!in(root) || seen[root]) continue;
+    seen[root] = 1;
+    corner[3 * root] = 0.;
+    corner[3 * root + 1] = val(m.face_he[root][0]);
+    corner[3 * root + 2] = -val(m.face_he[root][2]);
+    std::vector<int> q{root};
+    for(std::size_t qi = 0; qi < q.size(); ++qi)
+    {
+      const int f = q[qi];
+      for(int k = 0; k < 3; ++k)
+      {
+        const int h = m.face_he[f][k], g = m.face(h ^ 1);
+        if(!in(g) || seen[g]) continue;
+        seen[g] = 1;
+        // g shares the edge h: its corners at source(h), target(h) get the same values
+        const int a = m.source(h), b = m.target(h);
+        const int ca = corner_of(g, a), cb = corner_of(g, b);
+        corner[ca] = corner[3 * f + k];
+        corner[cb] = corner[3 * f + (k + 1) % 3];
+        const int kc = 3 - (ca - 3 * g) - (cb - 3 * g);
+        const int hc = m.face_he[g][(kc + 2) % 3]; // from the corner before kc into kc
+        corner[3 * g + kc] = corner[3 * g + (kc + 2) % 3] + val(hc);
+        uf[find(ca)] = find(3 * f + k);
+        uf[find(cb)] = find(3 * f + (k + 1) % 3);
+        q.push_back(g);
+      }
+    }
+  }
+  MS::IO::Attributed_mesh out;
+  std::vector<int> copy(3 * std::size_t(m.nf), -1);
+  std::vector<double> u, v;
+  std::vector<std::int32_t> orig;
+  for(int f = 0; f < m.nf; ++f)
+  {
+    if(!in(f)) continue;
+    std::array<std::uint32_t, 3> t;
+    for(int k = 0; k < 3; ++k)
+    {
+      const int r = find(3 * f + k);
+      if(copy[r] < 0)
+      {
+        copy[r] = int(out.points.size());
+        out.points.push_back(m.point[m.face_vertex(f, k)]);
+        u.push_back(corner[r].real());
+        v.push_back(corner[r].imag());
+        orig.push_back(m.face_vertex(f, k));
+      }
+      t[k] = std::uint32_t(copy[r]);
+    }
+    out.faces.push_back(t);
+  }
+  out.vertex_attributes = {{"u", u}, {"v", v}};
+  out.vertex_int_attributes = {{"original_vertex", orig}};
+  return out;
+}
+
+inline nlohmann::json zeros_json(const std::vector<MS::Zero_cluster>& cl)
+{
+  nlohmann::json z = nlohmann::json::array();
+  for(const auto& c : cl)
+    z.push_back({{"position", {c.position[0], c.position[1], c.position[2]}},
+                 {"multiplicity", c.multiplicity},
+                 {"on_boundary", c.on_boundary},
+                 {"vertices", c.vertices.size()},
+                 {"faces", c.faces.size()}});
+  return z;
+}
+
+inline MS::IO::Attributed_mesh zeros_mesh(const std::vector<MS::Zero_cluster>& cl)
+{
+  MS::IO::Attributed_mesh z;
+  std::vector<std::int32_t> mult, bnd;
+  for(const auto& c : cl) { z.points.push_back(c.position); mult.push_back(c.multiplicity); bnd.push_back(c.on_boundary); }
+  z.vertex_int_attributes = {{"multiplicity", mult}, {"on_boundary", bnd}};
+  return z;
+}
+
+} // namespace one_form_detail
+
+inline int run_one_form(const One_form_options& o)
+{
+  namespace MS = CGAL::Manifold_splines;
+  using namespace one_form_detail;
+  nlohmann::json report, timings, warnings = nlohmann::json::array();
+  Stage_timer timer(timings);
+  std::cerr << "one-form: reading " << o.input << "\n";
+  Mesh tm;
+  MS::Mesh_reading_options ro;
+  const MS::Mesh_validation_report vr = MS::read_triangle_mesh(o.input, tm, ro); // throws Invalid_mesh (exit 1)
+  for(const auto& i : vr.issues) warnings.push_back(i.message);
+  for(const auto& r : vr.repairs) warnings.push_back("repair: " + r);
+  timer.stage("read_validate");
+  Atomic_output_dir out(o.output); // created only once the input is known to be valid
+
+  CGAL::Homology_basis<Mesh> hb(tm);
+  timer.stage("homology");
+  long g = hb.genus();
+  const std::size_t b = hb.number_of_boundary_loops();
+  report["command"] = "one-form";
+  report["input"] = o.input;
+  report["vertices"] = num_vertices(tm);
+  report["faces"] = num_faces(tm);
+  report["components"] = hb.number_of_components();
+  report["genus"] = g;
+  report["boundary_loops"] = b;
+  report["euler_characteristic"] = hb.euler_characteristic();
+  report["homology_generators"] = hb.number_of_generators();
+  std::cerr << "  " << num_vertices(tm) << " vertices, " << num_faces(tm) << " faces, genus " << g << ", " << b
+            << " boundary loop(s), " << hb.number_of_generators() << " generators\n";
+  if(hb.number_of_components() != 1)
+    throw MS::Invalid_input("the mesh has " + std::to_string(hb.number_of_components()) +
+                            " components; the one-form command processes one connected surface");
+
+  bool check_passed = true;
+  std::string summary;
+  std::vector<MS::Zero_cluster> clusters;
+  MS::IO::Attributed_mesh developed;
+  bool have_form = false;
+  if(b == 0 && g >= 1)
+  {
+    MS::Holomorphic_one_form_options ho;
+    ho.homology.tree = o.trees == "bfs" ? MS::Generator_tree::BREADTH_FIRST : MS::Generator_tree::SHORTEST_PATH;
+    ho.validate_input = false; // done by read_triangle_mesh
+    ho.throw_on_failed_zero_check = false;
+    if(!o.coefficients.empty()) { ho.selection = MS::Form_selection::USER_COEFFICIENTS; ho.coefficients = o.coefficients; }
+    CGAL::Holomorphic_one_form<Mesh> hf(tm, ho);
+    const auto& t = hf.timings();
+    timings["indexing"] = t.indexing; timings["tree_cotree"] = t.homology; timings["assembly"] = t.assembly;
+    timings["factorization"] = t.factorization; timings["harmonic_solves"] = t.harmonic_solves;
+    timings["conjugate"] = t.conjugate; timings["selection"] = t.selection; timings["zeros"] = t.zeros;
+    timer.stage("holomorphic_one_form");
+    const auto& z = hf.zeros();
+    report["route"] = "holomorphic";
+    report["closedness_residual_max"] = std::max(hf.harmonic_basis().closedness_residual(), hf.conjugate_closedness_residual());
+    report["coclosedness_residual_max"] = hf.harmonic_basis().coclosedness_residual();
+    report["conjugate_coclosedness_residual_max"] = hf.conjugate_coclosedness_residual();
+    report["period_residual_max"] = hf.harmonic_basis().period_residual();
+    report["conjugation_defect"] = hf.conjugation_defect();
+    nlohmann::json tau = nlohmann::json::array();
+    for(long i = 0; i < g; ++i)
+    {
+      nlohmann::json row = nlohmann::json::array();
+      for(long j = 0; j < g; ++j) row.push_back({hf.period_matrix()(i, j).real(), hf.period_matrix()(i, j).imag()});
+      tau.push_back(row);
+    }
+    report["period_matrix"] = tau;
+    report["coefficients"] = std::vector<double>(hf.coefficients().data(), hf.coefficients().data() + hf.coefficients().size());
+    report["selection_energy"] = hf.selection_energy();
+    report["candidates_tried"] = hf.candidates_tried();
+    clusters = z.clusters();
+    report["zero_multiplicity_total"] = z.multiplicity_total();
+    report["expected_zero_total"] = 2 * g - 2;
+    report["spurious_clusters_found"] = z.spurious_clusters_found();
+    report["spurious_clusters_merged"] = z.spurious_clusters_merged();
+    report["spurious_clusters_left"] = z.spurious_clusters_left();
+    report["flipped_faces"] = z.number_of_flipped_faces();
+    report["flipped_faces_outside_zeros"] = z.flipped_faces_outside_zeros();
+    check_passed = z.is_valid();
+    if(out.enabled()) developed = developed_mesh(hf.shared_index()->mesh, hf.omega_values(), {});
+    have_form = true;
+    summary = "holomorphic 1-form, " + std::to_string(clusters.size()) + " zero cluster(s), multiplicity total " +
+              std::to_string(z.multiplicity_total()) + " (expected " + std::to_string(2 * g - 2) + ")";
+  }
+  else if(g == 0 && (b == 0 || b == 2))
+  {
+    MS::Two_pole_options to;
+    to.validate_input = false;
+    to.throw_on_failed_zero_check = false;
+    to.hole_rings = o.hole_rings;
+    CGAL::Two_pole_one_form<Mesh> tp(tm, to);
+    const auto& t = tp.timings();
+    timings["indexing"] = t.indexing; timings["tree_cotree"] = t.homology; timings["assembly"] = t.assembly;
+    timings["factorization"] = t.factorization; timings["harmonic_solves"] = t.harmonic_solves;
+    timings["conjugate"] = t.conjugate; timings["zeros"] = t.zeros;
+    timer.stage("two_pole_one_form");
+    const auto& z = tp.zeros();
+    report["route"] = b == 0 ? "two_pole" : "annulus";
+    report["removed_faces"] = tp.removed_faces().size();
+    report["closedness_residual_max"] = tp.closedness_residual();
+    report["coclosedness_residual_max"] = std::max(tp.coclosedness_residual(), tp.neumann_coclosedness_residual());
+    report["period_matrix"] = nlohmann::json::array();
+    report["annulus_period"] = tp.period();
+    clusters = z.clusters();
+    report["zero_multiplicity_total"] = z.multiplicity_total();
+    report["expected_zero_total"] = 0;
+    report["spurious_clusters_found"] = z.spurious_clusters_found();
+    report["spurious_clusters_merged"] = z.spurious_clusters_merged();
+    report["spurious_clusters_left"] = int(clusters.size());
+    report["flipped_faces"] = z.number_of_flipped_faces();
+    report["flipped_faces_outside_zeros"] = z.flipped_faces_outside_zeros();
+    check_passed = tp.is_zero_free();
+    if(b == 0) warnings.push_back("genus 0: no holomorphic 1-form exists; two-pole route (two holes of " +
+                                  std::to_string(tp.removed_faces().size()) + " faces in all, to be filled later)");
+    if(out.enabled()) developed = developed_mesh(tp.shared_index()->mesh, tp.omega_values(), tp.face_mask());
+    have_form = true;
+    summary = std::string(b == 0 ? "two-pole" : "annulus") + " form du + i*du, " +
+              (check_passed ? "no zeros" : "NOT zero-free (" + std::to_string(z.number_of_flipped_faces()) + " flipped faces)");
+  }
+  else
+  {
+    // disks need no form; other surfaces with boundary: real harmonic basis only
+    CGAL::Discrete_exterior_calculus<Mesh> dec(hb.shared_index());
+    CGAL::Harmonic_one_form_basis<Mesh> hf(hb, dec);
+    timings["assembly"] = hf.assembly_seconds();
+    timings["factorization"] = hf.factorization_seconds();
+    timings["harmonic_solves"] = hf.solve_seconds();
+    timer.stage("harmonic_basis");
+    report["route"] = (g == 0 && b == 1) ? "disk" : "harmonic_only";
+    report["closedness_residual_max"] = hf.closedness_residual();
+    report["coclosedness_residual_max"] = hf.coclosedness_residual();
+    report["period_matrix"] = nlohmann::json::array();
+    report["zero_multiplicity_total"] = 0;
+    report["expected_zero_total"] = 2 * g - 2 + long(b);
+    report["spurious_clusters_found"] = 0;
+    report["spurious_clusters_left"] = 0;
+    report["flipped_faces_outside_zeros"] = 0;
+    if(g == 0 && b == 1)
+      warnings.push_back("topological disk: no holomorphic 1-form is needed, one planar chart covers it "
+                         "(e.g. CGAL::Surface_mesh_parameterization)");
+    else
+      warnings.push_back("surface with boundary: holomorphic forms need the double cover (ALGORITHMS.md 1.9), not "
+                         "implemented; only the " + std::to_string(hf.size()) + " real harmonic (Neumann) forms were computed");
+    summary = std::to_string(hf.size()) + " harmonic forms; no holomorphic form computed (" +
+              std::string(g == 0 && b == 1 ? "disk: one chart" : "double cover not implemented") + ")";
+  }
+  report["zeros"] = zeros_json(clusters);
+  report["zero_check_passed"] = check_passed;
+  report["warnings"] = warnings;
+  if(out.enabled() && have_form && check_passed)
+  {
+    MS::IO::write_PLY(out.file("one_form.ply"), developed);
+    MS::IO::write_PLY(out.file("zeros.ply"), zeros_mesh(clusters));
+    timer.stage("write");
+  }
+  timer.finish();
+  report["timings_s"] = timings;
+  if(out.enabled() && have_form && check_passed) report["outputs"] = {"one_form.ply", "zeros.ply"};
+  if(!check_passed && !o.allow_spurious)
+  {
+    if(!o.json.empty()) write_json_atomically(o.json, report);
+    throw MS::Numerical_failure("zero check failed: " + std::to_string(report.value("spurious_clusters_left", 0)) +
+                                " spurious cluster(s) remain after repair (the developing map is not locally injective "
+                                "there); the JSON report was written, no output folder");
+  }
+  if(out.enabled() && have_form) out.commit();
+  if(!o.json.empty()) write_json_atomically(o.json, report);
+  std::cout << "one-form: " << o.input << ": genus " << g << ", " << b << " boundary loop(s): " << summary << "\n";
+  if(out.enabled() && have_form) std::cout << "outputs in " << o.output << "/\n";
+  return success;
+}
+
+/// Registers `one-form` on `app`; the parsed command is stored in `action`.
+inline void register_one_form_command(CLI::App& app, std::function<int()>& action)
+{
+  auto o = std::make_shared<One_form_options>();
+  CLI::App* c = app.add_subcommand(
+    "one-form", "Homology, harmonic and holomorphic 1-forms, the chosen form and its zeros (genus >= 1), or the "
+                "two-pole route (genus 0); writes DIR/one_form.ply (vertices split along the cut, u/v per vertex) "
+                "and DIR/zeros.ply");
+  c->add_option("input", o->input, "input mesh (OFF, OBJ, PLY, STL)")->required();
+  c->add_option("--json", o->json, "write a JSON report to this file");
+  c->add_option("--output", o->output, "output folder (written all or nothing)");
+  c->add_option("--trees", o->trees, "spanning trees of the generators: shortest (default) or bfs")
+    ->check(CLI::IsMember({"shortest", "bfs"}));
+  c->add_option("--coefficients", o->coefficients, "2g real coefficients of the form in the basis phi_k (instead of the energy minimum)");
+  c->add_option("--hole-rings", o->hole_rings, "genus 0: vertex rings removed around each pole")->check(CLI::Range(1, 50));
+  c->add_flag("--allow-spurious", o->allow_spurious, "exit 0 even when spurious zero clusters remain (report only)");
+  c->callback([o, &action] { action = [o] { return run_one_form(*o); }; });
+}
+
+} // namespace ms_tool
+
+#endif
