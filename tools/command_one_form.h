@@ -205,11 +205,15 @@ inline int run_one_form(const One_form_options& o)
     clusters = z.clusters();
     report["zero_multiplicity_total"] = z.multiplicity_total();
     report["expected_zero_total"] = 2 * g - 2;
-    report["spurious_clusters_found"] = z.spurious_clusters_found();
+    report["spurious_clusters_found"] = hf.spurious_clusters_found_initially();
+    report["spurious_clusters_left_before_intrinsic_delaunay"] = hf.spurious_clusters_before_repair();
+    report["repaired_with_intrinsic_delaunay"] = hf.repaired_with_intrinsic_delaunay();
     report["spurious_clusters_merged"] = z.spurious_clusters_merged();
     report["spurious_clusters_left"] = z.spurious_clusters_left();
     report["flipped_faces"] = z.number_of_flipped_faces();
     report["flipped_faces_outside_zeros"] = z.flipped_faces_outside_zeros();
+    report["laplacian_weights"] = hf.harmonic_basis().laplacian_weights() == MS::Laplacian_weights::COTAN ? "cotan" : "intrinsic_delaunay";
+    timings["repair"] = t.repair;
     check_passed = z.is_valid();
     if(out.enabled()) developed = developed_mesh(hf.shared_index()->mesh, hf.omega_values(), {});
     have_form = true;

@@ -352,6 +352,28 @@ TEST(GeneratedGenus2, Section1_and_zeros)
   EXPECT_GT(pa.real(), 0.);
 }
 
+TEST(GeneratedGenus2, Intrinsic_delaunay_weights)
+{
+  Soup s = genus2(24, 12);
+  // shear the vertex positions a little so that some cotan weights become negative
+  for(auto& p : s.p) p[0] += 0.6 * p[1] * std::sin(3 * p[2]);
+  const Mesh tm = to_mesh<Mesh>(s);
+  MS::Holomorphic_one_form_options o;
+  o.weights = MS::Laplacian_weights::INTRINSIC_DELAUNAY;
+  o.throw_on_failed_zero_check = false;
+  CGAL::Holomorphic_one_form<Mesh> hi(tm, o);
+  EXPECT_EQ(hi.harmonic_basis().number_of_negative_weights(), 0u);
+  expect_section1_invariants(hi); // closed exactly on the mesh's edges, co-closed for the intrinsic star
+  o.weights = MS::Laplacian_weights::COTAN;
+  o.intrinsic_delaunay_repair = false;
+  CGAL::Holomorphic_one_form<Mesh> hc(tm, o);
+  std::printf("sheared genus 2: negative cotan weights %zu, intrinsic flips %zu, |L^2+I| cotan %.4g idt %.4g\n",
+              hc.harmonic_basis().number_of_negative_weights(), hi.harmonic_basis().number_of_intrinsic_flips(),
+              hc.conjugation_defect(), hi.conjugation_defect());
+  EXPECT_GT(hi.harmonic_basis().number_of_intrinsic_flips(), 0u);
+  EXPECT_EQ(hi.zeros().winding_excess() + hi.zeros().number_of_flipped_faces(), 2);
+}
+
 TEST(GeneratedGenus2, Deterministic_and_user_coefficients)
 {
   const Mesh tm = to_mesh<Mesh>(genus2(24, 12));
@@ -521,8 +543,10 @@ TEST_P(RealMeshClosed, Forms_and_zeros)
   if(g == 1) { EXPECT_EQ(z.number_of_flipped_faces(), 0); EXPECT_EQ(z.number_of_clusters(), 0u); }
   print_stats(GetParam().first, g, 0, z.number_of_clusters(), z.multiplicity_total(),
               std::max(hf.harmonic_basis().closedness_residual(), hf.conjugate_closedness_residual()),
-              hf.harmonic_basis().coclosedness_residual(), hf.timings(), z.spurious_clusters_found(),
+              hf.harmonic_basis().coclosedness_residual(), hf.timings(), hf.spurious_clusters_found_initially(),
               z.spurious_clusters_merged(), z.spurious_clusters_left(), z.number_of_flipped_faces());
+  std::printf("MESHSTAT2 %s repaired_idt=%d left_before_idt=%d conj_defect=%.4g\n", GetParam().first,
+              int(hf.repaired_with_intrinsic_delaunay()), hf.spurious_clusters_before_repair(), hf.conjugation_defect());
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -533,7 +557,7 @@ INSTANTIATE_TEST_SUITE_P(
                     std::make_pair("closed_g2/cgal_eight.off", 2), std::make_pair("closed_g2/cgal_double-torus.off", 2),
                     std::make_pair("closed_g3plus/cgal_3torus.off", 3),
                     std::make_pair("closed_g3plus/hoppe_mechpart_ctrl.off", 3),
-                    std::make_pair("closed_g3plus/igl_3holes.off", 3),
+                    std::make_pair("closed_g3plus/cgal_helmet.off", 3), std::make_pair("closed_g3plus/igl_3holes.off", 3),
                     std::make_pair("closed_g3plus/igl_fertility.off", 4),
                     std::make_pair("closed_g3plus/hoppe_mechpart_recon.off", 3),
                     std::make_pair("closed_g3plus/mra_botijo.off", 5),
@@ -565,6 +589,10 @@ TEST_P(RealMeshSpuriousLeft, Failure_is_loud_and_reported)
   const auto& z = hf.zeros();
   EXPECT_FALSE(z.is_valid());
   EXPECT_GT(z.spurious_clusters_left(), 0);
+  EXPECT_TRUE(hf.repaired_with_intrinsic_delaunay());
+  EXPECT_LT(z.spurious_clusters_left(), hf.spurious_clusters_before_repair()); // the repair helps, not enough
+  std::printf("femur: spurious found %d, left after merging %d, left after intrinsic Delaunay repair %d\n",
+              hf.spurious_clusters_found_initially(), hf.spurious_clusters_before_repair(), z.spurious_clusters_left());
   EXPECT_EQ(z.winding_excess() + z.number_of_flipped_faces(), 2 * g - 2);
   EXPECT_EQ(z.multiplicity_total(), 2 * g - 2);
   EXPECT_EQ(z.flipped_faces_outside_zeros(), 0);
@@ -575,8 +603,7 @@ TEST_P(RealMeshSpuriousLeft, Failure_is_loud_and_reported)
 }
 
 INSTANTIATE_TEST_SUITE_P(RealMesh, RealMeshSpuriousLeft,
-                         ::testing::Values(std::make_pair("closed_g2/cgal_femur.off", 2),
-                                           std::make_pair("closed_g3plus/cgal_helmet.off", 3)),
+                         ::testing::Values(std::make_pair("closed_g2/cgal_femur.off", 2)),
                          [](const auto& info) {
                            std::string s = info.param.first;
                            for(char& ch : s) if(!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';

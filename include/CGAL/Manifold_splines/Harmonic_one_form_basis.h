@@ -11,6 +11,7 @@
 #include <CGAL/Manifold_splines/Discrete_one_form.h>
 #include <CGAL/Manifold_splines/Exceptions.h>
 #include <CGAL/Manifold_splines/Homology_basis.h>
+#include <CGAL/Manifold_splines/internal/Intrinsic_delaunay.h>
 
 #include <CGAL/Default.h>
 #include <CGAL/Eigen_solver_traits.h>
@@ -30,6 +31,17 @@ namespace Manifold_splines {
 /// The default sparse solver: Eigen's simplicial LDLᵀ through CGAL's solver traits.
 using Default_laplacian_solver =
   CGAL::Eigen_solver_traits<Eigen::SimplicialLDLT<CGAL::Eigen_sparse_matrix<double>::EigenType>>;
+
+/// \ingroup PkgManifoldSplinesRef
+/// Which discrete Hodge star `⋆1` the harmonic forms are harmonic for.
+enum class Laplacian_weights
+{
+  /// cotan weights of the mesh itself (negative on edges whose opposite angles sum to more than π)
+  COTAN,
+  /// cotan weights of the intrinsic Delaunay triangulation of the mesh's metric (all ≥ 0), built by
+  /// edge flips; the forms stay defined on the mesh's own edges
+  INTRINSIC_DELAUNAY
+};
 
 namespace internal {
 
@@ -145,7 +157,9 @@ inline Eigen::VectorXd cocycle_of_dual_loop(const Indexed_mesh& m, const std::ve
 /// `ω_i` of a `CGAL::Homology_basis`, so that the period of `γ_i` on primal loop `j` is `δ_ij`.
 ///
 /// The cotan Laplacian is assembled once and factored once (one vertex pinned per component),
-/// then each `α_i` costs one solve.
+/// then each `α_i` costs one solve. The Hodge star is the mesh's cotan weights or those of its
+/// intrinsic Delaunay triangulation (`Manifold_splines::Laplacian_weights`); the cocycles and the
+/// forms `γ_i = ω_i − d0 α_i` are exactly closed on the mesh's own edges in both cases.
 ///
 /// \tparam TriangleMesh a model of `FaceListGraph`
 /// \tparam SolverTraits a model of `SparseLinearAlgebraTraits_d` for symmetric positive definite
@@ -163,14 +177,38 @@ public:
   template <class VPM>
   Harmonic_one_form_basis(const Homology_basis<TriangleMesh, VPM>& homology,
                           const Discrete_exterior_calculus<TriangleMesh>& dec,
+                          Manifold_splines::Laplacian_weights weights = Manifold_splines::Laplacian_weights::COTAN,
                           Solver solver = Solver())
-    : index_(homology.shared_index())
+    : index_(homology.shared_index()), weights_kind_(weights)
   {
+    using Manifold_splines::internal::Indexed_mesh;
     const auto& m = index_->mesh;
     const auto& tc = homology.tree_cotree();
-    const auto& w = dec.geometry().cotan_weight;
+    const std::size_t n = tc.dual_loops.size();
+    const auto t0 = std::chrono::steady_clock::now();
+    std::vector<Eigen::VectorXd> om(n);
+    for(std::size_t i = 0; i < n; ++i) om[i] = Manifold_splines::internal::cocycle_of_dual_loop(m, tc.dual_loops[i]);
+    // the triangulation whose cotan weights define ⋆1: the mesh itself, or its intrinsic Delaunay
+    // triangulation (same vertices; the cocycles are carried through the flips)
+    const Indexed_mesh* star_mesh = &m;
+    std::vector<Eigen::VectorXd> om_star;
+    if(weights == Manifold_splines::Laplacian_weights::INTRINSIC_DELAUNAY)
+    {
+      Eigen::MatrixXd X(m.ne, Eigen::Index(n));
+      for(std::size_t i = 0; i < n; ++i) X.col(Eigen::Index(i)) = om[i];
+      idt_.compute(m, X);
+      weights_ = idt_.weights();
+      star_mesh = &idt_.t;
+      for(std::size_t i = 0; i < n; ++i) om_star.push_back(idt_.forms.col(Eigen::Index(i)));
+    }
+    else
+    {
+      weights_ = dec.geometry().cotan_weight;
+      om_star = om;
+    }
+    intrinsic_seconds_ = Manifold_splines::internal::seconds_since(t0);
     for(int e = 0; e < m.ne; ++e)
-      if(!std::isfinite(w[e]))
+      if(!std::isfinite(weights_[e]))
         throw Manifold_splines::Invalid_input("non-finite cotan weight on edge " + std::to_string(e) +
                                               " (degenerate triangle)");
     std::vector<char> fixed(m.nv, 0);
@@ -180,30 +218,31 @@ public:
       const int c = m.vertex_component[v];
       if(c >= 0 && !comp_pinned[c]) { comp_pinned[c] = 1; fixed[v] = 1; }
     }
-    const auto t0 = std::chrono::steady_clock::now();
-    laplacian_ = std::make_unique<Manifold_splines::internal::Cotan_laplacian_solver<Solver>>(m, w, fixed, std::move(solver));
-    const std::size_t n = tc.dual_loops.size();
+    laplacian_ = std::make_unique<Manifold_splines::internal::Cotan_laplacian_solver<Solver>>(*star_mesh, weights_, fixed, std::move(solver));
     const auto t1 = std::chrono::steady_clock::now();
     cocycles_.reserve(n);
     harmonic_.reserve(n);
     const Eigen::VectorXd zero = Eigen::VectorXd::Zero(m.nv);
     for(std::size_t i = 0; i < n; ++i)
     {
-      Eigen::VectorXd om = Manifold_splines::internal::cocycle_of_dual_loop(m, tc.dual_loops[i]);
-      const Eigen::VectorXd b = Manifold_splines::internal::codifferential(m, w, om);
+      const Eigen::VectorXd b = Manifold_splines::internal::codifferential(*star_mesh, weights_, om_star[i]);
       // (d0ᵀ⋆1 d0) α = d0ᵀ⋆1 ω; the assembled matrix is d0ᵀ⋆1 d0: (Lα)_v = Σ w (α_v − α_u)
       const Eigen::VectorXd alpha = laplacian_->solve(b, zero);
-      Eigen::VectorXd g = om;
+      Eigen::VectorXd g = om[i], gs = om_star[i];
       for(int e = 0; e < m.ne; ++e) g[e] -= alpha[m.target(2 * e)] - alpha[m.source(2 * e)];
-      cocycles_.emplace_back(index_, std::move(om));
+      for(int e = 0; e < m.ne; ++e) gs[e] -= alpha[star_mesh->target(2 * e)] - alpha[star_mesh->source(2 * e)];
+      cocycles_.emplace_back(index_, std::move(om[i]));
       harmonic_.emplace_back(index_, std::move(g));
+      harmonic_star_.push_back(std::move(gs));
     }
     harmonic_seconds_ = Manifold_splines::internal::seconds_since(t1);
     total_seconds_ = Manifold_splines::internal::seconds_since(t0);
     // residuals (cheap, always computed: they are part of the result)
+    const Eigen::Map<const Eigen::VectorXd> wv(weights_.data(), Eigen::Index(weights_.size()));
+    gram_.resize(Eigen::Index(n), Eigen::Index(n));
     for(std::size_t i = 0; i < n; ++i)
     {
-      const Eigen::VectorXd r = Manifold_splines::internal::codifferential(m, w, harmonic_[i].values());
+      const Eigen::VectorXd r = Manifold_splines::internal::codifferential(*star_mesh, weights_, harmonic_star_[i]);
       coclosed_residual_ = (std::max)(coclosed_residual_, r.cwiseAbs().maxCoeff());
       closed_residual_ = (std::max)(closed_residual_, harmonic_[i].closedness_residual());
       for(std::size_t j = 0; j < n; ++j)
@@ -211,8 +250,13 @@ public:
         double p = 0;
         for(int h : tc.primal_loops[j]) p += Manifold_splines::internal::value(harmonic_[i].values(), h);
         period_residual_ = (std::max)(period_residual_, std::abs(p - (i == j ? 1. : 0.)));
+        if(j >= i)
+          gram_(Eigen::Index(i), Eigen::Index(j)) = gram_(Eigen::Index(j), Eigen::Index(i)) =
+            (wv.array() * harmonic_star_[i].array() * harmonic_star_[j].array()).sum();
       }
     }
+    // beyond round-off, the threshold of the flip criterion (co-circular quads give weights of ±1e-17)
+    for(int e = 0; e < m.ne; ++e) if(weights_[e] < -1e-12) ++negative_weights_;
   }
 
   /// number of forms
@@ -233,12 +277,29 @@ public:
   double factorization_seconds() const { return laplacian_->factorization_seconds; }
   /// seconds spent in the `n` solves (and forming right-hand sides)
   double solve_seconds() const { return harmonic_seconds_; }
+  /// `G_ij = ⟨γ_i, γ_j⟩` with the Hodge star the forms are harmonic for
+  const Eigen::MatrixXd& gram_matrix() const { return gram_; }
+  /// which cotan weights define the Hodge star
+  Manifold_splines::Laplacian_weights laplacian_weights() const { return weights_kind_; }
+  /// number of edges with a weight below −1e-12 (none for intrinsic Delaunay weights)
+  std::size_t number_of_negative_weights() const { return negative_weights_; }
+  /// number of intrinsic edge flips (0 for plain cotan weights)
+  std::size_t number_of_intrinsic_flips() const { return idt_.flips; }
+  /// seconds spent building the intrinsic Delaunay triangulation (and the cocycles)
+  double intrinsic_delaunay_seconds() const { return intrinsic_seconds_; }
   /// \cond INTERNAL
   const std::shared_ptr<const Index>& shared_index() const { return index_; }
   /// \endcond
 
 private:
   std::shared_ptr<const Index> index_;
+  Manifold_splines::Laplacian_weights weights_kind_;
+  Manifold_splines::internal::Intrinsic_delaunay idt_;
+  std::vector<double> weights_;
+  std::vector<Eigen::VectorXd> harmonic_star_;
+  Eigen::MatrixXd gram_;
+  std::size_t negative_weights_ = 0;
+  double intrinsic_seconds_ = 0;
   std::unique_ptr<Manifold_splines::internal::Cotan_laplacian_solver<Solver>> laplacian_;
   std::vector<Form> cocycles_, harmonic_;
   double closed_residual_ = 0, coclosed_residual_ = 0, period_residual_ = 0;

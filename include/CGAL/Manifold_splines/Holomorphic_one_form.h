@@ -80,6 +80,11 @@ struct Holomorphic_one_form_options
   /// (0: all); the reported energy uses all faces
   std::size_t selection_sample_faces = 5000;
   Zero_options zeros;                       ///< clustering / merging of the zeros
+  /// the Hodge star of the harmonic forms
+  Laplacian_weights weights = Laplacian_weights::COTAN;
+  /// when spurious zero clusters remain with the mesh's cotan weights, recompute with the intrinsic
+  /// Delaunay weights and keep the better result
+  bool intrinsic_delaunay_repair = true;
   /// validate the input first (`require_valid_mesh`, without the optional self-intersection test)
   bool validate_input = true;
   /// throw `Numerical_failure` when the zero checks fail after repair (otherwise only report it)
@@ -92,6 +97,8 @@ struct One_form_timings
 {
   double validation = 0, indexing = 0, homology = 0, assembly = 0, factorization = 0, harmonic_solves = 0,
          conjugate = 0, selection = 0, zeros = 0, total = 0;
+  /// time of the first attempt discarded by the intrinsic Delaunay repair, plus the repair itself
+  double repair = 0;
 };
 
 namespace internal {
@@ -370,70 +377,25 @@ public:
     homology_ = std::make_unique<Homology>(index_, options.homology);
     timings_.homology = seconds_since(t);
     refuse_unsupported(*homology_);
-    const auto& m = index_->mesh;
     dec_ = std::make_unique<Discrete_exterior_calculus<TriangleMesh>>(index_);
-    harmonic_ = std::make_unique<Harmonic>(*homology_, *dec_);
-    timings_.assembly = harmonic_->assembly_seconds();
-    timings_.factorization = harmonic_->factorization_seconds();
-    timings_.harmonic_solves = harmonic_->solve_seconds();
-
-    // ---- conjugate by the wedge / Galerkin projection
-    t = std::chrono::steady_clock::now();
-    const std::size_t n = harmonic_->size();
-    g_ = long(n / 2);
-    std::vector<Eigen::VectorXd> om(n), ga(n);
-    for(std::size_t i = 0; i < n; ++i) { om[i] = harmonic_->cocycle(i).values(); ga[i] = harmonic_->harmonic(i).values(); }
-    W_cocycles_ = Manifold_splines::internal::wedge_matrix(m, om);
-    W_ = Manifold_splines::internal::wedge_matrix(m, ga);
-    G_ = Manifold_splines::internal::gram_matrix(dec_->geometry().cotan_weight, ga);
-    Wi_ = W_cocycles_.array().round().cast<int>().matrix();
-    if((W_cocycles_ - Wi_.cast<double>()).cwiseAbs().maxCoeff() > 1e-12)
-      throw Numerical_failure("wedge matrix of the cocycles is not integer");
-    if(std::abs(std::llround(Wi_.cast<double>().determinant())) != 1)
-      throw Numerical_failure("wedge matrix of the cocycles is not unimodular (det = " +
-                              std::to_string(Wi_.cast<double>().determinant()) + ")");
-    L_ = W_cocycles_.fullPivLu().solve(G_); // W is exact, W(γ) = W(ω) up to round-off
-    conjugation_defect_ = (L_ * L_ + Eigen::MatrixXd::Identity(n, n)).cwiseAbs().maxCoeff();
-    phi_.resize(n);
-    for(std::size_t j = 0; j < n; ++j)
+    compute_forms(options.weights);
+    spurious_before_repair_ = zeros_->spurious_clusters_left();
+    spurious_found_initially_ = zeros_->spurious_clusters_found();
+    if(!zeros_->is_valid() && options.intrinsic_delaunay_repair &&
+       options.weights == Laplacian_weights::COTAN)
     {
-      Eigen::VectorXd s = Eigen::VectorXd::Zero(m.ne);
-      for(std::size_t k = 0; k < n; ++k) s += L_(k, j) * ga[k];
-      Eigen::VectorXcd p(m.ne);
-      p.real() = ga[j];
-      p.imag() = s;
-      phi_[j] = std::move(p);
+      // repair: the harmonic forms of the intrinsic Delaunay Hodge star (all weights ≥ 0)
+      const auto tr = std::chrono::steady_clock::now();
+      compute_forms(Laplacian_weights::INTRINSIC_DELAUNAY);
+      repaired_ = true;
+      if(zeros_->spurious_clusters_left() > spurious_before_repair_)
+      {
+        compute_forms(Laplacian_weights::COTAN); // worse: keep the plain result
+        repaired_ = false;
+      }
+      timings_.repair = seconds_since(tr);
     }
-    for(std::size_t j = 0; j < n; ++j)
-    {
-      Complex_form cf(index_, phi_[j]);
-      conjugate_closedness_ = std::max(conjugate_closedness_, cf.closedness_residual());
-      const Eigen::VectorXd im = phi_[j].imag();
-      conjugate_coclosedness_ =
-        std::max(conjugate_coclosedness_, Manifold_splines::internal::codifferential(m, dec_->geometry().cotan_weight, im).cwiseAbs().maxCoeff());
-    }
-    // ---- canonical basis and period matrix. Periods of φ_k on primal loop i: δ_ik + i L_ik.
-    S_ = Manifold_splines::internal::symplectic_basis(Wi_);
-    const Eigen::MatrixXd Sinv = S_.cast<double>().inverse();
-    Eigen::MatrixXcd Pi(n, n);
-    Pi.real() = Eigen::MatrixXd::Identity(n, n);
-    Pi.imag() = L_;
-    Eigen::MatrixXcd Pc = Sinv.cast<std::complex<double>>() * Pi; // rows: a_1..a_g, b_1..b_g
-    compute_period_matrix(Pc);
-    if(tau_.imag().trace() < 0)
-    {
-      // orient the b-cycles so that Im τ > 0 (fixes the sign convention of the intersection pairing)
-      S_.rightCols(g_) *= -1;
-      Pc.bottomRows(g_) *= -1;
-      compute_period_matrix(Pc);
-    }
-    Pc_ = Pc;
-    timings_.conjugate = seconds_since(t);
-
-    // ---- selection
-    t = std::chrono::steady_clock::now();
-    select_form(m);
-    timings_.selection = seconds_since(t) - timings_.zeros;
+    if(options.throw_on_failed_zero_check) zeros_->check();
     timings_.total = seconds_since(t_start);
   }
 
@@ -485,6 +447,12 @@ public:
   int spurious_clusters_first_candidate() const { return spurious_first_; }
   /// zeros of the chosen form
   const Zeros& zeros() const { return *zeros_; }
+  /// spurious clusters left by the first attempt (the requested weights), before the intrinsic Delaunay repair
+  int spurious_clusters_before_repair() const { return spurious_before_repair_; }
+  /// spurious clusters (multiplicity ≤ 0) found by the first attempt before any repair (merging included)
+  int spurious_clusters_found_initially() const { return spurious_found_initially_; }
+  /// `true` if the result comes from the intrinsic Delaunay repair
+  bool repaired_with_intrinsic_delaunay() const { return repaired_; }
   /// `2g − 2`
   long expected_zero_total() const { return 2 * g_ - 2; }
   /// time per stage
@@ -495,6 +463,78 @@ public:
   /// \endcond
 
 private:
+  void compute_forms(Manifold_splines::Laplacian_weights weights)
+  {
+    using namespace Manifold_splines;
+    using Manifold_splines::internal::seconds_since;
+    const auto& m = index_->mesh;
+    auto t = std::chrono::steady_clock::now();
+    harmonic_ = std::make_unique<Harmonic>(*homology_, *dec_, weights);
+    conjugate_closedness_ = conjugate_coclosedness_ = 0;
+    candidates_tried_ = 0;
+    timings_.assembly = harmonic_->assembly_seconds() + harmonic_->intrinsic_delaunay_seconds(); // flips included
+    timings_.factorization = harmonic_->factorization_seconds();
+    timings_.harmonic_solves = harmonic_->solve_seconds();
+
+    // ---- conjugate by the wedge / Galerkin projection
+    t = std::chrono::steady_clock::now();
+    const std::size_t n = harmonic_->size();
+    g_ = long(n / 2);
+    std::vector<Eigen::VectorXd> om(n), ga(n);
+    for(std::size_t i = 0; i < n; ++i) { om[i] = harmonic_->cocycle(i).values(); ga[i] = harmonic_->harmonic(i).values(); }
+    W_cocycles_ = Manifold_splines::internal::wedge_matrix(m, om);
+    W_ = Manifold_splines::internal::wedge_matrix(m, ga);
+    G_ = harmonic_->gram_matrix();
+    Wi_ = W_cocycles_.array().round().cast<int>().matrix();
+    if((W_cocycles_ - Wi_.cast<double>()).cwiseAbs().maxCoeff() > 1e-12)
+      throw Numerical_failure("wedge matrix of the cocycles is not integer");
+    if(std::abs(std::llround(Wi_.cast<double>().determinant())) != 1)
+      throw Numerical_failure("wedge matrix of the cocycles is not unimodular (det = " +
+                              std::to_string(Wi_.cast<double>().determinant()) + ")");
+    L_ = W_cocycles_.fullPivLu().solve(G_); // W is exact, W(γ) = W(ω) up to round-off
+    conjugation_defect_ = (L_ * L_ + Eigen::MatrixXd::Identity(n, n)).cwiseAbs().maxCoeff();
+    phi_.resize(n);
+    for(std::size_t j = 0; j < n; ++j)
+    {
+      Eigen::VectorXd s = Eigen::VectorXd::Zero(m.ne);
+      for(std::size_t k = 0; k < n; ++k) s += L_(k, j) * ga[k];
+      Eigen::VectorXcd p(m.ne);
+      p.real() = ga[j];
+      p.imag() = s;
+      phi_[j] = std::move(p);
+    }
+    for(std::size_t j = 0; j < n; ++j)
+    {
+      Complex_form cf(index_, phi_[j]);
+      conjugate_closedness_ = std::max(conjugate_closedness_, cf.closedness_residual());
+      const Eigen::VectorXd im = phi_[j].imag();
+      conjugate_coclosedness_ =
+        std::max(conjugate_coclosedness_, Manifold_splines::internal::codifferential(m, dec_->geometry().cotan_weight, im).cwiseAbs().maxCoeff());
+    }
+    // ---- canonical basis and period matrix. Periods of φ_k on primal loop i: δ_ik + i L_ik.
+    S_ = Manifold_splines::internal::symplectic_basis(Wi_);
+    const Eigen::MatrixXd Sinv = S_.cast<double>().inverse();
+    Eigen::MatrixXcd Pi(n, n);
+    Pi.real() = Eigen::MatrixXd::Identity(n, n);
+    Pi.imag() = L_;
+    Eigen::MatrixXcd Pc = Sinv.cast<std::complex<double>>() * Pi; // rows: a_1..a_g, b_1..b_g
+    compute_period_matrix(Pc);
+    if(tau_.imag().trace() < 0)
+    {
+      // orient the b-cycles so that Im τ > 0 (fixes the sign convention of the intersection pairing)
+      S_.rightCols(g_) *= -1;
+      Pc.bottomRows(g_) *= -1;
+      compute_period_matrix(Pc);
+    }
+    Pc_ = Pc;
+    timings_.conjugate = seconds_since(t);
+
+    // ---- selection
+    t = std::chrono::steady_clock::now();
+    select_form(m);
+    timings_.selection = seconds_since(t) - timings_.zeros;
+  }
+
   void refuse_unsupported(const Homology& h)
   {
     using Manifold_splines::No_holomorphic_one_form;
@@ -614,7 +654,6 @@ private:
     energy_ = results[chosen].first;
     omega_ = gauged(c_);
     zeros_ = std::move(zs[chosen]);
-    if(options_.throw_on_failed_zero_check) zeros_->check();
   }
 
   /// `e^{iθ} s Σ c_k φ_k` with the period on a_1 real positive and `Σ Â_f = Σ A_f`
@@ -654,7 +693,8 @@ private:
   std::complex<double> gauge_{1, 0};
   Eigen::VectorXcd omega_;
   double energy_ = 0;
-  int candidates_tried_ = 0, spurious_first_ = 0;
+  int candidates_tried_ = 0, spurious_first_ = 0, spurious_before_repair_ = 0, spurious_found_initially_ = 0;
+  bool repaired_ = false;
   std::unique_ptr<Zeros> zeros_;
 };
 

@@ -52,8 +52,10 @@ struct Zero_cluster
 struct Zero_options
 {
   /// a spurious cluster (multiplicity ≤ 0: a flip pair, a discretisation defect) that lies within this
-  /// many vertex rings of a cluster of positive multiplicity is merged into it; 0 disables merging
-  int merge_rings = 2;
+  /// many vertex rings of a cluster of positive multiplicity is merged into it (near a zero of order k,
+  /// |ω| ~ r^k is small and the relative discretisation error large, so flip pairs gather there);
+  /// 0 disables merging
+  int merge_rings = 5;
 };
 
 namespace internal {
