@@ -359,7 +359,7 @@ TEST(Basis, PartitionOfUnityNonNegativityLocalSupport)
   for(int n = 1; n <= 4; ++n) {
     const Spline s = grid_spline(n, mesh);
     const ms_test::Exact_dms_basis ex = exact_of(s);
-    const double tol = n <= 3 ? 1e-12 : 1e-10;
+    const double tol = 1e-13; // ALGORITHMS.md 11 (one-knot-per-cloud W rule, extended precision)
     double worst_pu = 0, most_negative = 0;
     int full_points = 0, omega_points = 0;
     for(const Point& x : complete_region_points(s, mesh, 60, 10 + n)) {
@@ -1470,6 +1470,7 @@ TEST(Errors, OutOfDomainAndBadArguments)
   EXPECT_THROW(s.evaluate(Point(-1e-9, 0.5)), MS::Out_of_domain);
   EXPECT_FALSE(bool(s.locate(Point(1.5, 0.5))));
   EXPECT_NO_THROW(s.evaluate(Point(0.5, 0.5)));
+  EXPECT_THROW(s.evaluate_full(Point(1.5, 0.5)), MS::Out_of_domain);
   // a point just outside the domain still has non-zero basis functions (support = conv(V)):
   // reported, not evaluated as undefined behaviour
   std::vector<Spline::Basis_value> out;

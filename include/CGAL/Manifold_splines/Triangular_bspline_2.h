@@ -9,10 +9,9 @@
 /// chart by chart.
 
 #include <CGAL/Manifold_splines/Exceptions.h>
-#include <CGAL/Manifold_splines/internal/Convex_clipping.h>
+#include <CGAL/Manifold_splines/internal/Dms_triangle_set.h>
 #include <CGAL/Manifold_splines/internal/Exact_predicates_2.h>
 #include <CGAL/Manifold_splines/internal/Multi_indices.h>
-#include <CGAL/Manifold_splines/internal/Simplex_spline.h>
 
 #include <CGAL/Exact_rational.h>
 #include <CGAL/number_utils.h>
@@ -273,15 +272,15 @@ public:
   {
     check_triangle_index(triangle);
     const Point2d p = to_point2d(x, "query point");
-    return in_omega(triangle, p - origins_[triangle]);
+    return in_omega(triangle, p - origin(triangle));
   }
   /// the inner region \f$\Omega_I\f$ of `triangle` as a convex polygon (ccw vertices, approximate)
   std::vector<Point_2> inner_region(std::size_t triangle) const
   {
     check_triangle_index(triangle);
     std::vector<Point_2> out;
-    for(const Point2d& p : omega_vertices_[triangle])
-      out.push_back(Point_2(FT(p.x + origins_[triangle].x), FT(p.y + origins_[triangle].y)));
+    for(const Point2d& p : dms_.inner_region_vertices(triangle))
+      out.push_back(Point_2(FT(p.x + origin(triangle).x), FT(p.y + origin(triangle).y)));
     return out;
   }
   /// @}
@@ -295,11 +294,9 @@ public:
   {
     check_order(derivative_order);
     const Point2d p = to_point2d(x, "query point");
-    const std::optional<std::size_t> t = locate_d(p);
-    if(!t) throw Manifold_splines::Out_of_domain("Triangular_bspline_2::evaluate: point (" + to_string(p) +
-                                                 ") lies outside the domain triangulation");
-    const Point2d xl = p - origins_[*t];
-    if(in_omega(*t, xl)) return b_patch(*t, xl, derivative_order);
+    const std::size_t t = require_in_domain(p, "evaluate");
+    const Point2d xl = p - origin(t);
+    if(in_omega(t, xl)) return b_patch(t, xl, derivative_order);
     return full(p, derivative_order);
   }
 
@@ -311,7 +308,7 @@ public:
     check_triangle_index(triangle);
     check_barycentric(barycentric);
     const Triangle& T = tris_[triangle];
-    const Point2d& o = origins_[triangle];
+    const Point2d& o = origin(triangle);
     Point2d xl{0, 0};
     for(int m = 0; m < 3; ++m) {
       xl.x += barycentric[m] * (verts_[T[m]].x - o.x);
@@ -322,10 +319,13 @@ public:
   }
 
   /// always the full simplex-spline recurrence (algorithm E1), for tests and benchmarks
+  /// \throws Manifold_splines::Out_of_domain if `x` is outside every domain triangle
   Jet evaluate_full(const Point_2& x, int derivative_order = 0) const
   {
     check_order(derivative_order);
-    return full(to_point2d(x, "query point"), derivative_order);
+    const Point2d p = to_point2d(x, "query point");
+    require_in_domain(p, "evaluate_full");
+    return full(p, derivative_order);
   }
 
   /// the B-patch \f$b_I\f$ of `triangle` at `x`: a polynomial that equals the spline on \f$\Omega_I\f$
@@ -334,10 +334,11 @@ public:
     check_order(derivative_order);
     check_triangle_index(triangle);
     const Point2d p = to_point2d(x, "query point");
-    return b_patch(triangle, p - origins_[triangle], derivative_order);
+    return b_patch(triangle, p - origin(triangle), derivative_order);
   }
 
-  /// all basis functions that do not vanish at `x`, by the full recurrence
+  /// all basis functions that do not vanish at `x`, by the full recurrence; defined at every point
+  /// of the plane (supports reach slightly beyond the domain, where the basis is incomplete)
   void basis_functions(const Point_2& x, std::vector<Basis_value>& out, int derivative_order = 0) const
   {
     check_order(derivative_order);
@@ -353,18 +354,13 @@ public:
   {
     const std::pair<std::size_t, Multi_index> tb = basis_function_of(index);
     const Point2d p = to_point2d(x, "query point");
-    Evaluator& ev = evaluator();
     const std::size_t t = tb.first;
-    const Point2d xl = p - origins_[t];
-    ev.reset(&kg_[t * K_], &kl_[t * K_], K_, n_ + 1, p, xl, 0);
-    const std::size_t b = index % nb_;
-    return dbeta_[index] * ev.evaluate(masks_[b]).v;
+    return dms_.basis_function(t, index % nb_, dms_.reference_knots(t), p, p - origin(t));
   }
   /// @}
 
 private:
   typedef Manifold_splines::internal::Point2d Point2d;
-  typedef Manifold_splines::internal::Simplex_spline_evaluator Evaluator;
 
   struct Failure
   {
@@ -568,156 +564,29 @@ public:
   int knot_resampling_rounds() const { return stats_resampled_rounds_; }
 
 private:
-  // Per-triangle data: knots (global and local frame), |det| of beta-triangles, B-patch maps.
+  // Per-triangle geometry (knots in reference and local frames, B-patch maps, inner regions) lives
+  // in a Dms_triangle_set; here the reference frame is the plane and the anchor the centroid.
   void build_triangle_data()
   {
-    const std::size_t F = tris_.size();
-    origins_.assign(F, Point2d{});
-    kg_.assign(F * K_, Point2d{});
-    kl_.assign(F * K_, Point2d{});
-    for(std::size_t t = 0; t < F; ++t) {
-      const Triangle& T = tris_[t];
-      Point2d o{(verts_[T[0]].x + verts_[T[1]].x + verts_[T[2]].x) / 3, (verts_[T[0]].y + verts_[T[1]].y + verts_[T[2]].y) / 3};
-      origins_[t] = o;
+    dms_ = Manifold_splines::internal::Dms_triangle_set(n_);
+    std::vector<Point2d> ref(K_);
+    for(const Triangle& T : tris_) {
+      const Point2d o{(verts_[T[0]].x + verts_[T[1]].x + verts_[T[2]].x) / 3, (verts_[T[0]].y + verts_[T[1]].y + verts_[T[2]].y) / 3};
       for(int m = 0; m < 3; ++m)
-        for(int r = 0; r <= n_; ++r) {
-          const Point2d& p = clouds_[T[m]][r];
-          kg_[t * K_ + m * (n_ + 1) + r] = p;
-          kl_[t * K_ + m * (n_ + 1) + r] = p - o;
-        }
+        for(int r = 0; r <= n_; ++r) ref[m * (n_ + 1) + r] = clouds_[T[m]][r];
+      dms_.add(ref.data(), o);
     }
   }
 
-  const Point2d& knot_g(std::size_t t, int m, int r) const { return kg_[t * K_ + m * (n_ + 1) + r]; }
-  const Point2d& knot_l(std::size_t t, int m, int r) const { return kl_[t * K_ + m * (n_ + 1) + r]; }
-
-  // Inner region of triangle t in its local frame, approximately (double).
-  Manifold_splines::internal::Convex_polygon<double> omega_double(std::size_t t) const
-  {
-    Manifold_splines::internal::Convex_polygon<double> poly(knot_l(t, 0, 0), knot_l(t, 1, 0), knot_l(t, 2, 0),
-                                                          1e-13 * diameter(t));
-    for(int s = 1; s <= n_; ++s)
-      for(const Multi_index& b : Manifold_splines::internal::multi_indices(s)) {
-        const Point2d &p0 = knot_l(t, 0, b[0]), &p1 = knot_l(t, 1, b[1]), &p2 = knot_l(t, 2, b[2]);
-        typedef Manifold_splines::internal::Half_plane<double> H;
-        poly.clip(H(p0, p1));
-        poly.clip(H(p1, p2));
-        poly.clip(H(p2, p0));
-      }
-    if(omega_double_is_valid(t, poly)) return poly;
-    // Clipping in double is not robust: lines that coincide up to rounding leave sliver edges, and
-    // intersecting nearly parallel lines then gives garbage vertices or an empty polygon (whose
-    // in_omega() would accept every point). Rare: clip exactly and round the final lines.
-    typedef CGAL::Exact_rational Q;
-    const auto exact = omega_exact(t);
-    const Point2d& o = origins_[t];
-    std::vector<Manifold_splines::internal::Half_plane<double>> lines;
-    for(const auto& h : exact.lines()) {
-      Manifold_splines::internal::Half_plane<double> d;
-      d.a = CGAL::to_double(h.a);
-      d.b = CGAL::to_double(h.b);
-      d.c = CGAL::to_double(h.c + h.a * Q(o.x) + h.b * Q(o.y)); // a (x + o.x) + b (y + o.y) + c
-      lines.push_back(d);
-    }
-    return Manifold_splines::internal::Convex_polygon<double>(std::move(lines));
-  }
-  // Are the vertices of the double polygon well defined and inside every beta-triangle (up to a tiny
-  // tolerance)? The polygon's lines are beta-triangle edges, so it is then the inner region.
-  bool omega_double_is_valid(std::size_t t, const Manifold_splines::internal::Convex_polygon<double>& poly) const
-  {
-    if(poly.empty()) return false;
-    const double tol = 1e-11 * diameter(t);
-    std::vector<Point2d> vs;
-    for(std::size_t i = 0; i < poly.lines().size(); ++i) {
-      bool ok = false;
-      const auto v = poly.vertex(i, ok);
-      if(!ok || !std::isfinite(v.x) || !std::isfinite(v.y)) return false;
-      vs.push_back(Point2d{v.x, v.y});
-    }
-    for(int s = 0; s <= n_; ++s)
-      for(const Multi_index& b : Manifold_splines::internal::multi_indices(s)) {
-        const Point2d* P[3] = {&knot_l(t, 0, b[0]), &knot_l(t, 1, b[1]), &knot_l(t, 2, b[2])};
-        for(int m = 0; m < 3; ++m) {
-          const Manifold_splines::internal::Half_plane<double> h(*P[m], *P[(m + 1) % 3]);
-          const double len = std::hypot(h.a, h.b);
-          for(const Point2d& v : vs)
-            if(h(v) < -tol * len) return false;
-        }
-      }
-    return true;
-  }
-  // Inner region of triangle t in global coordinates, exactly.
-  Manifold_splines::internal::Convex_polygon<CGAL::Exact_rational> omega_exact(std::size_t t) const
-  {
-    typedef Manifold_splines::internal::Half_plane<CGAL::Exact_rational> H;
-    Manifold_splines::internal::Convex_polygon<CGAL::Exact_rational> poly(knot_g(t, 0, 0), knot_g(t, 1, 0), knot_g(t, 2, 0));
-    for(int s = 1; s <= n_; ++s)
-      for(const Multi_index& b : Manifold_splines::internal::multi_indices(s)) {
-        const Point2d &p0 = knot_g(t, 0, b[0]), &p1 = knot_g(t, 1, b[1]), &p2 = knot_g(t, 2, b[2]);
-        poly.clip(H(p0, p1));
-        poly.clip(H(p1, p2));
-        poly.clip(H(p2, p0));
-      }
-    return poly;
-  }
-
-  // Condition (I) and generic position for one triangle (ALGORITHMS.md 4.3), exact.
+  // Condition (I), non-empty inner region and generic position for one triangle, exact.
   Failure check_triangle(std::size_t t) const
   {
-    using Manifold_splines::internal::orientation;
+    const Manifold_splines::internal::Dms_failure d =
+      dms_.check(t, "triangle " + std::to_string(t), [&](int k) { return knot_name(t, k); });
     Failure f;
-    const std::string name = "triangle " + std::to_string(t);
-    for(int s = 0; s <= n_; ++s)
-      for(const Multi_index& b : Manifold_splines::internal::multi_indices(s)) {
-        const int o = orientation(knot_g(t, 0, b[0]), knot_g(t, 1, b[1]), knot_g(t, 2, b[2]));
-        if(o <= 0) {
-          f.failed = true;
-          f.beta = b;
-          f.message = "knot configuration: the beta-triangle of " + name + " for multi-index " + to_string(b) + " is " +
-                      (o == 0 ? "degenerate (collinear knots)" : "negatively oriented");
-          return f;
-        }
-      }
-    // generic position: no three knots of the triangle's clouds collinear (this includes coincident knots)
-    for(int a = 0; a < K_; ++a)
-      for(int b = a + 1; b < K_; ++b)
-        for(int c = b + 1; c < K_; ++c)
-          if(orientation(kg_[t * K_ + a], kg_[t * K_ + b], kg_[t * K_ + c]) == 0) {
-            f.failed = true;
-            f.message = "knot configuration: knots (" + knot_name(t, a) + "), (" + knot_name(t, b) + "), (" +
-                        knot_name(t, c) + ") of " + name + " are collinear or coincident";
-            return f;
-          }
-    // Omega_I non-empty: certify with the centroid of the approximate polygon, else decide exactly
-    const Manifold_splines::internal::Convex_polygon<double> poly = omega_double(t);
-    bool certified = false;
-    if(!poly.empty()) {
-      const Manifold_splines::internal::Point_nt<double> c = poly.vertex_centroid();
-      const Point2d cg{c.x + origins_[t].x, c.y + origins_[t].y};
-      certified = true;
-      for(int s = 0; s <= n_ && certified; ++s)
-        for(const Multi_index& b : Manifold_splines::internal::multi_indices(s)) {
-          const Point2d &p0 = knot_g(t, 0, b[0]), &p1 = knot_g(t, 1, b[1]), &p2 = knot_g(t, 2, b[2]);
-          if(orientation(p0, p1, cg) <= 0 || orientation(p1, p2, cg) <= 0 || orientation(p2, p0, cg) <= 0) {
-            certified = false;
-            break;
-          }
-        }
-    }
-    if(!certified) {
-      const auto exact = omega_exact(t);
-      bool nonempty = !exact.empty();
-      if(nonempty) {
-        const auto c = exact.vertex_centroid();
-        for(const auto& h : exact.lines())
-          if(!(h(c) > 0)) nonempty = false;
-      }
-      if(!nonempty) {
-        f.failed = true;
-        f.message = "knot configuration: the inner region (intersection of all beta-triangles) of " + name + " is empty";
-        return f;
-      }
-    }
+    f.failed = d.failed;
+    f.message = d.message;
+    f.beta = d.beta;
     return f;
   }
 
@@ -731,43 +600,13 @@ private:
   // triangles lie strictly on opposite sides of the line through t_{u,r} and t_{w,s}.
   Failure check_edge(const Interior_edge& e) const
   {
-    using Manifold_splines::internal::orientation;
     Failure f;
-    const auto p0 = omega_double(e.t0), p1 = omega_double(e.t1);
-    std::vector<Point2d> v0, v1;
-    for(const auto& v : p0.vertices()) v0.push_back(Point2d{v.x + origins_[e.t0].x, v.y + origins_[e.t0].y});
-    for(const auto& v : p1.vertices()) v1.push_back(Point2d{v.x + origins_[e.t1].x, v.y + origins_[e.t1].y});
-    const double scale = diameter(e.t0);
-    std::optional<Manifold_splines::internal::Convex_polygon<CGAL::Exact_rational>> x0, x1;
     for(int r = 0; r <= n_; ++r)
       for(int s = 0; s <= n_; ++s) {
-        const Point2d& a = knot_g(e.t0, e.m0u, r);
-        const Point2d& b = knot_g(e.t0, e.m0w, s);
-        // Side of an open convex region: vertices of its closure may lie on the line, but not on
-        // both sides; 0 = the region crosses the line (or is degenerate).
-        auto side = [&](const std::vector<Point2d>& vs, std::size_t t,
-                        std::optional<Manifold_splines::internal::Convex_polygon<CGAL::Exact_rational>>& ex) {
-          bool pos = false, neg = false, close = false;
-          const double len = std::hypot(b.x - a.x, b.y - a.y);
-          for(const Point2d& v : vs) {
-            // rounded vertices within this band of the line cannot be trusted: decide exactly
-            if(std::abs(Manifold_splines::internal::det3(a, b, v)) <= 1e-9 * scale * len) { close = true; continue; }
-            (orientation(a, b, v) > 0 ? pos : neg) = true;
-          }
-          if(!close) return (pos && neg) || (!pos && !neg) ? 0 : (pos ? 1 : -1);
-          if(!ex) ex = omega_exact(t);
-          typedef CGAL::Exact_rational Q;
-          const Manifold_splines::internal::Half_plane<Q> h(a, b);
-          pos = neg = false;
-          for(const auto& v : ex->vertices()) {
-            const int o = CGAL::sign(h(v));
-            if(o > 0) pos = true;
-            if(o < 0) neg = true;
-          }
-          return (pos && neg) || (!pos && !neg) ? 0 : (pos ? 1 : -1);
-        };
-        const int s0 = side(v0, e.t0, x0);
-        const int s1 = side(v1, e.t1, x1);
+        const Point2d& a = dms_.knot_g(e.t0, e.m0u, r);
+        const Point2d& b = dms_.knot_g(e.t0, e.m0w, s);
+        const int s0 = dms_.side_of_inner_region(e.t0, a, b);
+        const int s1 = dms_.side_of_inner_region(e.t1, a, b);
         if(s0 == 0 || s1 == 0 || s0 == s1) {
           f.failed = true;
           f.beta = {-1, -1, -1};
@@ -783,207 +622,27 @@ private:
     return f;
   }
 
-  double diameter(std::size_t t) const
-  {
-    const Triangle& T = tris_[t];
-    double d = 0;
-    for(int m = 0; m < 3; ++m) {
-      const Point2d &a = verts_[T[m]], &b = verts_[T[(m + 1) % 3]];
-      d = (std::max)(d, std::hypot(b.x - a.x, b.y - a.y));
-    }
-    return d;
-  }
-
   // ---------------------------------------------------------------- evaluation data
   void finish()
   {
     build_triangle_data();
-    const std::size_t F = tris_.size();
-    // knot subsets V^I_beta as bit masks over the triangle's 3(n+1) knots
-    masks_.assign(nb_, 0);
-    for(std::size_t b = 0; b < nb_; ++b)
-      for(int m = 0; m < 3; ++m)
-        for(int r = 0; r <= betas_[b][m]; ++r) masks_[b] |= 1u << (m * (n_ + 1) + r);
-    dbeta_.assign(F * nb_, 0);
-    for(std::size_t t = 0; t < F; ++t)
-      for(std::size_t b = 0; b < nb_; ++b) {
-        const Multi_index& be = betas_[b];
-        dbeta_[t * nb_ + b] = std::abs(Manifold_splines::internal::det3(knot_l(t, 0, be[0]), knot_l(t, 1, be[1]), knot_l(t, 2, be[2])));
-      }
-    // B-patch: for every beta with |beta| < n, the affine map x -> barycentric coords w.r.t. Delta_beta;
-    // level s (|beta| = s) combines the values of level s+1 at beta + e_m.
-    levels_.assign(n_, {});
-    level_offset_.assign(n_ + 1, 0);
-    std::size_t off = 0;
-    for(int s = 0; s < n_; ++s) {
-      level_offset_[s] = off;
-      for(const Multi_index& b : Manifold_splines::internal::multi_indices(s)) {
-        Level_entry le;
-        for(int m = 0; m < 3; ++m) {
-          Multi_index c = b;
-          ++c[m];
-          le.child[m] = int(Manifold_splines::internal::multi_index_rank(c));
-        }
-        le.beta = b;
-        levels_[s].push_back(le);
-      }
-      off += levels_[s].size();
-    }
-    nmaps_ = off;
-    children_.assign(3 * nmaps_, 0);
-    for(int s = 0; s < n_; ++s)
-      for(std::size_t q = 0; q < levels_[s].size(); ++q)
-        for(int m = 0; m < 3; ++m) children_[3 * (level_offset_[s] + q) + m] = levels_[s][q].child[m];
-    maps_.assign(F * nmaps_ * 9, 0);
-    for(std::size_t t = 0; t < F; ++t)
-      for(int s = 0; s < n_; ++s)
-        for(std::size_t q = 0; q < levels_[s].size(); ++q) {
-          const Multi_index& b = levels_[s][q].beta;
-          const Point2d &p0 = knot_l(t, 0, b[0]), &p1 = knot_l(t, 1, b[1]), &p2 = knot_l(t, 2, b[2]);
-          const double det = Manifold_splines::internal::det3(p0, p1, p2);
-          double* A = &maps_[(t * nmaps_ + level_offset_[s] + q) * 9];
-          // lambda_m(x) = A[3m] x + A[3m+1] y + A[3m+2]: area of the sub-triangle opposite p_m over det
-          const Point2d* P[3] = {&p0, &p1, &p2};
-          for(int m = 0; m < 3; ++m) {
-            const Point2d& a = *P[(m + 1) % 3];
-            const Point2d& c = *P[(m + 2) % 3];
-            A[3 * m + 0] = (a.y - c.y) / det;
-            A[3 * m + 1] = (c.x - a.x) / det;
-            A[3 * m + 2] = (a.x * c.y - a.y * c.x) / det;
-          }
-        }
-    // inner regions as normalised half-planes in the local frame, shrunk by a tiny margin
-    omega_offset_.assign(F + 1, 0);
-    omega_lines_.clear();
-    omega_vertices_.assign(F, {});
-    for(std::size_t t = 0; t < F; ++t) {
-      omega_offset_[t] = omega_lines_.size() / 3;
-      const auto poly = omega_double(t);
-      const double margin = 1e-12 * diameter(t);
-      for(const auto& h : poly.lines()) {
-        const double len = std::hypot(h.a, h.b);
-        omega_lines_.push_back(h.a / len);
-        omega_lines_.push_back(h.b / len);
-        omega_lines_.push_back(h.c / len - margin);
-      }
-      for(const auto& v : poly.vertices()) omega_vertices_[t].push_back(Point2d{v.x, v.y});
-    }
-    omega_offset_[F] = omega_lines_.size() / 3;
     build_grid();
-    cps_.assign(F * nb_, Value::Zero());
+    cps_.assign(tris_.size() * nb_, Value::Zero());
   }
 
-  struct Level_entry
-  {
-    Multi_index beta;
-    int child[3];
-  };
-
-  bool in_omega(std::size_t t, const Point2d& xl) const
-  {
-    if(omega_offset_[t] == omega_offset_[t + 1]) return false; // no polygon: never claim the fast path
-    const double* h = &omega_lines_[3 * omega_offset_[t]];
-    const double* end = &omega_lines_[0] + 3 * omega_offset_[t + 1];
-    for(; h != end; h += 3)
-      if(!(h[0] * xl.x + h[1] * xl.y + h[2] > 0)) return false;
-    return true;
-  }
-
-  // The B-patch recurrence with forward-mode derivatives: each level combines the previous
-  // level's values with barycentric coordinates w.r.t. the varying triangles Delta_beta.
-  Jet b_patch(std::size_t t, const Point2d& xl, int order) const
-  {
-    constexpr int cap = (max_degree + 1) * (max_degree + 2) / 2;
-    const Value* cp = &cps_[t * nb_];
-    Jet out;
-    if(order == 0) {
-      switch(n_) {
-        case 1: out.value = b_patch_value<1>(t, xl); break;
-        case 2: out.value = b_patch_value<2>(t, xl); break;
-        case 3: out.value = b_patch_value<3>(t, xl); break;
-        case 4: out.value = b_patch_value<4>(t, xl); break;
-        default: out.value = b_patch_value<5>(t, xl); break;
-      }
-      return out;
-    }
-    Jet J[2][cap];
-    for(std::size_t b = 0; b < nb_; ++b) J[0][b].value = cp[b];
-    int cur = 0;
-    for(int s = n_ - 1; s >= 0; --s) {
-      const double* A = &maps_[(t * nmaps_ + level_offset_[s]) * 9];
-      const std::vector<Level_entry>& L = levels_[s];
-      for(std::size_t q = 0; q < L.size(); ++q, A += 9) {
-        Jet r;
-        for(int m = 0; m < 3; ++m) {
-          const double lx = A[3 * m], ly = A[3 * m + 1];
-          const double l = lx * xl.x + ly * xl.y + A[3 * m + 2];
-          const Jet& c = J[cur][L[q].child[m]];
-          r.value += l * c.value;
-          r.dx += lx * c.value + l * c.dx;
-          r.dy += ly * c.value + l * c.dy;
-          if(order >= 2) {
-            r.dxx += 2 * lx * c.dx + l * c.dxx;
-            r.dxy += lx * c.dy + ly * c.dx + l * c.dxy;
-            r.dyy += 2 * ly * c.dy + l * c.dyy;
-          }
-        }
-        J[1 - cur][q] = r;
-      }
-      cur = 1 - cur;
-    }
-    return J[cur][0];
-  }
-
-  // value-only B-patch with the degree known at compile time (the hot path of evaluation)
-  template <int N>
-  Value b_patch_value(std::size_t t, const Point2d& xl) const
-  {
-    constexpr int nb = (N + 1) * (N + 2) / 2;
-    Value a[nb], b[nb];
-    const Value* cp = &cps_[t * nb_];
-    for(int i = 0; i < nb; ++i) a[i] = cp[i];
-    Value* in = a;
-    Value* o = b;
-    for(int s = N - 1; s >= 0; --s) {
-      const double* A = &maps_[(t * nmaps_ + level_offset_[s]) * 9];
-      const int* ch = &children_[level_offset_[s] * 3];
-      const int cnt = (s + 1) * (s + 2) / 2;
-      for(int q = 0; q < cnt; ++q, A += 9, ch += 3) {
-        const double l0 = A[0] * xl.x + A[1] * xl.y + A[2];
-        const double l1 = A[3] * xl.x + A[4] * xl.y + A[5];
-        const double l2 = A[6] * xl.x + A[7] * xl.y + A[8];
-        o[q] = l0 * in[ch[0]] + l1 * in[ch[1]] + l2 * in[ch[2]];
-      }
-      std::swap(in, o);
-    }
-    return in[0];
-  }
-
-  static Evaluator& evaluator()
-  {
-    thread_local Evaluator ev;
-    return ev;
-  }
+  const Point2d& origin(std::size_t t) const { return dms_.anchor(t); }
+  bool in_omega(std::size_t t, const Point2d& xl) const { return dms_.in_inner_region(t, xl); }
+  Jet b_patch(std::size_t t, const Point2d& xl, int order) const { return dms_.template b_patch<Jet>(t, &cps_[t * nb_], xl, order); }
 
   // calls f(index, jet of N) for every basis function not vanishing at x
   template <class Fn>
   void for_each_basis_function(const Point2d& x, int order, Fn&& f) const
   {
-    Evaluator& ev = evaluator();
     const std::vector<std::uint32_t>* cell = grid_cell(x);
     if(!cell) return;
-    for(std::uint32_t t : *cell) {
-      const double* bb = &knot_bbox_[4 * t];
-      if(x.x < bb[0] || x.x > bb[1] || x.y < bb[2] || x.y > bb[3]) continue;
-      ev.reset(&kg_[t * K_], &kl_[t * K_], K_, n_ + 1, x, x - origins_[t], order);
-      for(std::size_t b = 0; b < nb_; ++b) {
-        Manifold_splines::internal::Simplex_jet j = ev.evaluate(masks_[b]);
-        if(j.v == 0 && j.dx == 0 && j.dy == 0 && j.dxx == 0 && j.dxy == 0 && j.dyy == 0) continue;
-        const double d = dbeta_[t * nb_ + b];
-        j.v *= d; j.dx *= d; j.dy *= d; j.dxx *= d; j.dxy *= d; j.dyy *= d;
-        f(t * nb_ + b, j);
-      }
-    }
+    for(std::uint32_t t : *cell)
+      dms_.for_each_basis_function(t, dms_.reference_knots(t), x, x - origin(t), order,
+                                   [&](std::size_t b, const Manifold_splines::internal::Simplex_jet& j) { f(t * nb_ + b, j); });
   }
 
   Jet full(const Point2d& x, int order) const
@@ -1010,7 +669,7 @@ private:
       bb[0] = bb[2] = 1e300;
       bb[1] = bb[3] = -1e300;
       for(int k = 0; k < K_; ++k) {
-        const Point2d& p = kg_[t * K_ + k];
+        const Point2d& p = dms_.reference_knots(t)[k];
         bb[0] = (std::min)(bb[0], p.x); bb[1] = (std::max)(bb[1], p.x);
         bb[2] = (std::min)(bb[2], p.y); bb[3] = (std::max)(bb[3], p.y);
       }
@@ -1053,6 +712,15 @@ private:
     return &grid_[cell_index(x.y, gy0_, cellh_, ny_) * nx_ + cell_index(x.x, gx0_, cellw_, nx_)];
   }
 
+  std::size_t require_in_domain(const Point2d& p, const char* fn) const
+  {
+    const std::optional<std::size_t> t = locate_d(p);
+    if(!t)
+      throw Manifold_splines::Out_of_domain(std::string("Triangular_bspline_2::") + fn + ": point (" + to_string(p) +
+                                            ") lies outside the domain triangulation");
+    return *t;
+  }
+
   std::optional<std::size_t> locate_d(const Point2d& x) const
   {
     const std::vector<std::uint32_t>* cell = grid_cell(x);
@@ -1075,17 +743,7 @@ private:
   std::vector<Interior_edge> interior_edges_;
   std::vector<char> boundary_vertex_;
   std::vector<Multi_index> betas_;
-  std::vector<Point2d> origins_, kg_, kl_;
-  std::vector<std::uint32_t> masks_;
-  std::vector<double> dbeta_;
-  std::vector<std::vector<Level_entry>> levels_;
-  std::vector<std::size_t> level_offset_;
-  std::size_t nmaps_ = 0;
-  std::vector<int> children_;
-  std::vector<double> maps_;
-  std::vector<std::size_t> omega_offset_;
-  std::vector<double> omega_lines_;
-  std::vector<std::vector<Point2d>> omega_vertices_;
+  Manifold_splines::internal::Dms_triangle_set dms_;
   std::vector<double> knot_bbox_;
   double gx0_ = 0, gy0_ = 0, gx1_ = 0, gy1_ = 0, cell_ = 1, cellw_ = 1, cellh_ = 1;
   std::size_t nx_ = 1, ny_ = 1;

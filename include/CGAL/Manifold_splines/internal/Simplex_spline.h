@@ -47,6 +47,15 @@ public:
     xl_ = x_local;
     order_ = order;
     count_ = 0;
+    // knots strictly left/right/below/above x: a subset lying entirely on one side has x outside
+    // its bounding box, hence outside its support (four bit tests instead of a loop per subset)
+    left_ = right_ = below_ = above_ = 0;
+    for(int k = 0; k < nk_; ++k) {
+      if(global_[k].x < xg_.x) left_ |= 1u << k;
+      if(global_[k].x > xg_.x) right_ |= 1u << k;
+      if(global_[k].y < xg_.y) below_ |= 1u << k;
+      if(global_[k].y > xg_.y) above_ |= 1u << k;
+    }
     if(++stamp_ == 0) { // wrapped: clear the table once every 2^32 evaluations
       for(Entry& e : table_) e.stamp = 0;
       for(Value_entry& e : values_) e.stamp = 0;
@@ -59,7 +68,7 @@ public:
   {
     if(order_ == 0) {
       Simplex_jet j;
-      j.v = value(mask);
+      j.v = double(value(mask));
       return j;
     }
     return eval(mask, order_);
@@ -81,7 +90,7 @@ private:
   {
     std::uint32_t mask = 0;
     std::uint32_t stamp = 0;
-    double v = 0;
+    long double v = 0;
   };
   static constexpr int table_bits = 10;
   static constexpr std::uint32_t table_size = 1u << table_bits;
@@ -134,20 +143,17 @@ private:
           }
         }
       }
-    // With three clouds present the three top knots form a well-shaped W (a beta-triangle for the
-    // sets V^I_beta). Otherwise keep the top knots and complete them with the remaining knot that
-    // gives the best-shaped triangle: a skinny W (two close knots of one cloud and a far one, nearly
-    // aligned) amplifies round-off by its aspect ratio at every level of the recurrence.
+    // Otherwise keep the top knots and complete them with the remaining knot of largest |det|.
+    // A thin W (two close knots of one cloud and a far one, nearly aligned) amplifies round-off by
+    // its aspect ratio at every level of the recurrence. Ratios of determinants are affine
+    // invariant, so this choice (unlike a shape measure) is the same after any affine map of the
+    // knots, which keeps evaluation affine invariant to round-off.
     {
       int best[3] = {-1, -1, -1};
-      double best_quality = 0;
+      double best_det = 0;
       auto consider = [&](int a, int b, int c) {
-        const Point2d &p = local_[a], &q = local_[b], &r = local_[c];
-        const double d = std::abs(det3(p, q, r));
-        const double l2 = (std::max)({sq(q - p), sq(r - q), sq(p - r)});
-        // |det| / longest edge^2: scale-free shape quality (0 for collinear)
-        const double quality = l2 > 0 ? d / l2 : 0;
-        if(quality > best_quality) { best_quality = quality; best[0] = a; best[1] = b; best[2] = c; }
+        const double d = std::abs(det3(local_[a], local_[b], local_[c]));
+        if(d > best_det) { best_det = d; best[0] = a; best[1] = b; best[2] = c; }
       };
       if(present == 2) {
         for(int i = 2; i < m; ++i) consider(order_list[0], order_list[1], order_list[i]);
@@ -156,9 +162,9 @@ private:
           for(int b = a + 1; b < m; ++b)
             for(int c = b + 1; c < m; ++c) consider(order_list[a], order_list[b], order_list[c]);
       }
-      if(best_quality > 1e-6) {
+      if(best_det > 0) {
         W[0] = best[0]; W[1] = best[1]; W[2] = best[2];
-        return true;
+        if(orientation(global_[W[0]], global_[W[1]], global_[W[2]]) != 0) return true;
       }
     }
     // no well-shaped triple: any exactly non-degenerate one is still correct
@@ -172,26 +178,17 @@ private:
     return false; // all knots collinear: a line measure, zero off that line
   }
 
-  static double sq(const Point2d& v) { return v.x * v.x + v.y * v.y; }
 
   // bounding-box rejection and base case shared by both recursions; returns true when `out` is final
   bool leaf_or_outside(std::uint32_t mask, double& out)
   {
-    double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
-    int ids[3];
-    int size = 0;
-    for(std::uint32_t bits = mask; bits; bits &= bits - 1) {
-      const int k = __builtin_ctz(bits);
-      if(size < 3) ids[size] = k;
-      ++size;
-      const Point2d& p = global_[k];
-      xmin = (std::min)(xmin, p.x); xmax = (std::max)(xmax, p.x);
-      ymin = (std::min)(ymin, p.y); ymax = (std::max)(ymax, p.y);
-    }
     out = 0;
     // the support is conv(S): strictly outside its bounding box the value is zero
-    if(xg_.x < xmin || xg_.x > xmax || xg_.y < ymin || xg_.y > ymax) return true;
-    if(size != 3) return false;
+    if((mask & ~left_) == 0 || (mask & ~right_) == 0 || (mask & ~below_) == 0 || (mask & ~above_) == 0) return true;
+    if(__builtin_popcount(mask) != 3) return false;
+    int ids[3];
+    std::uint32_t bits = mask;
+    for(int i = 0; i < 3; ++i, bits &= bits - 1) ids[i] = __builtin_ctz(bits);
     const Point2d &a = global_[ids[0]], &b = global_[ids[1]], &c = global_[ids[2]];
     const int o = orientation(a, b, c);
     if(o != 0) {
@@ -201,7 +198,12 @@ private:
     return true;
   }
 
-  double value(std::uint32_t mask)
+  // The value recursion runs in extended precision (x87 long double on x86-64: 64-bit mantissa):
+  // sets with knots of only one or two clouds have thin W triangles whose barycentric coordinates
+  // reach ~edge/cloud radius, and at degree 4 double precision loses ~1e-12 in them.
+  typedef long double Real;
+
+  Real value(std::uint32_t mask)
   {
     std::uint32_t h = (mask * 2654435761u) >> (32 - table_bits);
     for(;; h = (h + 1) & (table_size - 1)) {
@@ -210,16 +212,20 @@ private:
       if(e.mask == mask) return e.v;
     }
     ++count_;
-    double r;
-    if(!leaf_or_outside(mask, r)) {
+    double leaf;
+    Real r = 0;
+    if(leaf_or_outside(mask, leaf))
+      r = leaf;
+    else {
       int W[3];
       if(choose_W(mask, W)) {
         const Point2d& w0 = local_[W[0]];
-        const Point2d e1 = local_[W[1]] - w0, e2 = local_[W[2]] - w0;
-        const double det = cross(e1, e2);
-        const Point2d xr = xl_ - w0;
-        const double l1 = cross(xr, e2) / det, l2 = cross(e1, xr) / det;
-        const double l0 = 1.0 - l1 - l2;
+        const Real e1x = Real(local_[W[1]].x) - w0.x, e1y = Real(local_[W[1]].y) - w0.y;
+        const Real e2x = Real(local_[W[2]].x) - w0.x, e2y = Real(local_[W[2]].y) - w0.y;
+        const Real xrx = Real(xl_.x) - w0.x, xry = Real(xl_.y) - w0.y;
+        const Real det = e1x * e2y - e1y * e2x;
+        const Real l1 = (xrx * e2y - xry * e2x) / det, l2 = (e1x * xry - e1y * xrx) / det;
+        const Real l0 = 1 - l1 - l2;
         r = l0 * value(mask & ~(1u << W[0])) + l1 * value(mask & ~(1u << W[1])) + l2 * value(mask & ~(1u << W[2]));
       }
     }
@@ -231,34 +237,16 @@ private:
     return r;
   }
 
+
   const Simplex_jet& eval(std::uint32_t mask, int order)
   {
     Entry& e = slot(mask);
     if(e.stamp == stamp_ && e.mask == mask && e.order >= order) return e.jet;
-    // compute into a local and store afterwards (recursion may move nothing, but keep it simple)
     Simplex_jet r;
-    int size = 0;
-    double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
-    int ids[32];
-    for(std::uint32_t bits = mask; bits; bits &= bits - 1) {
-        const int k = __builtin_ctz(bits);
-        ids[size++] = k;
-        const Point2d& p = global_[k];
-        xmin = (std::min)(xmin, p.x); xmax = (std::max)(xmax, p.x);
-        ymin = (std::min)(ymin, p.y); ymax = (std::max)(ymax, p.y);
-      }
     ++count_;
-    // support is conv(S): strictly outside its bounding box the value is zero
-    if(!(xg_.x < xmin || xg_.x > xmax || xg_.y < ymin || xg_.y > ymax)) {
-      if(size == 3) {
-        const Point2d &a = global_[ids[0]], &b = global_[ids[1]], &c = global_[ids[2]];
-        const int o = orientation(a, b, c);
-        if(o != 0) {
-          const bool in = (o > 0) ? in_half_open_triangle(xg_, a, b, c) : in_half_open_triangle(xg_, a, c, b);
-          if(in) r.v = 1.0 / std::abs(det3(local_[ids[0]], local_[ids[1]], local_[ids[2]]));
-        }
-      } else {
-        int W[3];
+    if(!leaf_or_outside(mask, r.v)) {
+      int W[3];
+      {
         if(choose_W(mask, W)) {
           const Point2d& w0 = local_[W[0]];
           const Point2d e1 = local_[W[1]] - w0, e2 = local_[W[2]] - w0;
@@ -272,7 +260,7 @@ private:
           double mx[3], my[3];
           mx[1] = e2.y / det; mx[2] = -e1.y / det; mx[0] = -mx[1] - mx[2];
           my[1] = -e2.x / det; my[2] = e1.x / det; my[0] = -my[1] - my[2];
-          const double deg = double(size - 3);
+          const double deg = double(__builtin_popcount(mask) - 3);
           const int child_order = order > 0 ? order - 1 : 0;
           for(int j = 0; j < 3; ++j) {
             const Simplex_jet c = eval(mask & ~(1u << W[j]), child_order); // copy: the table may be reused
@@ -303,6 +291,7 @@ private:
   int nk_ = 0, kpc_ = 1, order_ = 0;
   Point2d xg_, xl_;
   std::uint32_t stamp_ = 0;
+  std::uint32_t left_ = 0, right_ = 0, below_ = 0, above_ = 0;
   int count_ = 0;
   std::array<Entry, table_size> table_{};
   std::array<Value_entry, table_size> values_{};
