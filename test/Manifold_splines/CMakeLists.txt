@@ -44,6 +44,12 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_validation.cpp)
   ms_add_ctest(validation.real_meshes validation "RealMesh*")
 endif()
 
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_affine_atlas.cpp)
+  ms_add_test(affine_atlas test_affine_atlas.cpp)
+  ms_add_ctest(affine_atlas.generated affine_atlas "Generated*:Concept*")
+  ms_add_ctest(affine_atlas.real_meshes affine_atlas "RealMesh*")
+endif()
+
 # The command-line tool and the examples are run by tests too.
 if(TARGET manifold_splines)
   add_test(NAME tool.help COMMAND manifold_splines --help)
