@@ -255,32 +255,60 @@ inline int run_one_form(const One_form_options& o)
     summary = std::string(b == 0 ? "two-pole" : "annulus") + " form du + i*du, " +
               (check_passed ? "no zeros" : "NOT zero-free (" + std::to_string(z.number_of_flipped_faces()) + " flipped faces)");
   }
+  else if(b > 0 && !(g == 0 && b == 1))
+  {
+    MS::Holomorphic_one_form_options ho;
+    ho.homology.tree = o.trees == "bfs" ? MS::Generator_tree::BREADTH_FIRST : MS::Generator_tree::SHORTEST_PATH;
+    ho.validate_input = false;
+    ho.throw_on_failed_zero_check = false;
+    CGAL::Double_cover_one_form<Mesh> dc(tm, ho);
+    const auto& hf = dc.cover_form();
+    const auto& t = hf.timings();
+    timings["indexing"] = t.indexing; timings["tree_cotree"] = t.homology; timings["assembly"] = t.assembly;
+    timings["factorization"] = t.factorization; timings["harmonic_solves"] = t.harmonic_solves;
+    timings["conjugate"] = t.conjugate; timings["selection"] = t.selection; timings["zeros"] = t.zeros; timings["repair"] = t.repair;
+    timer.stage("double_cover_one_form");
+    const auto& z = hf.zeros();
+    report["route"] = "double_cover";
+    report["cover_genus"] = dc.cover_genus();
+    report["closedness_residual_max"] = std::max({hf.harmonic_basis().closedness_residual(), hf.conjugate_closedness_residual(),
+                                                  dc.form().closedness_residual()});
+    report["coclosedness_residual_max"] = hf.harmonic_basis().coclosedness_residual();
+    report["conjugation_defect"] = hf.conjugation_defect();
+    report["period_matrix"] = nlohmann::json::array(); // of M: not defined for surfaces with boundary
+    clusters = dc.zeros();
+    report["zero_multiplicity_total"] = 0.5 * double(dc.twice_zero_multiplicity_total());
+    report["expected_zero_total"] = 2 * g - 2 + long(b);
+    report["spurious_clusters_found"] = hf.spurious_clusters_found_initially();
+    report["spurious_clusters_left"] = z.spurious_clusters_left();
+    report["repaired_with_intrinsic_delaunay"] = hf.repaired_with_intrinsic_delaunay();
+    report["flipped_faces_outside_zeros"] = z.flipped_faces_outside_zeros();
+    report["zero_multiplicity_note"] = "multiplicities are orders on the double cover; boundary zeros count 1/2 on the surface";
+    check_passed = z.is_valid();
+    if(out.enabled()) developed = developed_mesh(dc.shared_index()->mesh, dc.omega_values(), {});
+    have_form = true;
+    summary = "double-cover form (cover genus " + std::to_string(dc.cover_genus()) + "), " + std::to_string(clusters.size()) +
+              " zero cluster(s) on the surface, total " + std::to_string(0.5 * double(dc.twice_zero_multiplicity_total())) +
+              " (expected " + std::to_string(2 * g - 2 + long(b)) + ")";
+  }
   else
   {
-    // disks need no form; other surfaces with boundary: real harmonic basis only
+    // a disk needs no form: one planar chart
     CGAL::Discrete_exterior_calculus<Mesh> dec(hb.shared_index());
     CGAL::Harmonic_one_form_basis<Mesh> hf(hb, dec);
-    timings["assembly"] = hf.assembly_seconds();
-    timings["factorization"] = hf.factorization_seconds();
-    timings["harmonic_solves"] = hf.solve_seconds();
     timer.stage("harmonic_basis");
-    report["route"] = (g == 0 && b == 1) ? "disk" : "harmonic_only";
-    report["closedness_residual_max"] = hf.closedness_residual();
-    report["coclosedness_residual_max"] = hf.coclosedness_residual();
+    report["route"] = "disk";
+    report["closedness_residual_max"] = 0.;
+    report["coclosedness_residual_max"] = 0.;
     report["period_matrix"] = nlohmann::json::array();
     report["zero_multiplicity_total"] = 0;
-    report["expected_zero_total"] = 2 * g - 2 + long(b);
+    report["expected_zero_total"] = 0;
     report["spurious_clusters_found"] = 0;
     report["spurious_clusters_left"] = 0;
     report["flipped_faces_outside_zeros"] = 0;
-    if(g == 0 && b == 1)
-      warnings.push_back("topological disk: no holomorphic 1-form is needed, one planar chart covers it "
-                         "(e.g. CGAL::Surface_mesh_parameterization)");
-    else
-      warnings.push_back("surface with boundary: holomorphic forms need the double cover (ALGORITHMS.md 1.9), not "
-                         "implemented; only the " + std::to_string(hf.size()) + " real harmonic (Neumann) forms were computed");
-    summary = std::to_string(hf.size()) + " harmonic forms; no holomorphic form computed (" +
-              std::string(g == 0 && b == 1 ? "disk: one chart" : "double cover not implemented") + ")";
+    warnings.push_back("topological disk: no holomorphic 1-form is needed, one planar chart covers it "
+                       "(e.g. CGAL::Surface_mesh_parameterization)");
+    summary = "disk: no form needed (one chart)";
   }
   report["zeros"] = zeros_json(clusters);
   report["zero_check_passed"] = check_passed;

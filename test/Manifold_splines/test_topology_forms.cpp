@@ -469,6 +469,24 @@ TEST(GeneratedBoundary, Harmonic_basis_with_boundary)
   EXPECT_THROW(CGAL::Holomorphic_one_form<Mesh>{tm}, MS::No_holomorphic_one_form);
 }
 
+TEST(GeneratedBoundary, Double_cover_torus_with_hole)
+{
+  Soup s = torus(30, 15);
+  s.f.erase(s.f.begin(), s.f.begin() + 2);
+  const Mesh tm = to_mesh<Mesh>(s);
+  CGAL::Double_cover_one_form<Mesh> dc(tm);
+  EXPECT_EQ(dc.cover_genus(), 2);
+  EXPECT_EQ(dc.twice_zero_multiplicity_total(), 2); // 2g − 2 + b = 1
+  EXPECT_LT(dc.form().closedness_residual(), 1e-12);
+  EXPECT_EQ(dc.cover_form().involution_action().rows(), 4);
+  // P is an integer involution: P² = I
+  const Eigen::MatrixXd P = dc.cover_form().involution_action();
+  EXPECT_EQ((P * P - Eigen::MatrixXd::Identity(4, 4)).cwiseAbs().maxCoeff(), 0.);
+  const Poly p = to_mesh<Poly>(s);
+  CGAL::Double_cover_one_form<Poly> dp(p);
+  EXPECT_EQ(dp.twice_zero_multiplicity_total(), 2);
+}
+
 TEST(GeneratedSphere, Two_pole_route)
 {
   const Mesh tm = to_mesh<Mesh>(sphere(32, 16));
@@ -639,6 +657,40 @@ TEST_P(RealMeshOpen, Homology_and_harmonic_basis)
   }
   else
     EXPECT_THROW(CGAL::Holomorphic_one_form<Mesh>{tm}, MS::No_holomorphic_one_form);
+  if(c.genus == 0 && c.boundary_loops <= 2)
+  {
+    EXPECT_THROW(CGAL::Double_cover_one_form<Mesh>{tm}, MS::No_holomorphic_one_form);
+    return;
+  }
+  // double cover (§1.9): genus 2g + b − 1, σ-compatible form, zeros 2g − 2 + b with boundary ones ½
+  MS::Holomorphic_one_form_options o;
+  o.throw_on_failed_zero_check = false;
+  CGAL::Double_cover_one_form<Mesh> dc(tm, o);
+  EXPECT_EQ(dc.cover_genus(), 2 * c.genus + long(c.boundary_loops) - 1);
+  EXPECT_LT(dc.form().closedness_residual(), 1e-12);
+  const auto& cz = dc.cover_form().zeros();
+  EXPECT_EQ(cz.winding_excess() + cz.number_of_flipped_faces(), 2 * dc.cover_genus() - 2);
+  EXPECT_EQ(dc.twice_zero_multiplicity_total(), 2 * (2 * c.genus - 2 + long(c.boundary_loops)));
+  EXPECT_EQ(cz.flipped_faces_outside_zeros(), 0);
+  // boundary loops map to horizontal segments: Im ω on boundary edges relative to |ω|
+  double im = 0, ab = 0;
+  const auto w = dc.form();
+  for(std::size_t i = 0; i < hb.number_of_boundary_loops(); ++i)
+    for(auto h : hb.boundary_loop(i)) { im += std::abs(w(h).imag()); ab += std::abs(w(h)); }
+  std::printf("MESHSTAT %s double-cover gbar=%ld zeros_on_M=%zu twice_total=%ld spurious_found=%d left=%d flips=%d "
+              "boundary_Im/|w|=%.3g split_edges=%zu t=%.3f\n", GetParam().first, dc.cover_genus(), dc.zeros().size(),
+              dc.twice_zero_multiplicity_total(), dc.cover_form().spurious_clusters_found_initially(), cz.spurious_clusters_left(),
+              cz.number_of_flipped_faces(), im / ab, dc.number_of_split_edges(), dc.seconds());
+  if(std::string(GetParam().first) != "open/igl_beetle.off")
+  {
+    EXPECT_TRUE(cz.is_valid());
+    for(const auto& z : dc.zeros()) EXPECT_GE(z.multiplicity, 1);
+  }
+  else
+  {
+    EXPECT_FALSE(cz.is_valid()); // known: 2 spurious clusters survive the repairs (reported)
+    EXPECT_THROW(CGAL::Double_cover_one_form<Mesh>{tm}, MS::Numerical_failure);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(

@@ -19,6 +19,8 @@
 
 #include <CGAL/Default.h>
 #include <CGAL/Kernel_traits.h>
+#include <CGAL/Simple_cartesian.h>
+#include <CGAL/Surface_mesh.h>
 
 #include <Eigen/Dense>
 
@@ -30,6 +32,7 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 namespace CGAL {
@@ -89,6 +92,11 @@ struct Holomorphic_one_form_options
   bool validate_input = true;
   /// throw `Numerical_failure` when the zero checks fail after repair (otherwise only report it)
   bool throw_on_failed_zero_check = true;
+  /// optional orientation-reversing isometric involution σ of the mesh, as a vertex permutation in the
+  /// iteration order of `vertices(tm)` (used by `CGAL::Double_cover_one_form`): the form is then chosen
+  /// among the σ-compatible forms `σ*ω = conj(ω)` (real coefficient subspace `P c = c`, where `P` is
+  /// the integer action of σ on the harmonic basis), with a real gauge
+  std::vector<std::size_t> antiholomorphic_involution;
 };
 
 /// \ingroup PkgManifoldSplinesRef
@@ -451,6 +459,8 @@ public:
   int spurious_clusters_before_repair() const { return spurious_before_repair_; }
   /// spurious clusters (multiplicity ≤ 0) found by the first attempt before any repair (merging included)
   int spurious_clusters_found_initially() const { return spurious_found_initially_; }
+  /// integer action `P` of the antiholomorphic involution on the harmonic basis (empty without one)
+  const Eigen::MatrixXd& involution_action() const { return involution_action_; }
   /// `true` if the result comes from the intrinsic Delaunay repair
   bool repaired_with_intrinsic_delaunay() const { return repaired_; }
   /// `2g − 2`
@@ -561,8 +571,7 @@ private:
     if(b > 0)
       throw No_holomorphic_one_form(
         "surfaces with boundary (genus " + std::to_string(g) + ", " + std::to_string(b) +
-        " boundary loops) need the double cover of ALGORITHMS.md 1.9, which is not implemented yet; "
-        "the real harmonic basis (CGAL::Harmonic_one_form_basis, 2g+b-1 forms) is available", g, b);
+        " boundary loops): use CGAL::Double_cover_one_form (the double cover of ALGORITHMS.md 1.9)", g, b);
   }
 
   Eigen::VectorXcd combine(const Eigen::VectorXd& c) const
@@ -604,7 +613,30 @@ private:
         E.z2[std::size_t(f) * n + k] = -Manifold_splines::internal::value(phi_[k], m.face_he[f][2]);
       }
     std::vector<std::pair<double, Eigen::VectorXd>> results;
-    if(options_.selection == Form_selection::USER_COEFFICIENTS)
+    real_gauge_ = false;
+    if(!options_.antiholomorphic_involution.empty())
+    {
+      const Eigen::MatrixXd B = involution_subspace(m);
+      real_gauge_ = true;
+      const int d = int(B.cols());
+      Manifold_splines::internal::Distortion_energy& EE = E;
+      auto Ey = [&](const Eigen::VectorXd& y) { return EE(B * y); };
+      const int starts = std::max(1, std::min(d, options_.selection_starts));
+      const int budget = std::max(2 * d + 2, options_.max_energy_evaluations / starts);
+      E.use_sample(options_.selection_sample_faces);
+      E.check_neighbours = false;
+      for(int s = 0; s < starts; ++s)
+      {
+        Eigen::VectorXd y = Eigen::VectorXd::Unit(d, s);
+        if(d > 1) Manifold_splines::internal::nelder_mead(Ey, y, 0.3, budget);
+        results.push_back({0., (B * y).normalized()});
+      }
+      E.use_sample(0);
+      E.check_neighbours = true;
+      for(auto& r : results) r.first = E(r.second);
+      std::stable_sort(results.begin(), results.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    }
+    else if(options_.selection == Form_selection::USER_COEFFICIENTS)
     {
       if(int(options_.coefficients.size()) != n)
         throw Invalid_input("user coefficients: " + std::to_string(n) + " real numbers expected (2g), got " +
@@ -656,6 +688,42 @@ private:
     zeros_ = std::move(zs[chosen]);
   }
 
+  /// Basis (columns, in the φ coefficients) of the σ-compatible subspace `P c = c`.
+  Eigen::MatrixXd involution_subspace(const Manifold_splines::internal::Indexed_mesh& m)
+  {
+    using namespace Manifold_splines;
+    const auto& inv = options_.antiholomorphic_involution;
+    if(inv.size() != std::size_t(m.nv)) throw Invalid_input("antiholomorphic involution: one image per vertex expected");
+    std::unordered_map<std::uint64_t, int> he;
+    he.reserve(2 * std::size_t(m.ne));
+    for(int h = 0; h < 2 * m.ne; ++h) he.emplace((std::uint64_t(m.source(h)) << 32) | std::uint64_t(m.target(h)), h);
+    auto sigma = [&](int h) {
+      auto it = he.find((std::uint64_t(inv[m.source(h)]) << 32) | std::uint64_t(inv[m.target(h)]));
+      if(it == he.end()) throw Invalid_input("antiholomorphic involution does not map edges to edges");
+      return it->second;
+    };
+    const auto& tc = homology_->tree_cotree();
+    const int n = int(phi_.size());
+    Eigen::MatrixXd P(n, n);
+    for(int l = 0; l < n; ++l)
+      for(int k = 0; k < n; ++k)
+      {
+        double p = 0;
+        for(int h : tc.primal_loops[l]) p += Manifold_splines::internal::value(harmonic_->harmonic(k).values(), sigma(h));
+        P(l, k) = p;
+      }
+    const Eigen::MatrixXd Pr = P.array().round().matrix();
+    if((P - Pr).cwiseAbs().maxCoeff() > 1e-6)
+      throw Numerical_failure("the involution does not act by an integer matrix on the harmonic forms (not an isometry?)");
+    involution_action_ = Pr;
+    Eigen::FullPivLU<Eigen::MatrixXd> lu(Pr - Eigen::MatrixXd::Identity(n, n));
+    const Eigen::MatrixXd B = lu.kernel();
+    if(B.cols() != g_)
+      throw Numerical_failure("sigma-compatible subspace has dimension " + std::to_string(B.cols()) + ", expected " +
+                              std::to_string(g_));
+    return B;
+  }
+
   /// `e^{iθ} s Σ c_k φ_k` with the period on a_1 real positive and `Σ Â_f = Σ A_f`
   Eigen::VectorXcd gauged(const Eigen::VectorXd& c)
   {
@@ -664,6 +732,7 @@ private:
     std::complex<double> pa(0, 0);
     for(std::size_t k = 0; k < phi_.size(); ++k) pa += Pc_(0, k) * c[k];
     std::complex<double> rot = std::abs(pa) > 0 ? std::conj(pa) / std::abs(pa) : std::complex<double>(1, 0);
+    if(real_gauge_) rot = 1.; // a rotation would break σ*ω = conj(ω)
     double img = 0, area = 0;
     for(int f = 0; f < m.nf; ++f)
     {
@@ -694,7 +763,8 @@ private:
   Eigen::VectorXcd omega_;
   double energy_ = 0;
   int candidates_tried_ = 0, spurious_first_ = 0, spurious_before_repair_ = 0, spurious_found_initially_ = 0;
-  bool repaired_ = false;
+  bool repaired_ = false, real_gauge_ = false;
+  Eigen::MatrixXd involution_action_;
   std::unique_ptr<Zeros> zeros_;
 };
 
@@ -1070,6 +1140,189 @@ private:
   Eigen::VectorXcd omega_;
   double s_ = 0, closedness_ = 0, coclosedness_ = 0, neumann_coclosedness_ = 0;
   std::unique_ptr<Zeros> zeros_;
+};
+
+/// \ingroup PkgManifoldSplinesRef
+/// A holomorphic 1-form on a connected surface with boundary (genus `g`, `b` boundary loops, not a disk
+/// nor an annulus) through the double cover of ALGORITHMS.md §1.9.
+///
+/// The double cover `M̄ = M ∪ M'` (a mirror copy with reversed orientation glued along the boundary,
+/// genus `ḡ = 2g + b − 1`) is built as an internal `Surface_mesh`; its holomorphic forms are computed by
+/// `CGAL::Holomorphic_one_form`, and the form is chosen by the same distortion energy among the forms
+/// compatible with the mirror involution σ (`σ*ω = conj ω`, real dimension `ḡ`), so that restricted to
+/// `M` every boundary loop is mapped to horizontal segments. Zeros are located on `M̄`; a cluster that
+/// touches the boundary of `M` is a fixed point of σ and counts ½ on `M`, so that the total on `M` is
+/// `2g − 2 + b`.
+///
+/// \tparam TriangleMesh, VertexPointMap, GeomTraits, SolverTraits as in `CGAL::Holomorphic_one_form`
+template <class TriangleMesh, class VertexPointMap = Default, class GeomTraits = Default, class SolverTraits = Default>
+class Double_cover_one_form
+{
+public:
+  using Cover = CGAL::Surface_mesh<CGAL::Simple_cartesian<double>::Point_3>;
+  using Cover_form = Holomorphic_one_form<Cover, Default, Default, SolverTraits>;
+  using Index = Manifold_splines::internal::Face_graph_index<TriangleMesh>;
+  using Complex_form = Discrete_one_form<TriangleMesh, std::complex<double>>;
+
+  /// Computes the double cover, its σ-compatible form and the zeros. Named parameters: `vertex_point_map`.
+  /// \throws Manifold_splines::Invalid_mesh, Manifold_splines::No_holomorphic_one_form (closed
+  ///         surfaces, disks, annuli, several components), Manifold_splines::Numerical_failure
+  template <class NamedParameters = parameters::Default_named_parameters>
+  explicit Double_cover_one_form(const TriangleMesh& tm, const Manifold_splines::Holomorphic_one_form_options& options = {},
+                                 const NamedParameters& np = parameters::default_values())
+  {
+    using namespace Manifold_splines;
+    const auto t0 = std::chrono::steady_clock::now();
+    if(options.validate_input)
+    {
+      Mesh_validation_options vo;
+      vo.check_self_intersections = false;
+      require_valid_mesh(tm, vo, np);
+    }
+    index_ = std::make_shared<const Index>(tm, Manifold_splines::internal::vertex_point_map_of(tm, np));
+    const auto& m = index_->mesh;
+    Homology_basis<TriangleMesh, VertexPointMap> hb(index_, options.homology);
+    g_ = hb.genus();
+    b_ = hb.number_of_boundary_loops();
+    if(hb.number_of_components() != 1 || b_ == 0 || (g_ == 0 && b_ <= 2))
+      throw No_holomorphic_one_form("double cover: for connected surfaces with boundary other than disks and annuli "
+                                    "(genus " + std::to_string(g_) + ", " + std::to_string(b_) + " boundary loops)", g_, b_);
+    // ---- the cover: original vertices first (same numbering), then the mirror copies of interior vertices.
+    // An interior edge between two boundary vertices would be doubled in the cover (a parallel edge):
+    // such edges get a midpoint vertex in the cover (the flat metric is unchanged, and the value of a
+    // closed form on the edge is the sum over its two halves).
+    std::vector<Cover::Vertex_index> vid(m.nv), mid(m.nv);
+    std::vector<char> side; // per cover vertex: 0 original half (boundary included), 1 mirror
+    auto add = [&](const std::array<double, 3>& p, char sd) {
+      side.push_back(sd);
+      return cover_.add_vertex(Cover::Point(p[0], p[1], p[2]));
+    };
+    for(int v = 0; v < m.nv; ++v) vid[v] = add(m.point[v], 0);
+    for(int v = 0; v < m.nv; ++v) mid[v] = m.is_border_vertex(v) ? vid[v] : add(m.point[v], 1);
+    std::vector<Cover::Vertex_index> emid(m.ne), emid_m(m.ne);
+    std::vector<char> split(m.ne, 0);
+    for(int e = 0; e < m.ne; ++e)
+    {
+      const int a = m.source(2 * e), b = m.target(2 * e);
+      if(m.is_border_edge(e) || !m.is_border_vertex(a) || !m.is_border_vertex(b)) continue;
+      split[e] = 1;
+      std::array<double, 3> p;
+      for(int d = 0; d < 3; ++d) p[d] = 0.5 * (m.point[a][d] + m.point[b][d]);
+      emid[e] = add(p, 0);
+      emid_m[e] = add(p, 1);
+    }
+    split_edges_ = std::size_t(std::count(split.begin(), split.end(), char(1)));
+    std::vector<int> face_origin; // cover face -> face of M, or -1 on the mirror half
+    for(int mirror = 0; mirror < 2; ++mirror)
+      for(int f = 0; f < m.nf; ++f)
+      {
+        std::vector<Cover::Vertex_index> poly;
+        int first_mid = -1;
+        for(int k = 0; k < 3; ++k)
+        {
+          const int v = m.face_vertex(f, k), e = Manifold_splines::internal::Indexed_mesh::edge(m.face_he[f][k]);
+          poly.push_back(mirror ? mid[v] : vid[v]);
+          if(split[e]) { if(first_mid < 0) first_mid = int(poly.size()); poly.push_back(mirror ? emid_m[e] : emid[e]); }
+        }
+        if(first_mid > 0) std::rotate(poly.begin(), poly.begin() + first_mid, poly.end()); // fan from a midpoint
+        for(std::size_t i = 1; i + 1 < poly.size(); ++i)
+        {
+          const Cover::Face_index nf = mirror ? cover_.add_face(poly[0], poly[i + 1], poly[i]) : cover_.add_face(poly[0], poly[i], poly[i + 1]);
+          if(nf == Cover::null_face()) throw Numerical_failure("double cover: a face could not be added");
+          face_origin.push_back(mirror ? -1 : f);
+        }
+      }
+    std::vector<std::size_t> sigma(cover_.number_of_vertices());
+    for(int v = 0; v < m.nv; ++v) { sigma[std::size_t(vid[v])] = std::size_t(mid[v]); sigma[std::size_t(mid[v])] = std::size_t(vid[v]); }
+    for(int e = 0; e < m.ne; ++e)
+      if(split[e]) { sigma[std::size_t(emid[e])] = std::size_t(emid_m[e]); sigma[std::size_t(emid_m[e])] = std::size_t(emid[e]); }
+    Holomorphic_one_form_options o = options;
+    o.validate_input = false;
+    o.antiholomorphic_involution = sigma;
+    o.throw_on_failed_zero_check = false;
+    o.selection = Form_selection::MINIMAL_DISTORTION;
+    form_ = std::make_unique<Cover_form>(cover_, o);
+    // ---- restriction to M (the original halfedges of the cover)
+    omega_.resize(m.ne);
+    const auto w = form_->form();
+    auto value = [&](Cover::Vertex_index a, Cover::Vertex_index b) {
+      const auto hc = halfedge(a, b, cover_);
+      if(!hc.second) throw Numerical_failure("double cover: an edge is missing");
+      return w(hc.first);
+    };
+    for(int e = 0; e < m.ne; ++e)
+    {
+      const auto a = vid[m.source(2 * e)], b = vid[m.target(2 * e)];
+      omega_[e] = split[e] ? value(a, emid[e]) + value(emid[e], b) : value(a, b);
+    }
+    // ---- zeros on M: clusters of the cover that meet the original half; boundary ones count ½
+    const auto& z = form_->zeros();
+    for(const Zero_cluster& c : z.clusters())
+    {
+      bool original = false, boundary = false, mirror = false;
+      Zero_cluster r = c;
+      r.vertices.clear();
+      r.faces.clear();
+      for(int f : c.faces)
+      {
+        if(face_origin[f] >= 0) { original = true; r.faces.push_back(face_origin[f]); }
+        else mirror = true;
+      }
+      for(int v : c.vertices)
+      {
+        if(side[v] == 0)
+        {
+          original = true;
+          if(v < m.nv) { r.vertices.push_back(v); if(m.is_border_vertex(v)) boundary = true; }
+        }
+        else mirror = true;
+      }
+      if(original && mirror) boundary = true;
+      if(!original) continue;
+      std::sort(r.faces.begin(), r.faces.end());
+      r.faces.erase(std::unique(r.faces.begin(), r.faces.end()), r.faces.end());
+      r.on_boundary = boundary;
+      twice_total_ += boundary ? c.multiplicity : 2 * c.multiplicity;
+      clusters_.push_back(r);
+    }
+    seconds_ = Manifold_splines::internal::seconds_since(t0);
+    if(options.throw_on_failed_zero_check) z.check();
+  }
+
+  /// genus of `M`
+  long genus() const { return g_; }
+  /// number of boundary loops of `M`
+  std::size_t number_of_boundary_loops() const { return b_; }
+  /// genus of the double cover, `2g + b − 1`
+  long cover_genus() const { return form_->genus(); }
+  /// the form on `M`
+  Complex_form form() const { return Complex_form(index_, omega_); }
+  /// the computation on the double cover (basis, period matrix, zeros on `M̄`, timings)
+  const Cover_form& cover_form() const { return *form_; }
+  /// the double cover
+  const Cover& cover() const { return cover_; }
+  /// zero clusters on `M` (vertex and face numbers of `M`; `multiplicity` is the order on `M̄`)
+  const std::vector<Manifold_splines::Zero_cluster>& zeros() const { return clusters_; }
+  /// `2 ×` the total multiplicity on `M` (boundary zeros count ½): `2(2g − 2 + b)`
+  long twice_zero_multiplicity_total() const { return twice_total_; }
+  /// seconds for everything
+  double seconds() const { return seconds_; }
+  /// interior edges of `M` between two boundary vertices, split at their midpoint in the cover
+  std::size_t number_of_split_edges() const { return split_edges_; }
+  /// \cond INTERNAL
+  const Eigen::VectorXcd& omega_values() const { return omega_; }
+  const std::shared_ptr<const Index>& shared_index() const { return index_; }
+  /// \endcond
+
+private:
+  std::shared_ptr<const Index> index_;
+  Cover cover_;
+  std::unique_ptr<Cover_form> form_;
+  Eigen::VectorXcd omega_;
+  std::vector<Manifold_splines::Zero_cluster> clusters_;
+  long g_ = 0, twice_total_ = 0;
+  std::size_t b_ = 0, split_edges_ = 0;
+  double seconds_ = 0;
 };
 
 } // namespace CGAL
