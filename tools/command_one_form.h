@@ -39,7 +39,8 @@ namespace MS = CGAL::Manifold_splines;
 using Mesh = CGAL::Surface_mesh<CGAL::Epick::Point_3>;
 
 /// Integrates `w` over a dual spanning tree of the faces in `mask` (empty: all); returns one
-/// attributed mesh whose vertices are split along the cut so every corner carries its value (u, v).
+/// attributed mesh whose vertices are split along the seams (the cut graph without its dangling
+/// branches: 2g loops on a closed surface) so every corner carries its value (u, v).
 inline MS::IO::Attributed_mesh developed_mesh(const MS::internal::Indexed_mesh& m, const Eigen::VectorXcd& w,
                                               const std::vector<int>& mask)
 {
@@ -80,6 +81,59 @@ inline MS::IO::Attributed_mesh developed_mesh(const MS::internal::Indexed_mesh& 
         q.push_back(g);
       }
     }
+  }
+  // seams: the interior edges off the dual tree, pruned of their dangling branches (a closed form
+  // integrates to zero around them, so the corners on both sides agree and are joined)
+  std::vector<char> cut(m.ne, 0);
+  std::vector<int> degree(m.nv, 0);
+  for(int f = 0; f < m.nf; ++f)
+    if(in(f))
+      for(int k = 0; k < 3; ++k)
+      {
+        const int h = m.face_he[f][k], g = m.face(h ^ 1);
+        if(in(g)) cut[h >> 1] = 1;
+      }
+  // an interior edge is in the dual tree when the corners at both its ends are already joined
+  for(int e = 0; e < m.ne; ++e)
+  {
+    if(!cut[e]) continue;
+    const int f = m.face(2 * e), g = m.face(2 * e + 1);
+    const int a = m.source(2 * e), b = m.target(2 * e);
+    if(find(corner_of(f, a)) == find(corner_of(g, a)) && find(corner_of(f, b)) == find(corner_of(g, b))) cut[e] = 0;
+  }
+  for(int e = 0; e < m.ne; ++e) if(cut[e]) { ++degree[m.source(2 * e)]; ++degree[m.target(2 * e)]; }
+  // seams end on the boundary of the domain (paths between boundary loops): only interior vertices are pruned
+  std::vector<char> interior(m.nv, 0);
+  for(int v = 0; v < m.nv; ++v)
+  {
+    if(m.vertex_out[v] < 0 || m.is_border_vertex(v)) continue;
+    bool all = true;
+    int g = m.vertex_out[v];
+    do { if(!in(m.face(g))) all = false; g = m.rotate_cw(g); } while(g != m.vertex_out[v]);
+    interior[v] = all;
+  }
+  std::vector<int> leaves;
+  for(int v = 0; v < m.nv; ++v) if(degree[v] == 1 && interior[v]) leaves.push_back(v);
+  while(!leaves.empty())
+  {
+    const int v = leaves.back();
+    leaves.pop_back();
+    if(degree[v] != 1) continue;
+    int g = m.vertex_out[v];
+    do {
+      const int e = g >> 1;
+      if(cut[e])
+      {
+        cut[e] = 0;
+        --degree[v];
+        const int u = m.target(g);
+        if(--degree[u] == 1 && interior[u]) leaves.push_back(u);
+        uf[find(corner_of(m.face(2 * e), m.source(2 * e)))] = find(corner_of(m.face(2 * e + 1), m.source(2 * e)));
+        uf[find(corner_of(m.face(2 * e), m.target(2 * e)))] = find(corner_of(m.face(2 * e + 1), m.target(2 * e)));
+        break;
+      }
+      g = m.rotate_cw(g);
+    } while(g != m.vertex_out[v]);
   }
   MS::IO::Attributed_mesh out;
   std::vector<int> copy(3 * std::size_t(m.nf), -1);
