@@ -756,6 +756,64 @@ INSTANTIATE_TEST_SUITE_P(RealMesh, RealMeshAtlas,
                            return s;
                          });
 
+// surfaces with boundary through the double cover: zeros on the boundary give half-disks
+class RealMeshOpenAtlas : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(RealMeshOpenAtlas, Double_cover_form_atlas)
+{
+  MS_REQUIRE_DATA_FILE(path, GetParam());
+  Mesh tm;
+  load(path, tm);
+  CGAL::Double_cover_one_form<Mesh> dc(tm);
+  const auto form = dc.form();
+  // the clusters are in the package numbering: positions in vertices(tm) / faces(tm)
+  std::vector<vertex_descriptor> vs(vertices(tm).begin(), vertices(tm).end());
+  std::vector<face_descriptor> fs(faces(tm).begin(), faces(tm).end());
+  std::vector<MS::Singular_cluster<Mesh>> z;
+  bool on_boundary = false;
+  for(const auto& c : dc.zeros())
+  {
+    MS::Singular_cluster<Mesh> s;
+    for(int v : c.vertices) s.vertices.push_back(vs[std::size_t(v)]);
+    for(int f : c.faces) s.faces.push_back(fs[std::size_t(f)]);
+    on_boundary = on_boundary || c.on_boundary;
+    z.push_back(s);
+  }
+  MS::One_form_atlas_report rep;
+  auto atlas = MS::make_one_form_atlas(tm, form, z, {}, &rep);
+  EXPECT_GE(atlas->number_of_singular_neighbourhoods(), 1u);
+  bool half = false;
+  for(std::size_t i = 0; i < atlas->number_of_singular_neighbourhoods(); ++i)
+    half = half || atlas->singular_neighbourhood(i).half_disk;
+  if(on_boundary) EXPECT_TRUE(half);
+  const auto st = check_translation_atlas(*atlas, tm, form, 2000);
+  std::printf("ATLASSTAT %s zeros_on_boundary=%d half_disk=%d\n", GetParam(), int(on_boundary), int(half));
+  print(GetParam(), rep, st);
+}
+
+INSTANTIATE_TEST_SUITE_P(RealMesh, RealMeshOpenAtlas,
+                         ::testing::Values("open/pmp_hole_capsule.off", "open/cgal_head.off"),
+                         [](const auto& info) {
+                           std::string s = info.param;
+                           for(char& ch : s) if(!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+                           return s;
+                         });
+
+// an annulus (two-pole route without poles): zero-free, no singular neighbourhood
+TEST(RealMeshAnnulus, Two_pole_annulus_atlas)
+{
+  MS_REQUIRE_DATA_FILE(path, "open/cgal_blade.off");
+  Mesh tm;
+  load(path, tm);
+  CGAL::Two_pole_one_form<Mesh> tp(tm);
+  const auto form = tp.form();
+  MS::One_form_atlas_report rep;
+  auto atlas = MS::make_one_form_atlas(tm, form, {}, {}, &rep);
+  EXPECT_EQ(atlas->number_of_singular_neighbourhoods(), 0u);
+  const auto st = check_translation_atlas(*atlas, tm, form, 2000);
+  print("open/cgal_blade.off (annulus)", rep, st);
+}
+
 // genus 0 through the two-pole route: the removed pole disks are the singular neighbourhoods
 TEST(RealMeshGenus0, Two_pole_atlas)
 {
