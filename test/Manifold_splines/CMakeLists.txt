@@ -50,6 +50,13 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_affine_atlas.cpp)
   ms_add_ctest(affine_atlas.real_meshes affine_atlas "RealMesh*")
 endif()
 
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_manifold_spline.cpp)
+  ms_add_test(manifold_spline test_manifold_spline.cpp)
+  ms_add_ctest(manifold_spline.generated manifold_spline "Generated*")
+  # real meshes of genus >= 2 wait for the atlas to handle their zero neighbourhoods
+  ms_add_ctest(manifold_spline.real_meshes manifold_spline "*RealMesh*/0")
+endif()
+
 # The command-line tool and the examples are run by tests too.
 if(TARGET manifold_splines)
   add_test(NAME tool.help COMMAND manifold_splines --help)

@@ -1,0 +1,370 @@
+// Tests of the manifold triangular B-spline (Triangular_bspline_3) over affine atlases:
+// chart independence, partition of unity, local polynomial reproduction, C^(n-1) smoothness across
+// domain edges, both control-point layouts, both mesh types, and real meshes of genus 1, 2, 3.
+#include "test_support.h"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Manifold_splines/Affine_atlas.h>
+#include <CGAL/Manifold_splines/Holomorphic_one_form.h>
+#include <CGAL/Manifold_splines/Mesh_validation.h>
+#include <CGAL/Manifold_splines/Triangular_bspline_3.h>
+#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
+#include <CGAL/Polyhedron_3.h>
+#include <CGAL/Surface_mesh.h>
+
+#include <cmath>
+#include <complex>
+#include <map>
+#include <random>
+
+namespace {
+
+namespace MS = CGAL::Manifold_splines;
+typedef CGAL::Exact_predicates_inexact_constructions_kernel K;
+typedef CGAL::Surface_mesh<K::Point_3> Mesh;
+typedef CGAL::Polyhedron_3<K> Poly;
+
+// A torus of revolution (R = 2, r = 1) on an n x m grid with the flat form dz of the grid parameter
+// (u, v) in [0, n) x [0, m): closed, no zeros, a translation atlas without singular points.
+template <class TM>
+struct Flat_torus
+{
+  TM tm;
+  int n, m;
+  std::map<std::array<double, 3>, std::pair<int, int>> grid_of_xy; // embedding -> (i,j)
+  typedef typename boost::graph_traits<TM>::halfedge_descriptor halfedge_descriptor;
+
+  Flat_torus(int n_, int m_) : n(n_), m(m_)
+  {
+    std::vector<K::Point_3> pts;
+    std::vector<std::vector<std::size_t>> faces;
+    for(int j = 0; j < m; ++j)
+      for(int i = 0; i < n; ++i) {
+        const double u = 2 * M_PI * i / n, v = 2 * M_PI * j / m;
+        pts.emplace_back((2 + std::cos(v)) * std::cos(u), (2 + std::cos(v)) * std::sin(u), std::sin(v));
+      }
+    auto id = [&](int i, int j) { return std::size_t(((j + m) % m) * n + (i + n) % n); };
+    for(int j = 0; j < m; ++j)
+      for(int i = 0; i < n; ++i) {
+        faces.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+        faces.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+      }
+    CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh(pts, faces, tm);
+    for(int j = 0; j < m; ++j)
+      for(int i = 0; i < n; ++i) grid_of_xy[{pts[id(i, j)].x(), pts[id(i, j)].y(), pts[id(i, j)].z()}] = {i, j};
+  }
+  std::pair<int, int> grid(typename boost::graph_traits<TM>::vertex_descriptor v) const
+  {
+    const K::Point_3& p = get(CGAL::vertex_point, tm, v);
+    return grid_of_xy.at({p.x(), p.y(), p.z()});
+  }
+  // dz along h, with the periodic wrap of the grid (scaled so that a grid cell is 1 x 1)
+  std::complex<double> operator()(halfedge_descriptor h) const
+  {
+    const auto a = grid(source(h, tm)), b = grid(target(h, tm));
+    int du = b.first - a.first, dv = b.second - a.second;
+    if(du > n / 2) du -= n;
+    if(du < -n / 2) du += n;
+    if(dv > m / 2) dv -= m;
+    if(dv < -m / 2) dv += m;
+    return {double(du), double(dv)};
+  }
+};
+
+template <class TM, class Atlas, int D>
+using Spline = CGAL::Triangular_bspline_3<TM, Atlas, D>;
+
+std::vector<std::array<double, 3>> sample_barycentrics(int count, unsigned seed)
+{
+  std::mt19937 gen(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<std::array<double, 3>> out = {{1.0 / 3, 1.0 / 3, 1.0 / 3}, {0.98, 0.01, 0.01}, {0.5, 0.5, 0}};
+  while(int(out.size()) < count) {
+    double a = u(gen), b = u(gen);
+    if(a + b > 1) { a = 1 - a; b = 1 - b; }
+    out.push_back({1 - a - b, a, b});
+  }
+  return out;
+}
+
+template <class S>
+std::vector<typename S::Value> random_controls(const S& s, unsigned seed)
+{
+  std::mt19937 gen(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<typename S::Value> c(s.number_of_control_points());
+  for(auto& v : c)
+    for(int k = 0; k < v.size(); ++k) v(k) = u(gen);
+  return c;
+}
+
+// max over faces, samples and charts of the chart dependence of the value
+template <class S, class TM>
+double chart_independence(const S& s, const TM& tm, int samples)
+{
+  double worst = 0;
+  const auto bs = sample_barycentrics(samples, 5);
+  for(auto f : faces(tm))
+    for(const auto& b : bs) worst = std::max(worst, s.chart_independence(f, b));
+  return worst;
+}
+
+void measure(const std::string& what, double v)
+{
+  std::printf("[ measure ] %-60s %.3e\n", what.c_str(), v);
+}
+
+} // namespace
+
+// Every value is the same in every chart containing the point (translation atlas, both layouts).
+TEST(Generated, ChartIndependenceFlatTorus)
+{
+  Flat_torus<Mesh> T(12, 8);
+  auto atlas = MS::make_one_form_atlas(T.tm, T, {});
+  for(int n = 1; n <= 4; ++n)
+    for(auto layout : {MS::Control_point_layout::SHARED_CONTROL_NET, MS::Control_point_layout::FULL}) {
+      Spline<Mesh, std::decay_t<decltype(*atlas)>, 3> s(T.tm, *atlas, n, layout);
+      s.set_control_points(random_controls(s, 17 + n));
+      const double w = chart_independence(s, T.tm, 6);
+      measure("n=" + std::to_string(n) + (layout == MS::Control_point_layout::FULL ? " full" : " shared") +
+                " chart independence (rel. to max |c|)", w);
+      EXPECT_LE(w, 1e-12);
+    }
+}
+
+// Control-point counts: the shared net has V + (n-1)E + (n-1)(n-2)/2 F points, the full set F(n+1)(n+2)/2.
+TEST(Generated, ControlPointCounts)
+{
+  Flat_torus<Mesh> T(10, 6);
+  auto atlas = MS::make_one_form_atlas(T.tm, T, {});
+  const std::size_t V = num_vertices(T.tm), E = num_edges(T.tm), F = num_faces(T.tm);
+  for(int n = 1; n <= 4; ++n) {
+    Spline<Mesh, std::decay_t<decltype(*atlas)>, 1> sh(T.tm, *atlas, n);
+    Spline<Mesh, std::decay_t<decltype(*atlas)>, 1> fu(T.tm, *atlas, n, MS::Control_point_layout::FULL);
+    EXPECT_EQ(sh.number_of_control_points(), V + std::size_t(n - 1) * E + std::size_t((n - 1) * (n - 2) / 2) * F);
+    EXPECT_EQ(fu.number_of_control_points(), F * std::size_t((n + 1) * (n + 2) / 2));
+  }
+}
+
+// On a closed translation surface the basis is complete everywhere: the basis functions sum to 1.
+TEST(Generated, PartitionOfUnityFlatTorus)
+{
+  Flat_torus<Mesh> T(9, 7);
+  auto atlas = MS::make_one_form_atlas(T.tm, T, {});
+  for(int n = 1; n <= 4; ++n) {
+    Spline<Mesh, std::decay_t<decltype(*atlas)>, 1> s(T.tm, *atlas, n);
+    s.set_control_points(std::vector<Eigen::Matrix<double, 1, 1>>(s.number_of_control_points(), Eigen::Matrix<double, 1, 1>(1.0)));
+    double worst = 0, most_negative = 0;
+    std::vector<typename decltype(s)::Basis_value> out;
+    for(auto f : faces(T.tm))
+      for(const auto& b : sample_barycentrics(5, 3)) {
+        worst = std::max(worst, std::abs(s.evaluate(f, b).value(0) - 1));
+        s.basis_functions(f, b, atlas->preferred_chart(f), out);
+        double sum = 0;
+        for(const auto& v : out) { sum += v.value; most_negative = std::min(most_negative, v.value); }
+        worst = std::max(worst, std::abs(sum - 1));
+      }
+    measure("n=" + std::to_string(n) + " partition of unity", worst);
+    EXPECT_LE(worst, 1e-13);
+    EXPECT_GE(most_negative, -1e-14);
+  }
+}
+
+// In one chart, control points taken from the blossom of a polynomial of degree <= n in that
+// chart's coordinates reproduce it wherever all contributing control points were set from there.
+TEST(Generated, LocalPolynomialReproduction)
+{
+  Flat_torus<Mesh> T(14, 10);
+  auto atlas = MS::make_one_form_atlas(T.tm, T, {});
+  typedef std::decay_t<decltype(*atlas)> Atlas;
+  for(int n = 1; n <= 4; ++n)
+    for(auto layout : {MS::Control_point_layout::SHARED_CONTROL_NET, MS::Control_point_layout::FULL}) {
+      Spline<Mesh, Atlas, 1> s(T.tm, *atlas, n, layout);
+      const std::size_t c = 0;
+      // p(x) = (0.3 x - 0.2 y + 1)^n + (0.1 x + 0.25 y - 0.5)^n; blossom: products of the linear forms
+      auto lin1 = [](const std::array<double, 2>& u) { return 0.3 * u[0] - 0.2 * u[1] + 1; };
+      auto lin2 = [](const std::array<double, 2>& u) { return 0.1 * u[0] + 0.25 * u[1] - 0.5; };
+      std::vector<Eigen::Matrix<double, 1, 1>> cps(s.number_of_control_points(), Eigen::Matrix<double, 1, 1>(0.0));
+      std::vector<char> set(s.number_of_control_points(), 0);
+      for(std::size_t t = 0; t < s.number_of_triangles(); ++t)
+        for(std::size_t b = 0; b < s.multi_indices().size(); ++b) {
+          const auto U = s.blossom_arguments(t, b, c);
+          if(U.size() != std::size_t(n)) continue;
+          double p1 = 1, p2 = 1;
+          for(const auto& u : U) { p1 *= lin1(u); p2 *= lin2(u); }
+          cps[s.control_point_index(t, b)](0) = p1 + p2;
+          set[s.control_point_index(t, b)] = 1;
+        }
+      s.set_control_points(cps);
+      double worst = 0;
+      int tested = 0;
+      std::vector<typename Spline<Mesh, Atlas, 1>::Basis_value> out;
+      for(auto f : faces(T.tm)) {
+        if(!atlas->chart_contains(c, f)) continue;
+        for(const auto& b : sample_barycentrics(4, 9)) {
+          s.basis_functions(f, b, c, out);
+          bool complete = true;
+          for(const auto& v : out) complete = complete && set[v.control_point];
+          if(!complete) continue;
+          const auto x = atlas->chart_point(c, f, b);
+          const double p = std::pow(lin1(x), n) + std::pow(lin2(x), n);
+          worst = std::max(worst, std::abs(s.evaluate(f, b, c).value(0) - p));
+          ++tested;
+        }
+      }
+      measure("n=" + std::to_string(n) + " local polynomial reproduction (" + std::to_string(tested) + " points)", worst);
+      EXPECT_GT(tested, 10);
+      EXPECT_LE(worst, 1e-10);
+    }
+}
+
+// C^(n-1) across domain edges, measured on the manifold: the jump of the (n-1)-th derivative between
+// points at distance +-eps from an edge midpoint, in one chart, shrinks linearly with eps.
+TEST(Generated, SmoothnessAcrossDomainEdges)
+{
+  Flat_torus<Mesh> T(8, 6);
+  auto atlas = MS::make_one_form_atlas(T.tm, T, {});
+  typedef std::decay_t<decltype(*atlas)> Atlas;
+  for(int n = 2; n <= 3; ++n) {
+    Spline<Mesh, Atlas, 1> s(T.tm, *atlas, n);
+    s.set_control_points(random_controls(s, 40 + n));
+    int count = 0;
+    for(auto e : CGAL::edges(T.tm)) {
+      if(++count > 12) break;
+      const auto h = halfedge(e, T.tm);
+      const auto f = face(h, T.tm), g = face(opposite(h, T.tm), T.tm);
+      const std::size_t c = atlas->preferred_chart(f);
+      if(!atlas->chart_contains(c, g)) continue;
+      // barycentric coordinates of points at distance eps across the edge midpoint
+      auto bary_of = [&](decltype(f) face_, const std::array<double, 2>& x) {
+        const auto P = atlas->chart_points(c, face_);
+        const double d = (P[1][0] - P[0][0]) * (P[2][1] - P[0][1]) - (P[1][1] - P[0][1]) * (P[2][0] - P[0][0]);
+        const double b1 = ((x[0] - P[0][0]) * (P[2][1] - P[0][1]) - (x[1] - P[0][1]) * (P[2][0] - P[0][0])) / d;
+        const double b2 = ((P[1][0] - P[0][0]) * (x[1] - P[0][1]) - (P[1][1] - P[0][1]) * (x[0] - P[0][0])) / d;
+        return std::array<double, 3>{1 - b1 - b2, b1, b2};
+      };
+      const auto a = atlas->chart_point(c, source(h, T.tm)), b = atlas->chart_point(c, target(h, T.tm));
+      const std::array<double, 2> mid{0.55 * a[0] + 0.45 * b[0], 0.55 * a[1] + 0.45 * b[1]};
+      const std::array<double, 2> nrm{-(b[1] - a[1]), b[0] - a[0]}; // points into f (left of h)
+      std::vector<double> jumps;
+      // offsets below the distance to the nearest other knot line (clouds are ~1e-2 wide): the
+      // asymptotic regime where only the domain edge (a knot line with two knots) is crossed
+      for(double eps : {1e-5, 1e-6, 1e-7}) {
+        const std::array<double, 2> xf{mid[0] + eps * nrm[0], mid[1] + eps * nrm[1]};
+        const std::array<double, 2> xg{mid[0] - eps * nrm[0], mid[1] - eps * nrm[1]};
+        const auto jf = s.evaluate(f, bary_of(f, xf), c, 2), jg = s.evaluate(g, bary_of(g, xg), c, 2);
+        double jump = 0;
+        if(n == 2) jump = std::hypot(jf.dx(0) - jg.dx(0), jf.dy(0) - jg.dy(0));
+        else jump = std::abs(jf.dxx(0) - jg.dxx(0)) + std::abs(jf.dxy(0) - jg.dxy(0)) + std::abs(jf.dyy(0) - jg.dyy(0));
+        jumps.push_back(jump);
+      }
+      // linear decay: each factor 10 in eps divides the jump by ~10 (a discontinuity would not decay)
+      EXPECT_LT(jumps[1], 0.2 * jumps[0] + 1e-9) << "n=" << n;
+      EXPECT_LT(jumps[2], 0.2 * jumps[1] + 1e-9) << "n=" << n;
+    }
+  }
+}
+
+// The same construction over Polyhedron_3 gives the same spline as over Surface_mesh.
+TEST(Generated, PolyhedronMatchesSurfaceMesh)
+{
+  Flat_torus<Mesh> A(9, 6);
+  Flat_torus<Poly> B(9, 6);
+  auto aa = MS::make_one_form_atlas(A.tm, A, {});
+  auto ab = MS::make_one_form_atlas(B.tm, B, {});
+  Spline<Mesh, std::decay_t<decltype(*aa)>, 3> sa(A.tm, *aa, 3);
+  Spline<Poly, std::decay_t<decltype(*ab)>, 3> sb(B.tm, *ab, 3);
+  ASSERT_EQ(sa.number_of_control_points(), sb.number_of_control_points());
+  sa.set_control_points(random_controls(sa, 3));
+  sb.set_control_points(random_controls(sb, 3));
+  // faces are created in the same order from the same soup
+  auto fa = faces(A.tm).begin();
+  double worst = 0;
+  for(auto fb : faces(B.tm)) {
+    for(const auto& b : sample_barycentrics(3, 1))
+      worst = std::max(worst, (sa.evaluate(*fa, b).value - sb.evaluate(fb, b).value).norm());
+    ++fa;
+  }
+  measure("Surface_mesh vs Polyhedron_3", worst);
+  EXPECT_LE(worst, 1e-12);
+}
+
+TEST(Generated, BadArguments)
+{
+  Flat_torus<Mesh> T(6, 5);
+  auto atlas = MS::make_one_form_atlas(T.tm, T, {});
+  typedef std::decay_t<decltype(*atlas)> Atlas;
+  EXPECT_THROW((Spline<Mesh, Atlas, 1>(T.tm, *atlas, 0)), MS::Invalid_input);
+  EXPECT_THROW((Spline<Mesh, Atlas, 1>(T.tm, *atlas, 6)), MS::Invalid_input);
+  Spline<Mesh, Atlas, 1> s(T.tm, *atlas, 2);
+  const auto f = *faces(T.tm).begin();
+  EXPECT_THROW(s.evaluate(f, {0.5, 0.6, 0.1}), MS::Invalid_input);
+  EXPECT_THROW(s.evaluate(f, {0.2, 0.3, 0.5}, 3), MS::Invalid_input);
+  std::size_t other = 0;
+  while(other < atlas->number_of_charts() && atlas->chart_contains(other, f)) ++other;
+  if(other < atlas->number_of_charts()) {
+    EXPECT_THROW(s.evaluate(f, {0.2, 0.3, 0.5}, other), MS::Invalid_input);
+  }
+  EXPECT_THROW(s.set_control_points({}), MS::Invalid_input);
+}
+
+// Real meshes: holomorphic form, zeros, atlas, cubic spline; chart independence and, away from the
+// singular neighbourhoods, partition of unity.
+class RealMesh : public ::testing::TestWithParam<const char*>
+{};
+
+TEST_P(RealMesh, ChartIndependenceAndPartitionOfUnity)
+{
+  MS_REQUIRE_DATA_FILE(path, GetParam());
+  Mesh tm;
+  MS::read_triangle_mesh(path, tm);
+  CGAL::Holomorphic_one_form<Mesh> hf(tm);
+  MS::One_form_atlas_report rep;
+  auto atlas = MS::make_one_form_atlas(tm, hf.form(), MS::zero_clusters_of(hf.zeros()), {}, &rep);
+  typedef std::decay_t<decltype(*atlas)> Atlas;
+  Spline<Mesh, Atlas, 3> s(tm, *atlas, 3);
+  s.set_control_points(random_controls(s, 7));
+  double worst = 0;
+  std::size_t tested_faces = 0;
+  const auto bs = sample_barycentrics(3, 2);
+  for(auto f : faces(tm)) {
+    if(atlas->is_singular(f)) continue;
+    if(++tested_faces % 3) continue; // a third of the faces keeps the test fast
+    for(const auto& b : bs) worst = std::max(worst, s.chart_independence(f, b));
+  }
+  // partition of unity where the basis is complete: faces whose star's stars avoid the holes
+  Spline<Mesh, Atlas, 1> one(tm, *atlas, 3);
+  one.set_control_points(std::vector<Eigen::Matrix<double, 1, 1>>(one.number_of_control_points(), Eigen::Matrix<double, 1, 1>(1.0)));
+  std::vector<char> near_hole(num_faces(tm), 0);
+  std::map<boost::graph_traits<Mesh>::face_descriptor, std::size_t> fid;
+  for(auto f : faces(tm)) fid.emplace(f, fid.size());
+  for(int ring = 0; ring < 3; ++ring) {
+    std::vector<char> next = near_hole;
+    for(auto f : faces(tm)) {
+      bool mark = atlas->is_singular(f) || near_hole[fid[f]];
+      if(!mark) continue;
+      for(auto h : CGAL::halfedges_around_face(halfedge(f, tm), tm))
+        for(auto g : CGAL::faces_around_target(h, tm))
+          if(g != boost::graph_traits<Mesh>::null_face()) next[fid[g]] = 1;
+    }
+    near_hole = next;
+  }
+  double pu = 0;
+  std::size_t complete = 0;
+  for(auto f : faces(tm)) {
+    if(near_hole[fid[f]]) continue;
+    ++complete;
+    for(const auto& b : bs) pu = std::max(pu, std::abs(one.evaluate(f, b).value(0) - 1));
+  }
+  std::printf("[ measure ] %s: genus %ld, %zu clusters, %zu holes, %zu charts, %zu control points, "
+              "chart independence %.3e, partition of unity %.3e on %zu faces\n",
+              GetParam(), hf.genus(), hf.zeros().number_of_clusters(), atlas->number_of_singular_neighbourhoods(),
+              atlas->number_of_charts(), s.number_of_control_points(), worst, pu, complete);
+  EXPECT_LE(worst, 1e-10);
+  EXPECT_LE(pu, 1e-12);
+  if(hf.genus() == 1) EXPECT_EQ(atlas->number_of_singular_neighbourhoods(), 0u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Meshes, RealMesh,
+                         ::testing::Values("closed_g1/cgal_pipe.off", "closed_g2/cgal_joint.off",
+                                           "closed_g3plus/cgal_helmet.off"));
