@@ -668,6 +668,30 @@ TEST(Generated, Quarter_turn_atlas)
   EXPECT_FALSE(independent_is_disk(tm, annulus));
 }
 
+TEST(Generated, Simple_cartesian_kernel_and_direct_construction)
+{
+  typedef CGAL::Simple_cartesian<double> SC;
+  typedef CGAL::Surface_mesh<SC::Point_3> SMesh;
+  const int n = 8, m = 8;
+  SMesh tm;
+  grid_mesh(tm, n, m, true);
+  Flat_form<SMesh> w{grid_ids(tm, m), &tm, n, m, true};
+  auto atlas = MS::make_one_form_atlas<CGAL::Affine_atlas_traits<SC>>(tm, w, {});
+  EXPECT_EQ(atlas->number_of_charts(), num_vertices(tm));
+  // direct construction: a recorded neighbourhood excludes its faces from every chart
+  CGAL::Affine_atlas<SMesh, CGAL::Affine_atlas_traits<SC>> direct(tm);
+  const auto f0 = atlas->chart_faces(0).front();
+  std::vector<SMesh::Face_index> hole{f0};
+  direct.add_singular_neighbourhood(hole);
+  EXPECT_THROW(direct.add_singular_neighbourhood(hole), MS::Invalid_input); // overlap
+  auto coords = [&](SMesh::Vertex_index v) { return atlas->chart_point(0, v); };
+  EXPECT_EQ(direct.chart_defect(atlas->chart_root(0), atlas->chart_faces(0), coords), MS::Chart_defect::SINGULAR_FACE);
+  EXPECT_TRUE(direct.is_singular(f0));
+  EXPECT_EQ(direct.singular_neighbourhood(0).boundary_halfedges.size(), 3u);
+  // without the charts the faces are not covered: the failure names a face
+  EXPECT_THROW(direct.check_coverage(), MS::Numerical_failure);
+}
+
 // ================================================================= errors
 TEST(Generated, Errors_are_typed_and_name_the_element)
 {
