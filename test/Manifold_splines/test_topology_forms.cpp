@@ -418,6 +418,16 @@ TEST(GeneratedGenus2, Mesh_types_and_kernels_agree)
   EXPECT_NEAR(hd.gram_matrix().determinant() / hc.gram_matrix().determinant(), 1., 1e-8);
 }
 
+TEST(GeneratedGenus2, Solver_is_a_template_parameter)
+{
+  using LLT = CGAL::Eigen_solver_traits<Eigen::SimplicialLLT<CGAL::Eigen_sparse_matrix<double>::EigenType>>;
+  const Mesh tm = to_mesh<Mesh>(genus2(24, 12));
+  CGAL::Holomorphic_one_form<Mesh> a(tm);
+  CGAL::Holomorphic_one_form<Mesh, CGAL::Default, CGAL::Default, LLT> b(tm);
+  EXPECT_LT((a.period_matrix() - b.period_matrix()).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT(b.harmonic_basis().coclosedness_residual(), 1e-10);
+}
+
 // --------------------------------------------------------------------------------- boundary, genus 0
 
 TEST(GeneratedDisk, No_form_needed)
