@@ -53,8 +53,7 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_manifold_spline.cpp)
   ms_add_test(manifold_spline test_manifold_spline.cpp)
   ms_add_ctest(manifold_spline.generated manifold_spline "Generated*")
-  # real meshes of genus >= 2 wait for the atlas to handle their zero neighbourhoods
-  ms_add_ctest(manifold_spline.real_meshes manifold_spline "*RealMesh*/0")
+  ms_add_ctest(manifold_spline.real_meshes manifold_spline "*RealMesh*")
 endif()
 
 # The command-line tool and the examples are run by tests too.
@@ -66,4 +65,9 @@ if(TARGET manifold_splines)
     -P ${CMAKE_CURRENT_SOURCE_DIR}/run_tool_demo.cmake)
   add_test(NAME tool.bad_arguments COMMAND manifold_splines demo --degree 9 --output ${CMAKE_CURRENT_BINARY_DIR}/bad_out)
   set_tests_properties(tool.bad_arguments PROPERTIES WILL_FAIL TRUE)
+  # one-form on a real mesh (exit 0, outputs), on a bad mesh (exit 1, no outputs); skipped without data
+  add_test(NAME tool.one_form COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:manifold_splines>
+    -DDATA=${MANIFOLD_SPLINES_DATA_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/tool_one_form
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/run_tool_one_form.cmake)
+  set_tests_properties(tool.one_form PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
 endif()

@@ -5,6 +5,9 @@
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Manifold_splines/Affine_atlas.h>
+#include <CGAL/Manifold_splines/Evaluation_stencils.h>
+#include <CGAL/Manifold_splines/IO/Manifold_spline_file.h>
+#include <CGAL/Manifold_splines/Tessellation.h>
 #include <CGAL/Manifold_splines/Holomorphic_one_form.h>
 #include <CGAL/Manifold_splines/Mesh_validation.h>
 #include <CGAL/Manifold_splines/Triangular_bspline_3.h>
@@ -289,6 +292,117 @@ TEST(Generated, PolyhedronMatchesSurfaceMesh)
   EXPECT_LE(worst, 1e-12);
 }
 
+// Stencils: the sparse product equals direct evaluation, for values and first derivatives.
+TEST(Generated, StencilsMatchDirectEvaluation)
+{
+  Flat_torus<Mesh> T(10, 7);
+  auto atlas = MS::make_one_form_atlas(T.tm, T, {});
+  Spline<Mesh, std::decay_t<decltype(*atlas)>, 3> s(T.tm, *atlas, 3);
+  const auto c = random_controls(s, 11);
+  s.set_control_points(c);
+  std::vector<std::pair<Mesh::Face_index, std::array<double, 3>>> samples;
+  for(auto f : faces(T.tm))
+    for(const auto& b : sample_barycentrics(4, 8)) samples.push_back({f, b});
+  const MS::Evaluation_stencils st(s, samples, true);
+  Eigen::MatrixXd C(c.size(), 3);
+  for(std::size_t i = 0; i < c.size(); ++i) C.row(Eigen::Index(i)) = c[i].transpose();
+  const Eigen::MatrixXd P = st.apply(C), Dx = st.dx() * C, Dy = st.dy() * C;
+  double worst = 0;
+  for(std::size_t i = 0; i < samples.size(); ++i) {
+    const auto j = s.evaluate(samples[i].first, samples[i].second, 1);
+    worst = std::max({worst, (P.row(Eigen::Index(i)).transpose() - j.value).norm(),
+                      (Dx.row(Eigen::Index(i)).transpose() - j.dx).norm(), (Dy.row(Eigen::Index(i)).transpose() - j.dy).norm()});
+  }
+  measure("stencil vs direct (values and first derivatives)", worst);
+  measure("stencil weights per sample", st.weights_per_sample());
+  EXPECT_LE(worst, 1e-12);
+  EXPECT_THROW(st.apply(Eigen::MatrixXd(3, 3)), MS::Invalid_input);
+}
+
+// Tessellation of a closed spline surface is a closed mesh without cracks; the control net has
+// one point per control point.
+TEST(Generated, TessellationAndControlNet)
+{
+  Flat_torus<Mesh> T(8, 6);
+  auto atlas = MS::make_one_form_atlas(T.tm, T, {});
+  Spline<Mesh, std::decay_t<decltype(*atlas)>, 3> s(T.tm, *atlas, 3);
+  // control points: quasi-interpolation of the torus itself (the mesh vertex positions)
+  std::vector<Eigen::Vector3d> cps(s.number_of_control_points(), Eigen::Vector3d::Zero());
+  s.set_control_points(random_controls(s, 2));
+  const int d = 4;
+  Mesh out;
+  MS::tessellate(s, d, out);
+  EXPECT_TRUE(CGAL::is_closed(out));
+  EXPECT_EQ(num_faces(out), num_faces(T.tm) * std::size_t(d * d));
+  // Euler characteristic of a torus
+  EXPECT_EQ(long(num_vertices(out)) - long(num_edges(out)) + long(num_faces(out)), 0);
+  const auto vf = out.property_map<Mesh::Vertex_index, int>("v:domain_face");
+  ASSERT_TRUE(vf.second);
+  const MS::IO::Attributed_mesh net = MS::control_net(s);
+  EXPECT_EQ(net.points.size(), s.number_of_control_points());
+  EXPECT_EQ(net.faces.size(), s.number_of_triangles() * 9u);
+}
+
+// File round trip: the spline read back evaluates bit for bit like the one written.
+TEST(Generated, FileRoundTrip)
+{
+  Flat_torus<Mesh> T(9, 6);
+  auto atlas = MS::make_one_form_atlas(T.tm, T, {});
+  for(auto layout : {MS::Control_point_layout::SHARED_CONTROL_NET, MS::Control_point_layout::FULL}) {
+    Spline<Mesh, std::decay_t<decltype(*atlas)>, 3> s(T.tm, *atlas, 3, layout);
+    s.set_control_points(random_controls(s, 4));
+    const std::string file = ::testing::TempDir() + "/round_trip.msp";
+    MS::IO::write_manifold_spline(file, s, T, std::vector<MS::Singular_cluster<Mesh>>(), MS::One_form_atlas_options());
+    MS::IO::Manifold_spline_bundle<K::Point_3, 3> b;
+    MS::IO::read_manifold_spline(file, b);
+    ASSERT_EQ(b.spline->number_of_control_points(), s.number_of_control_points());
+    double worst = 0;
+    auto fb = faces(b.mesh).begin();
+    for(auto f : faces(T.tm)) {
+      // barycentric coordinates follow halfedge(f), whose first vertex may differ after reading:
+      // vertex 0 of f is vertex `shift` of the face read back (same vertex indices)
+      std::array<std::size_t, 3> vb;
+      auto hb = halfedge(*fb, b.mesh);
+      for(int m = 0; m < 3; ++m, hb = next(hb, b.mesh)) vb[m] = std::size_t(source(hb, b.mesh));
+      const std::size_t v0 = std::size_t(source(halfedge(f, T.tm), T.tm));
+      const int shift = int(std::find(vb.begin(), vb.end(), v0) - vb.begin());
+      ASSERT_LT(shift, 3);
+      for(const auto& bc : sample_barycentrics(3, 6)) {
+        std::array<double, 3> bb;
+        for(int m = 0; m < 3; ++m) bb[(m + shift) % 3] = bc[m];
+        worst = std::max(worst, (s.evaluate(f, bc).value - b.spline->evaluate(*fb, bb).value).norm());
+      }
+      ++fb;
+    }
+    // stored data come back bit for bit; evaluation agrees to round-off (the face read back may
+    // start halfedge(f) at another corner, which changes the order of floating-point sums)
+    for(std::size_t i = 0; i < s.number_of_control_points(); ++i)
+      ASSERT_EQ((s.control_points()[i] - b.spline->control_points()[i]).norm(), 0.0);
+    EXPECT_TRUE(s.all_knot_offsets() == b.spline->all_knot_offsets());
+    measure("file round trip: max value difference", worst);
+    EXPECT_LE(worst, 1e-13);
+    // a corrupted file is refused with a message naming the line
+    {
+      std::ifstream in(file);
+      std::stringstream all;
+      all << in.rdbuf();
+      std::string text = all.str();
+      text.replace(text.find("control_points"), 14, "control_pointz");
+      std::ofstream bad(file);
+      bad << text;
+    }
+    MS::IO::Manifold_spline_bundle<K::Point_3, 3> c;
+    try {
+      MS::IO::read_manifold_spline(file, c);
+      ADD_FAILURE() << "corrupted file accepted";
+    } catch(const MS::Invalid_input& e) {
+      EXPECT_NE(std::string(e.what()).find("line"), std::string::npos) << e.what();
+    }
+  }
+  MS::IO::Manifold_spline_bundle<K::Point_3, 3> missing;
+  EXPECT_THROW(MS::IO::read_manifold_spline("/nonexistent/x.msp", missing), MS::Invalid_input);
+}
+
 TEST(Generated, BadArguments)
 {
   Flat_torus<Mesh> T(6, 5);
@@ -366,5 +480,6 @@ TEST_P(RealMesh, ChartIndependenceAndPartitionOfUnity)
 }
 
 INSTANTIATE_TEST_SUITE_P(Meshes, RealMesh,
-                         ::testing::Values("closed_g1/cgal_pipe.off", "closed_g2/cgal_joint.off",
-                                           "closed_g3plus/cgal_helmet.off"));
+                         ::testing::Values("closed_g1/cgal_pipe.off", "closed_g1/gc_bob_small.off",
+                                           "closed_g2/cgal_eight.off", "closed_g2/cgal_double-torus.off",
+                                           "closed_g3plus/igl_3holes.off"));

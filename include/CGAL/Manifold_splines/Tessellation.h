@@ -10,6 +10,9 @@
 #include <CGAL/Manifold_splines/Exceptions.h>
 #include <CGAL/Manifold_splines/IO/PLY_writer.h>
 
+#include <CGAL/Surface_mesh.h>
+
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <map>
@@ -74,6 +77,80 @@ Tessellation_samples uniform_tessellation_samples(const TriangleRange& domain, i
     ++t;
   }
   return out;
+}
+
+/// \ingroup PkgManifoldSplinesRef
+/// The samples of a uniform tessellation of the domain triangles of a `Triangular_bspline_3`, as
+/// `(face, barycentric)` pairs (the `first` of each sample is the domain triangle index, converted
+/// by the caller with `spline.triangle_face()`).
+template <class ManifoldSpline>
+Tessellation_samples manifold_tessellation_samples(const ManifoldSpline& spline, int density)
+{
+  std::vector<std::array<std::size_t, 3>> tris;
+  for(std::size_t t = 0; t < spline.number_of_triangles(); ++t) tris.push_back(spline.triangle_vertices(t));
+  return uniform_tessellation_samples(tris, density);
+}
+
+/// \ingroup PkgManifoldSplinesRef
+/// Tessellates a surface spline (`Triangular_bspline_3` with `Dimension == 3`) at `density`
+/// subdivisions per domain edge into `out`, with the vertex properties `v:domain_face` (index of the
+/// domain face in `faces(tm)` order), `v:chart` (the evaluation chart) and the face property
+/// `f:domain_face`. The result has no cracks: lattice points on shared edges are shared.
+template <class ManifoldSpline, class Point_3>
+void tessellate(const ManifoldSpline& spline, int density, CGAL::Surface_mesh<Point_3>& out)
+{
+  typedef CGAL::Surface_mesh<Point_3> Mesh;
+  out.clear();
+  const Tessellation_samples ts = manifold_tessellation_samples(spline, density);
+  auto vface = out.template add_property_map<typename Mesh::Vertex_index, int>("v:domain_face", -1).first;
+  auto vchart = out.template add_property_map<typename Mesh::Vertex_index, int>("v:chart", -1).first;
+  auto fface = out.template add_property_map<typename Mesh::Face_index, int>("f:domain_face", -1).first;
+  std::map<typename ManifoldSpline::face_descriptor, int> face_number;
+  {
+    int i = 0;
+    for(auto f : faces(spline.mesh())) face_number[f] = i++;
+  }
+  std::vector<typename Mesh::Vertex_index> vs;
+  for(const auto& s : ts.samples) {
+    const auto f = spline.triangle_face(s.first);
+    const std::size_t c = spline.atlas().preferred_chart(f);
+    const auto j = spline.evaluate(f, s.second, c, 0);
+    const typename Mesh::Vertex_index v = out.add_vertex(Point_3(j.value(0), j.value(1), j.value(2)));
+    vface[v] = face_number[f];
+    vchart[v] = int(c);
+    vs.push_back(v);
+  }
+  for(std::size_t i = 0; i < ts.triangles.size(); ++i) {
+    const auto& t = ts.triangles[i];
+    const typename Mesh::Face_index f = out.add_face(vs[t[0]], vs[t[1]], vs[t[2]]);
+    if(f != Mesh::null_face())
+      fface[f] = face_number[spline.triangle_face(std::size_t(ts.triangle_domain_face[i]))];
+  }
+}
+
+/// \ingroup PkgManifoldSplinesRef
+/// The control net of a surface spline as an attributed triangle soup: one point per control point
+/// and, per domain triangle, the triangles of its lattice of multi-indices
+/// (\f$\beta, \beta - e_0 + e_1, \beta - e_0 + e_2\f$ and the reversed ones). With the shared layout the
+/// lattices of adjacent triangles share their boundary points.
+template <class ManifoldSpline>
+IO::Attributed_mesh control_net(const ManifoldSpline& spline)
+{
+  IO::Attributed_mesh m;
+  for(const auto& c : spline.control_points()) m.points.push_back({c(0), c(1), c(2)});
+  const auto& betas = spline.multi_indices();
+  std::map<std::array<int, 3>, std::size_t> local;
+  for(std::size_t b = 0; b < betas.size(); ++b) local[betas[b]] = b;
+  const int n = spline.degree();
+  for(std::size_t t = 0; t < spline.number_of_triangles(); ++t) {
+    auto cp = [&](int i, int j) { return std::uint32_t(spline.control_point_index(t, local.at({i, j, n - i - j}))); };
+    for(int i = n; i > 0; --i)
+      for(int j = n - i; j >= 0; --j) {
+        m.faces.push_back({cp(i, j), cp(i - 1, j + 1), cp(i - 1, j)});
+        if(j > 0) m.faces.push_back({cp(i, j), cp(i - 1, j), cp(i, j - 1)});
+      }
+  }
+  return m;
 }
 
 } // namespace Manifold_splines

@@ -123,11 +123,58 @@ public:
     build_control_layout();
     cps_.assign(number_of_control_points(), Value::Zero());
   }
+  /// Same with user-given knot clouds: `offsets[v][r]` (r = 0..degree, `offsets[v][0] == {0,0}`) is
+  /// \f$t_{v,r} - v\f$ in the chart of vertex `v` (see `knot_offsets()`), for every vertex in
+  /// `vertices(tm)` order; as written by `write_manifold_spline()`.
+  /// \throws Manifold_splines::Invalid_knot_configuration naming the face and multi-index that fail
+  Triangular_bspline_3(const TriangleMesh& tm, const Atlas& atlas, int degree, Manifold_splines::Control_point_layout layout,
+                       const std::vector<std::vector<std::array<double, 2>>>& offsets)
+    : tm_(tm), atlas_(atlas), n_(degree), layout_(layout), dms_(degree < 1 ? 1 : (degree > 5 ? 5 : degree))
+  {
+    using Manifold_splines::Invalid_input;
+    if(degree < 1 || degree > Manifold_splines::internal::Dms_triangle_set::max_degree)
+      throw Invalid_input("Triangular_bspline_3: degree " + std::to_string(degree) + " out of range [1, 5]");
+    nb_ = Manifold_splines::internal::number_of_multi_indices(n_);
+    K_ = 3 * (n_ + 1);
+    index_mesh();
+    choose_charts();
+    if(offsets.size() != verts_.size())
+      throw Invalid_input("Triangular_bspline_3: " + std::to_string(offsets.size()) + " knot clouds for " +
+                          std::to_string(verts_.size()) + " vertices");
+    for(std::size_t v = 0; v < offsets.size(); ++v) {
+      if(int(offsets[v].size()) != n_ + 1)
+        throw Invalid_input("Triangular_bspline_3: knot cloud of vertex " + std::to_string(v) + " has " +
+                            std::to_string(offsets[v].size()) + " knots, expected degree + 1");
+      for(const auto& d : offsets[v])
+        if(!std::isfinite(d[0]) || !std::isfinite(d[1]))
+          throw Invalid_input("Triangular_bspline_3: knot cloud of vertex " + std::to_string(v) + " is not finite");
+      if(offsets[v][0][0] != 0 || offsets[v][0][1] != 0)
+        throw Invalid_input("Triangular_bspline_3: the first knot of vertex " + std::to_string(v) + " must be the vertex");
+    }
+    offsets_ = offsets;
+    build_triangles();
+    for(std::size_t t = 0; t < faces_.size(); ++t) {
+      const Manifold_splines::internal::Dms_failure f = check_triangle(t);
+      if(f.failed) throw Manifold_splines::Invalid_knot_configuration(f.message, t, f.beta);
+    }
+    build_control_layout();
+    cps_.assign(number_of_control_points(), Value::Zero());
+  }
   /// @}
 
   /// \name Access
   /// @{
   int degree() const { return n_; }
+  /// the mesh of the domain
+  const TriangleMesh& mesh() const { return tm_; }
+  /// indices (in `vertices(tm)` order) of the vertices of domain triangle `t`, in `halfedge(f)` order
+  const std::array<std::size_t, 3>& triangle_vertices(std::size_t t) const { return tri_verts_[t]; }
+  /// the vertex of index `i` (in `vertices(tm)` order)
+  vertex_descriptor vertex(std::size_t i) const { return verts_[i]; }
+  /// number of vertices of the domain mesh
+  std::size_t number_of_vertices() const { return verts_.size(); }
+  /// the knot offsets of all vertices (see the constructor taking them)
+  const std::vector<std::vector<std::array<double, 2>>>& all_knot_offsets() const { return offsets_; }
   Manifold_splines::Control_point_layout layout() const { return layout_; }
   const Atlas& atlas() const { return atlas_; }
   /// number of domain triangles (faces outside the singular neighbourhoods)
@@ -390,10 +437,7 @@ private:
       build_triangles();
       std::set<std::size_t> resample;
       for(std::size_t t = 0; t < faces_.size(); ++t) {
-        const Manifold_splines::internal::Dms_failure f =
-          dms_.check(t, "domain face " + std::to_string(face_id(faces_[t])), [&](int k) {
-            return "knot " + std::to_string(k % (n_ + 1)) + " of vertex " + std::to_string(tri_verts_[t][k / (n_ + 1)]);
-          });
+        const Manifold_splines::internal::Dms_failure f = check_triangle(t);
         if(f.failed) {
           resample.insert(tri_verts_[t][attempt % 3]);
           last = f;
@@ -412,25 +456,49 @@ private:
                                                        last_t, last.beta);
   }
 
-  // Control point of every DMS basis function. Shared layout: the blossom arguments of N^t_beta are
-  // the first beta_m knots of the cloud of the m-th vertex, so (vertex, beta_m) pairs name them.
+  Manifold_splines::internal::Dms_failure check_triangle(std::size_t t) const
+  {
+    return dms_.check(t, "domain face " + std::to_string(face_id(faces_[t])), [&](int k) {
+      return "knot " + std::to_string(k % (n_ + 1)) + " of vertex " + std::to_string(tri_verts_[t][k / (n_ + 1)]);
+    });
+  }
+
+  // Control point of every DMS basis function, numbered canonically: independently of which corner
+  // halfedge(f) starts at, so that a spline written and read back has the same numbering.
+  // Shared layout: the blossom arguments of N^t_beta are the first beta_m knots of the cloud of the
+  // m-th vertex, so the sorted (vertex, beta_m) pairs name the control point; points are numbered in
+  // the order of these names. Full layout: triangle-major, multi-indices taken from the triangle's
+  // smallest vertex on.
   void build_control_layout()
   {
+    const std::vector<std::array<int, 3>>& betas = dms_.layout().betas;
     control_of_basis_.assign(faces_.size() * nb_, 0);
     if(layout_ == Manifold_splines::Control_point_layout::FULL) {
-      for(std::size_t i = 0; i < control_of_basis_.size(); ++i) control_of_basis_[i] = i;
+      for(std::size_t t = 0; t < faces_.size(); ++t) {
+        const std::array<std::size_t, 3>& T = tri_verts_[t];
+        const int k = int(std::min_element(T.begin(), T.end()) - T.begin());
+        for(std::size_t b = 0; b < nb_; ++b) {
+          const std::array<int, 3> r{betas[b][k], betas[b][(k + 1) % 3], betas[b][(k + 2) % 3]};
+          control_of_basis_[t * nb_ + b] = t * nb_ + Manifold_splines::internal::multi_index_rank(r);
+        }
+      }
       n_control_ = control_of_basis_.size();
       return;
     }
-    std::map<std::vector<std::pair<std::size_t, int>>, std::size_t> key_index;
+    typedef std::vector<std::pair<std::size_t, int>> Key;
+    std::vector<Key> keys(control_of_basis_.size());
+    std::map<Key, std::size_t> key_index;
     for(std::size_t t = 0; t < faces_.size(); ++t)
       for(std::size_t b = 0; b < nb_; ++b) {
-        std::vector<std::pair<std::size_t, int>> key;
+        Key& key = keys[t * nb_ + b];
         for(int m = 0; m < 3; ++m)
-          if(dms_.layout().betas[b][m] > 0) key.push_back({tri_verts_[t][m], dms_.layout().betas[b][m]});
+          if(betas[b][m] > 0) key.push_back({tri_verts_[t][m], betas[b][m]});
         std::sort(key.begin(), key.end());
-        control_of_basis_[t * nb_ + b] = key_index.emplace(key, key_index.size()).first->second;
+        key_index.emplace(key, 0);
       }
+    std::size_t i = 0;
+    for(auto& kv : key_index) kv.second = i++;
+    for(std::size_t j = 0; j < keys.size(); ++j) control_of_basis_[j] = key_index[keys[j]];
     n_control_ = key_index.size();
   }
 

@@ -1,0 +1,340 @@
+// Copyright (c) 2026 Manifold_splines contributors.
+// SPDX-License-Identifier: LGPL-3.0-or-later OR LicenseRef-Commercial
+#ifndef CGAL_MANIFOLD_SPLINES_IO_MANIFOLD_SPLINE_FILE_H
+#define CGAL_MANIFOLD_SPLINES_IO_MANIFOLD_SPLINE_FILE_H
+
+/// \file Manifold_spline_file.h
+/// A documented, versioned text format for manifold splines (`.msp`), with a validating reader.
+///
+/// The file stores what is needed to rebuild the spline exactly: the domain mesh, the closed
+/// complex 1-form (one value per face corner), the zero clusters and the atlas options (the atlas
+/// is rebuilt deterministically from them), the degree, the control-point layout, the knot offsets
+/// of every vertex and the control points. Numbers are written with 17 significant digits, so a
+/// round trip reproduces every stored number bit for bit; evaluation then agrees to round-off
+/// (a face read back may start `halfedge(f)` at another corner, which reorders floating-point sums).
+///
+/// \code
+/// MANIFOLD_SPLINE 1
+/// degree <n>
+/// dimension <d>
+/// layout shared_control_net | full
+/// vertices <V>                      then V lines: x y z
+/// faces <F>                         then F lines: a b c  Re Im ω(a→b)  Re Im ω(b→c)  Re Im ω(c→a)
+/// clusters <C>                      then C lines: nv nf  v_1 .. v_nv  f_1 .. f_nf
+/// atlas_options <chart_rings> <hole_rings> <max_hole_rings> <hole_separation> <closedness_tol> <integration_tol> <transition_tol>
+/// knots <V>                         then V lines: n+1 pairs  dx dy  (offsets t_{v,r} - v, r = 0..n)
+/// control_points <N>                then N lines: d coordinates
+/// end
+/// \endcode
+/// Vertex and face indices follow `vertices(tm)` / `faces(tm)` of a `Surface_mesh` built from the
+/// file's polygon soup, which is also the order in which they are written.
+
+#include <CGAL/Manifold_splines/Affine_atlas.h>
+#include <CGAL/Manifold_splines/Exceptions.h>
+#include <CGAL/Manifold_splines/Triangular_bspline_3.h>
+
+#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
+#include <CGAL/Surface_mesh.h>
+
+#include <cmath>
+#include <complex>
+#include <fstream>
+#include <iomanip>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace CGAL {
+namespace Manifold_splines {
+namespace IO {
+
+/// \ingroup PkgManifoldSplinesIO
+/// A manifold spline read from a file, owning its domain mesh, 1-form, atlas and spline.
+template <class Point_3 = CGAL::Epick::Point_3, int Dimension = 3>
+struct Manifold_spline_bundle
+{
+  typedef CGAL::Surface_mesh<Point_3> Mesh;
+  typedef typename boost::graph_traits<Mesh>::halfedge_descriptor halfedge_descriptor;
+  typedef CGAL::Affine_atlas<Mesh> Atlas;
+  typedef CGAL::Triangular_bspline_3<Mesh, Atlas, Dimension> Spline;
+
+  /// the 1-form as a callable `halfedge -> complex`
+  struct Form
+  {
+    const Manifold_spline_bundle* b;
+    std::complex<double> operator()(halfedge_descriptor h) const { return b->omega.at(std::size_t(h)); }
+  };
+
+  Mesh mesh;
+  std::vector<std::complex<double>> omega; // by halfedge index
+  std::vector<Singular_cluster<Mesh>> clusters;
+  One_form_atlas_options atlas_options;
+  std::unique_ptr<Atlas> atlas;
+  std::unique_ptr<Spline> spline;
+};
+
+namespace internal {
+inline void write_number(std::ostream& os, double v) { os << std::setprecision(17) << v; }
+
+// reads one line's numbers, naming the file and line in errors
+class Line_reader
+{
+public:
+  Line_reader(std::istream& is, const std::string& name) : is_(is), name_(name) {}
+  std::istringstream next(const char* what)
+  {
+    std::string line;
+    do {
+      if(!std::getline(is_, line)) fail(std::string("unexpected end of file, expected ") + what);
+      ++line_;
+    } while(line.find_first_not_of(" \t\r") == std::string::npos);
+    return std::istringstream(line);
+  }
+  [[noreturn]] void fail(const std::string& why) const
+  {
+    throw Invalid_input("read_manifold_spline: '" + name_ + "' line " + std::to_string(line_) + ": " + why);
+  }
+  template <class T>
+  T number(std::istringstream& s, const char* what)
+  {
+    T v;
+    if(!(s >> v)) fail(std::string("cannot read ") + what);
+    if constexpr(std::is_floating_point<T>::value)
+      if(!std::isfinite(v)) fail(std::string(what) + " is not finite");
+    return v;
+  }
+  std::size_t keyword_count(const std::string& keyword)
+  {
+    std::istringstream s = next(keyword.c_str());
+    std::string k;
+    s >> k;
+    if(k != keyword) fail("expected '" + keyword + "', found '" + k + "'");
+    const long n = number<long>(s, "count");
+    if(n < 0 || n > 100000000) fail("implausible count " + std::to_string(n));
+    return std::size_t(n);
+  }
+
+private:
+  std::istream& is_;
+  std::string name_;
+  std::size_t line_ = 0;
+};
+} // namespace internal
+
+/// \ingroup PkgManifoldSplinesIO
+/// Writes `spline` (a `Triangular_bspline_3` over a mesh whose vertex points have `x()`, `y()`,
+/// `z()`), the 1-form `omega` (callable `halfedge -> std::complex<double>`), the zero clusters and
+/// the atlas options it was built with, to `filename` (format: see the file documentation).
+/// \throws Error if the file cannot be written
+template <class Spline, class OneForm, class Clusters>
+void write_manifold_spline(const std::string& filename, const Spline& spline, const OneForm& omega,
+                           const Clusters& clusters, const One_form_atlas_options& options)
+{
+  const auto& tm = spline.mesh();
+  std::ofstream os(filename);
+  if(!os) throw Error("write_manifold_spline: cannot open '" + filename + "'");
+  const auto layout = spline.layout() == Control_point_layout::FULL ? "full" : "shared_control_net";
+  os << "MANIFOLD_SPLINE 1\ndegree " << spline.degree() << "\ndimension " << Spline::Value::RowsAtCompileTime
+     << "\nlayout " << layout << "\n";
+  std::map<typename Spline::vertex_descriptor, std::size_t> vid;
+  os << "vertices " << num_vertices(tm) << "\n";
+  for(auto v : vertices(tm)) {
+    const auto& p = get(CGAL::vertex_point, tm, v);
+    vid.emplace(v, vid.size());
+    internal::write_number(os, CGAL::to_double(p.x())); os << ' ';
+    internal::write_number(os, CGAL::to_double(p.y())); os << ' ';
+    internal::write_number(os, CGAL::to_double(p.z())); os << '\n';
+  }
+  std::map<typename Spline::face_descriptor, std::size_t> fid;
+  os << "faces " << num_faces(tm) << "\n";
+  for(auto f : faces(tm)) {
+    fid.emplace(f, fid.size());
+    const auto h = halfedge(f, tm);
+    os << vid[source(h, tm)] << ' ' << vid[target(h, tm)] << ' ' << vid[target(next(h, tm), tm)];
+    for(auto g : {h, next(h, tm), next(next(h, tm), tm)}) {
+      const std::complex<double> w = omega(g);
+      os << ' ';
+      internal::write_number(os, w.real());
+      os << ' ';
+      internal::write_number(os, w.imag());
+    }
+    os << '\n';
+  }
+  os << "clusters " << clusters.size() << "\n";
+  for(const auto& c : clusters) {
+    os << c.vertices.size() << ' ' << c.faces.size();
+    for(auto v : c.vertices) os << ' ' << vid.at(v);
+    for(auto f : c.faces) os << ' ' << fid.at(f);
+    os << '\n';
+  }
+  os << "atlas_options " << options.chart_rings << ' ' << options.hole_rings << ' ' << options.max_hole_rings << ' '
+     << options.hole_separation << ' ';
+  internal::write_number(os, options.closedness_tolerance); os << ' ';
+  internal::write_number(os, options.integration_tolerance); os << ' ';
+  internal::write_number(os, options.transition_tolerance); os << '\n';
+  os << "knots " << spline.number_of_vertices() << "\n";
+  for(const auto& cloud : spline.all_knot_offsets()) {
+    for(std::size_t r = 0; r < cloud.size(); ++r) {
+      if(r) os << ' ';
+      internal::write_number(os, cloud[r][0]); os << ' ';
+      internal::write_number(os, cloud[r][1]);
+    }
+    os << '\n';
+  }
+  os << "control_points " << spline.number_of_control_points() << "\n";
+  for(const auto& c : spline.control_points()) {
+    for(int k = 0; k < c.size(); ++k) {
+      if(k) os << ' ';
+      internal::write_number(os, c(k));
+    }
+    os << '\n';
+  }
+  os << "end\n";
+  os.flush();
+  if(!os) throw Error("write_manifold_spline: writing '" + filename + "' failed");
+}
+
+/// \ingroup PkgManifoldSplinesIO
+/// Reads a manifold spline written by `write_manifold_spline()` into `out`: validates every count,
+/// index and number, rebuilds the mesh, the atlas (with the stored options) and the spline (with the
+/// stored knots, validated exactly), and sets the control points.
+/// \throws Invalid_input naming the file and line of the first problem, or any exception of the
+///         atlas and spline constructors for inconsistent contents
+template <class Point_3, int Dimension>
+void read_manifold_spline(const std::string& filename, Manifold_spline_bundle<Point_3, Dimension>& out)
+{
+  typedef Manifold_spline_bundle<Point_3, Dimension> Bundle;
+  std::ifstream is(filename);
+  if(!is) throw Invalid_input("read_manifold_spline: cannot open '" + filename + "'");
+  internal::Line_reader in(is, filename);
+  {
+    std::istringstream s = in.next("header");
+    std::string magic;
+    int version = 0;
+    s >> magic >> version;
+    if(magic != "MANIFOLD_SPLINE") in.fail("not a manifold spline file (header '" + magic + "')");
+    if(version != 1) in.fail("unsupported version " + std::to_string(version) + " (this reader reads version 1)");
+  }
+  const int degree = int(in.keyword_count("degree"));
+  const int dim = int(in.keyword_count("dimension"));
+  if(dim != Dimension) in.fail("dimension " + std::to_string(dim) + " but the reader expects " + std::to_string(Dimension));
+  Control_point_layout layout;
+  {
+    std::istringstream s = in.next("layout");
+    std::string k, v;
+    s >> k >> v;
+    if(k != "layout") in.fail("expected 'layout'");
+    if(v == "full") layout = Control_point_layout::FULL;
+    else if(v == "shared_control_net") layout = Control_point_layout::SHARED_CONTROL_NET;
+    else in.fail("unknown layout '" + v + "'");
+  }
+  const std::size_t V = in.keyword_count("vertices");
+  std::vector<Point_3> pts;
+  for(std::size_t i = 0; i < V; ++i) {
+    std::istringstream s = in.next("a vertex");
+    const double x = in.number<double>(s, "x"), y = in.number<double>(s, "y"), z = in.number<double>(s, "z");
+    pts.emplace_back(x, y, z);
+  }
+  const std::size_t F = in.keyword_count("faces");
+  std::vector<std::vector<std::size_t>> polys;
+  std::map<std::pair<std::size_t, std::size_t>, std::complex<double>> corner_form;
+  for(std::size_t i = 0; i < F; ++i) {
+    std::istringstream s = in.next("a face");
+    std::vector<std::size_t> p(3);
+    for(auto& v : p) {
+      const long k = in.number<long>(s, "vertex index");
+      if(k < 0 || std::size_t(k) >= V) in.fail("vertex index " + std::to_string(k) + " out of range");
+      v = std::size_t(k);
+    }
+    for(int m = 0; m < 3; ++m) {
+      const double re = in.number<double>(s, "form value"), im = in.number<double>(s, "form value");
+      if(!corner_form.emplace(std::make_pair(p[m], p[(m + 1) % 3]), std::complex<double>(re, im)).second)
+        in.fail("edge (" + std::to_string(p[m]) + "," + std::to_string(p[(m + 1) % 3]) + ") is used twice in the same direction");
+    }
+    polys.push_back(p);
+  }
+  out.mesh.clear();
+  CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh(pts, polys, out.mesh);
+  if(num_faces(out.mesh) != F || num_vertices(out.mesh) != V)
+    in.fail("the domain mesh is not a valid oriented triangle mesh");
+  typedef typename Bundle::Mesh Mesh;
+  std::vector<typename Mesh::Vertex_index> vs(vertices(out.mesh).begin(), vertices(out.mesh).end());
+  std::vector<typename Mesh::Face_index> fs(faces(out.mesh).begin(), faces(out.mesh).end());
+  out.omega.assign(num_halfedges(out.mesh), std::complex<double>(0, 0));
+  for(auto h : halfedges(out.mesh)) {
+    auto it = corner_form.find({std::size_t(source(h, out.mesh)), std::size_t(target(h, out.mesh))});
+    if(it != corner_form.end()) out.omega[std::size_t(h)] = it->second;
+    else {
+      // boundary halfedge: the opposite value
+      auto jt = corner_form.find({std::size_t(target(h, out.mesh)), std::size_t(source(h, out.mesh))});
+      if(jt != corner_form.end()) out.omega[std::size_t(h)] = -jt->second;
+    }
+  }
+  const std::size_t C = in.keyword_count("clusters");
+  out.clusters.assign(C, {});
+  for(std::size_t c = 0; c < C; ++c) {
+    std::istringstream s = in.next("a cluster");
+    const long nv = in.number<long>(s, "vertex count"), nf = in.number<long>(s, "face count");
+    if(nv < 0 || nf < 0 || std::size_t(nv) > V || std::size_t(nf) > F) in.fail("bad cluster sizes");
+    for(long i = 0; i < nv; ++i) {
+      const long k = in.number<long>(s, "cluster vertex");
+      if(k < 0 || std::size_t(k) >= V) in.fail("cluster vertex out of range");
+      out.clusters[c].vertices.push_back(vs[std::size_t(k)]);
+    }
+    for(long i = 0; i < nf; ++i) {
+      const long k = in.number<long>(s, "cluster face");
+      if(k < 0 || std::size_t(k) >= F) in.fail("cluster face out of range");
+      out.clusters[c].faces.push_back(fs[std::size_t(k)]);
+    }
+  }
+  {
+    std::istringstream s = in.next("atlas_options");
+    std::string k;
+    s >> k;
+    if(k != "atlas_options") in.fail("expected 'atlas_options'");
+    One_form_atlas_options& o = out.atlas_options;
+    o.chart_rings = in.number<int>(s, "chart_rings");
+    o.hole_rings = in.number<int>(s, "hole_rings");
+    o.max_hole_rings = in.number<int>(s, "max_hole_rings");
+    o.hole_separation = in.number<int>(s, "hole_separation");
+    o.closedness_tolerance = in.number<double>(s, "closedness_tolerance");
+    o.integration_tolerance = in.number<double>(s, "integration_tolerance");
+    o.transition_tolerance = in.number<double>(s, "transition_tolerance");
+  }
+  if(in.keyword_count("knots") != V) in.fail("knot clouds must be given for every vertex");
+  std::vector<std::vector<std::array<double, 2>>> offsets(V);
+  for(std::size_t v = 0; v < V; ++v) {
+    std::istringstream s = in.next("a knot cloud");
+    for(int r = 0; r <= degree; ++r) {
+      const double x = in.number<double>(s, "knot offset"), y = in.number<double>(s, "knot offset");
+      offsets[v].push_back({x, y});
+    }
+  }
+  const std::size_t N = in.keyword_count("control_points");
+  std::vector<typename Bundle::Spline::Value> cps(N);
+  for(std::size_t i = 0; i < N; ++i) {
+    std::istringstream s = in.next("a control point");
+    for(int k = 0; k < Dimension; ++k) cps[i](k) = in.number<double>(s, "control point coordinate");
+  }
+  {
+    std::istringstream s = in.next("end");
+    std::string k;
+    s >> k;
+    if(k != "end") in.fail("expected 'end'");
+  }
+  typename Bundle::Form form{&out};
+  out.atlas = make_one_form_atlas(out.mesh, form, out.clusters, out.atlas_options);
+  out.spline = std::make_unique<typename Bundle::Spline>(out.mesh, *out.atlas, degree, layout, offsets);
+  if(out.spline->number_of_control_points() != N)
+    in.fail(std::to_string(N) + " control points but the spline space has " +
+            std::to_string(out.spline->number_of_control_points()));
+  out.spline->set_control_points(cps);
+}
+
+} // namespace IO
+} // namespace Manifold_splines
+} // namespace CGAL
+
+#endif

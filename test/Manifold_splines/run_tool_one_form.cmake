@@ -1,0 +1,25 @@
+# `manifold_splines one-form`: a genus-2 mesh succeeds with its outputs; a non-manifold mesh exits 1
+# and leaves no output folder.
+if(NOT DATA OR NOT EXISTS "${DATA}/closed_g2/cgal_eight.off")
+  message("SKIPPED: real meshes not found (MANIFOLD_SPLINES_DATA_DIR)")
+  return()
+endif()
+file(REMOVE_RECURSE "${OUT}" "${OUT}_bad")
+execute_process(COMMAND "${TOOL}" one-form "${DATA}/closed_g2/cgal_eight.off" --output "${OUT}" --json "${OUT}.json"
+                RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "one-form failed on cgal_eight.off with exit code ${rc}")
+endif()
+foreach(f "${OUT}/one_form.ply" "${OUT}/zeros.ply" "${OUT}.json")
+  if(NOT EXISTS "${f}")
+    message(FATAL_ERROR "one-form did not write ${f}")
+  endif()
+endforeach()
+execute_process(COMMAND "${TOOL}" one-form "${DATA}/bad/bad_gc_fan3.off" --output "${OUT}_bad" RESULT_VARIABLE rc2
+                ERROR_VARIABLE err)
+if(NOT rc2 EQUAL 1)
+  message(FATAL_ERROR "one-form on a non-manifold mesh should exit 1, got ${rc2}")
+endif()
+if(EXISTS "${OUT}_bad")
+  message(FATAL_ERROR "one-form left an output folder for invalid input")
+endif()
