@@ -38,11 +38,20 @@ namespace one_form_detail {
 namespace MS = CGAL::Manifold_splines;
 using Mesh = CGAL::Surface_mesh<CGAL::Epick::Point_3>;
 
-/// Integrates `w` over a dual spanning tree of the faces in `mask` (empty: all); returns one
-/// attributed mesh whose vertices are split along the seams (the cut graph without its dangling
-/// branches: 2g loops on a closed surface) so every corner carries its value (u, v).
-inline MS::IO::Attributed_mesh developed_mesh(const MS::internal::Indexed_mesh& m, const Eigen::VectorXcd& w,
-                                              const std::vector<int>& mask)
+/// The mesh with per-corner texture coordinates (u, v) = (Re, Im) of the integral of `w` over a dual
+/// spanning tree of the faces in `mask` (empty: all), the PLY face property `texcoord`.
+struct Developed_mesh
+{
+  MS::IO::Attributed_mesh mesh; ///< the original vertices (same numbering), the faces of the domain
+  std::size_t seam_edges = 0;   ///< edges of the cut graph across which the corner values jump
+};
+
+/// Integrates `w` over a breadth-first dual spanning tree of the faces in `mask` (empty: all), corner
+/// by corner, and returns the unsplit mesh with the six corner values of every face as `texcoord`.
+/// The seams are the cut graph (the edges off the dual tree) without its dangling branches, across
+/// which a closed form integrates to the same values on both sides: 2g loops on a closed surface.
+inline Developed_mesh developed_mesh(const MS::internal::Indexed_mesh& m, const Eigen::VectorXcd& w,
+                                     const std::vector<int>& mask)
 {
   auto in = [&](int f) { return f >= 0 && (mask.empty() || mask[f] != 0); };
   auto val = [&](int h) { return (h & 1) ? -w[h >> 1] : w[h >> 1]; };
@@ -83,7 +92,7 @@ inline MS::IO::Attributed_mesh developed_mesh(const MS::internal::Indexed_mesh& 
     }
   }
   // seams: the interior edges off the dual tree, pruned of their dangling branches (a closed form
-  // integrates to zero around them, so the corners on both sides agree and are joined)
+  // integrates to zero around them, so the corner values on both sides agree there)
   std::vector<char> cut(m.ne, 0);
   std::vector<int> degree(m.nv, 0);
   for(int f = 0; f < m.nf; ++f)
@@ -128,38 +137,32 @@ inline MS::IO::Attributed_mesh developed_mesh(const MS::internal::Indexed_mesh& 
         --degree[v];
         const int u = m.target(g);
         if(--degree[u] == 1 && interior[u]) leaves.push_back(u);
-        uf[find(corner_of(m.face(2 * e), m.source(2 * e)))] = find(corner_of(m.face(2 * e + 1), m.source(2 * e)));
-        uf[find(corner_of(m.face(2 * e), m.target(2 * e)))] = find(corner_of(m.face(2 * e + 1), m.target(2 * e)));
         break;
       }
       g = m.rotate_cw(g);
     } while(g != m.vertex_out[v]);
   }
-  MS::IO::Attributed_mesh out;
-  std::vector<int> copy(3 * std::size_t(m.nf), -1);
-  std::vector<double> u, v;
-  std::vector<std::int32_t> orig;
+  Developed_mesh out;
+  std::size_t seams = 0;
+  for(int e = 0; e < m.ne; ++e) seams += cut[e] != 0;
+  out.seam_edges = seams;
+  out.mesh.points = m.point;
+  MS::IO::Face_float_list_attribute tex;
+  tex.name = "texcoord";
+  tex.values_per_face = 6;
   for(int f = 0; f < m.nf; ++f)
   {
     if(!in(f)) continue;
     std::array<std::uint32_t, 3> t;
     for(int k = 0; k < 3; ++k)
     {
-      const int r = find(3 * f + k);
-      if(copy[r] < 0)
-      {
-        copy[r] = int(out.points.size());
-        out.points.push_back(m.point[m.face_vertex(f, k)]);
-        u.push_back(corner[r].real());
-        v.push_back(corner[r].imag());
-        orig.push_back(m.face_vertex(f, k));
-      }
-      t[k] = std::uint32_t(copy[r]);
+      t[k] = std::uint32_t(m.face_vertex(f, k));
+      tex.values.push_back(corner[3 * std::size_t(f) + k].real());
+      tex.values.push_back(corner[3 * std::size_t(f) + k].imag());
     }
-    out.faces.push_back(t);
+    out.mesh.faces.push_back(t);
   }
-  out.vertex_attributes = {{"u", u}, {"v", v}};
-  out.vertex_int_attributes = {{"original_vertex", orig}};
+  out.mesh.face_float_list_attributes.push_back(std::move(tex));
   return out;
 }
 
@@ -223,7 +226,7 @@ inline int run_one_form(const One_form_options& o)
   bool check_passed = true;
   std::string summary;
   std::vector<MS::Zero_cluster> clusters;
-  MS::IO::Attributed_mesh developed;
+  Developed_mesh developed;
   bool have_form = false;
   if(b == 0 && g >= 1)
   {
@@ -369,7 +372,8 @@ inline int run_one_form(const One_form_options& o)
   report["warnings"] = warnings;
   if(out.enabled() && have_form && check_passed)
   {
-    MS::IO::write_PLY(out.file("one_form.ply"), developed);
+    MS::IO::write_PLY(out.file("one_form.ply"), developed.mesh);
+    report["one_form_ply_seam_edges"] = developed.seam_edges;
     MS::IO::write_PLY(out.file("zeros.ply"), zeros_mesh(clusters));
     timer.stage("write");
   }
@@ -396,8 +400,8 @@ inline void register_one_form_command(CLI::App& app, std::function<int()>& actio
   auto o = std::make_shared<One_form_options>();
   CLI::App* c = app.add_subcommand(
     "one-form", "Homology, harmonic and holomorphic 1-forms, the chosen form and its zeros (genus >= 1), or the "
-                "two-pole route (genus 0); writes DIR/one_form.ply (vertices split along the cut, u/v per vertex) "
-                "and DIR/zeros.ply");
+                "two-pole route (genus 0); writes DIR/one_form.ply (the mesh with per-corner texture "
+                "coordinates integrated over a cut graph, PLY face property texcoord) and DIR/zeros.ply");
   c->add_option("input", o->input, "input mesh (OFF, OBJ, PLY, STL)")->required();
   c->add_option("--json", o->json, "write a JSON report to this file");
   c->add_option("--output", o->output, "output folder (written all or nothing)");

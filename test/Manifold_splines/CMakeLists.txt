@@ -70,4 +70,9 @@ if(TARGET manifold_splines)
     -DDATA=${MANIFOLD_SPLINES_DATA_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/tool_one_form
     -P ${CMAKE_CURRENT_SOURCE_DIR}/run_tool_one_form.cmake)
   set_tests_properties(tool.one_form PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
+  # a numerical self-check failure (spurious zero clusters left on cgal_femur.off): exit 3, no output folder
+  add_test(NAME tool.one_form_self_check COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:manifold_splines>
+    -DDATA=${MANIFOLD_SPLINES_DATA_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/tool_one_form_self_check -DCASE=self_check
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/run_tool_one_form.cmake)
+  set_tests_properties(tool.one_form_self_check PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
 endif()

@@ -1,9 +1,43 @@
-# `manifold_splines one-form`: a genus-2 mesh succeeds with its outputs; a non-manifold mesh exits 1
-# and leaves no output folder.
+# `manifold_splines one-form`: a genus-2 mesh succeeds with its outputs (one_form.ply with per-corner
+# texture coordinates); a non-manifold mesh exits 1 and leaves no output folder.
+# With -DCASE=self_check: cgal_femur.off (genus 2, spurious zero clusters left after every repair)
+# exits 3 (numerical self-check failure) and leaves no output folder.
 if(NOT DATA OR NOT EXISTS "${DATA}/closed_g2/cgal_eight.off")
   message("SKIPPED: real meshes not found (MANIFOLD_SPLINES_DATA_DIR)")
   return()
 endif()
+
+if(CASE STREQUAL "self_check")
+  if(NOT EXISTS "${DATA}/closed_g2/cgal_femur.off")
+    message("SKIPPED: closed_g2/cgal_femur.off not found")
+    return()
+  endif()
+  file(REMOVE_RECURSE "${OUT}" "${OUT}.json")
+  execute_process(COMMAND "${TOOL}" one-form "${DATA}/closed_g2/cgal_femur.off" --output "${OUT}" --json "${OUT}.json"
+                  RESULT_VARIABLE rc ERROR_VARIABLE err)
+  if(NOT rc EQUAL 3)
+    message(FATAL_ERROR "one-form on cgal_femur.off should exit 3 (self-check failure), got ${rc}:\n${err}")
+  endif()
+  if(EXISTS "${OUT}")
+    message(FATAL_ERROR "one-form left an output folder after a failed self-check")
+  endif()
+  get_filename_component(_parent "${OUT}" DIRECTORY)
+  get_filename_component(_name "${OUT}" NAME)
+  file(GLOB _tmp "${_parent}/.${_name}.tmp-*")
+  if(_tmp)
+    message(FATAL_ERROR "one-form left a temporary output folder: ${_tmp}")
+  endif()
+  if(NOT EXISTS "${OUT}.json")
+    message(FATAL_ERROR "one-form did not write its JSON report after a failed self-check")
+  endif()
+  file(READ "${OUT}.json" _json)
+  string(JSON _passed GET "${_json}" zero_check_passed)
+  if(_passed)
+    message(FATAL_ERROR "the JSON report of cgal_femur.off says zero_check_passed")
+  endif()
+  return()
+endif()
+
 file(REMOVE_RECURSE "${OUT}" "${OUT}_bad")
 execute_process(COMMAND "${TOOL}" one-form "${DATA}/closed_g2/cgal_eight.off" --output "${OUT}" --json "${OUT}.json"
                 RESULT_VARIABLE rc)
@@ -13,6 +47,14 @@ endif()
 foreach(f "${OUT}/one_form.ply" "${OUT}/zeros.ply" "${OUT}.json")
   if(NOT EXISTS "${f}")
     message(FATAL_ERROR "one-form did not write ${f}")
+  endif()
+endforeach()
+# the unsplit mesh (cgal_eight: 315 vertices, 634 faces) with per-corner texture coordinates
+file(STRINGS "${OUT}/one_form.ply" _header LIMIT_COUNT 24 REGEX "^(element|property) ")
+foreach(_line "element vertex 315" "element face 634" "property list uchar float texcoord")
+  list(FIND _header "${_line}" _at)
+  if(_at LESS 0)
+    message(FATAL_ERROR "one_form.ply: no '${_line}' in the header: ${_header}")
   endif()
 endforeach()
 execute_process(COMMAND "${TOOL}" one-form "${DATA}/bad/bad_gc_fan3.off" --output "${OUT}_bad" RESULT_VARIABLE rc2

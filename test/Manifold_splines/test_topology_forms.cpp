@@ -12,6 +12,8 @@
 #include <CGAL/boost/graph/generators.h>
 #include <CGAL/boost/graph/helpers.h>
 
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+
 #include <Eigen/Eigenvalues>
 
 #include <cmath>
@@ -19,6 +21,31 @@
 #include <cstdio>
 #include <string>
 #include <vector>
+
+// Compile-only: the main classes, and their constructors, with an exact-constructions kernel (the
+// coordinates are read through CGAL::to_double; nothing here is run).
+using Epeck_mesh = CGAL::Surface_mesh<CGAL::Exact_predicates_exact_constructions_kernel::Point_3>;
+using Epeck_no_np = CGAL::parameters::Default_named_parameters;
+template class CGAL::Homology_basis<Epeck_mesh>;
+template class CGAL::Discrete_one_form<Epeck_mesh, double>;
+template class CGAL::Discrete_one_form<Epeck_mesh, std::complex<double>>;
+template class CGAL::Discrete_exterior_calculus<Epeck_mesh>;
+template class CGAL::Harmonic_one_form_basis<Epeck_mesh>;
+template class CGAL::One_form_zeros<Epeck_mesh>;
+template class CGAL::Holomorphic_one_form<Epeck_mesh>;
+template class CGAL::Two_pole_one_form<Epeck_mesh>;
+template class CGAL::Double_cover_one_form<Epeck_mesh>;
+template CGAL::Homology_basis<Epeck_mesh>::Homology_basis(const Epeck_mesh&, const CGAL::Manifold_splines::Homology_options&,
+                                                          const Epeck_no_np&);
+template CGAL::Harmonic_one_form_basis<Epeck_mesh>::Harmonic_one_form_basis(
+  const CGAL::Homology_basis<Epeck_mesh>&, const CGAL::Discrete_exterior_calculus<Epeck_mesh>&,
+  CGAL::Manifold_splines::Laplacian_weights, CGAL::Harmonic_one_form_basis<Epeck_mesh>::Solver);
+template CGAL::Holomorphic_one_form<Epeck_mesh>::Holomorphic_one_form(
+  const Epeck_mesh&, const CGAL::Manifold_splines::Holomorphic_one_form_options&, const Epeck_no_np&);
+template CGAL::Two_pole_one_form<Epeck_mesh>::Two_pole_one_form(const Epeck_mesh&, const CGAL::Manifold_splines::Two_pole_options&,
+                                                                const Epeck_no_np&);
+template CGAL::Double_cover_one_form<Epeck_mesh>::Double_cover_one_form(
+  const Epeck_mesh&, const CGAL::Manifold_splines::Holomorphic_one_form_options&, const Epeck_no_np&);
 
 namespace {
 
