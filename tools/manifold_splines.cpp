@@ -1,6 +1,7 @@
 // manifold_splines: command-line front end of the CGAL Manifold_splines package.
 // Each sub-command lives in its own header (command_*.h) and is a thin layer over the library.
 #include "Tool_support.h"
+#include "command_build.h"
 #include "command_demo.h"
 #include "command_one_form.h"
 
@@ -20,6 +21,7 @@ int main(int argc, char** argv)
   app.require_subcommand(1);
   std::function<int()> action;
   ms_tool::register_demo_command(app, action);
+  ms_tool::register_build_command(app, action);
   ms_tool::register_one_form_command(app, action);
   try {
     app.parse(argc, argv);

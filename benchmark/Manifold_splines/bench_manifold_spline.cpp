@@ -488,6 +488,28 @@ void register_all(Fixture& F)
       }
       set_counters(st, w, 3);
     })->Unit(benchmark::kMicrosecond);
+  // the library's fast path (Evaluation_stencils::apply_into / apply_with_derivatives_into)
+  benchmark::RegisterBenchmark((p + "ms/stencil_apply/values_apply_into").c_str(), [&F, w](benchmark::State& st) {
+    RowMatrix X(F.stencils.number_of_samples(), 3);
+    for(auto _ : st) {
+      F.stencils.apply_into(F.C_row, X);
+      benchmark::DoNotOptimize(X.data());
+      benchmark::ClobberMemory();
+    }
+    set_counters(st, w, 1);
+  })->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark((p + "ms/stencil_apply/values+d1_apply_into").c_str(), [&F, w](benchmark::State& st) {
+    const Eigen::Index n = F.stencils_d1.number_of_samples();
+    RowMatrix X(n, 3), DX(n, 3), DY(n, 3);
+    for(auto _ : st) {
+      F.stencils_d1.apply_with_derivatives_into(F.C_row, X, DX, DY);
+      benchmark::DoNotOptimize(X.data());
+      benchmark::DoNotOptimize(DX.data());
+      benchmark::DoNotOptimize(DY.data());
+      benchmark::ClobberMemory();
+    }
+    set_counters(st, w, 3);
+  })->Unit(benchmark::kMicrosecond);
   for(int order : {0, 1})
     benchmark::RegisterBenchmark((p + "ms/evaluate/order" + std::to_string(order)).c_str(), [&F, w, order](benchmark::State& st) {
       F.run_evaluate(st, order);

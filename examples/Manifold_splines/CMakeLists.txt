@@ -5,6 +5,9 @@ target_link_libraries(planar_triangular_bspline PRIVATE ms_project_options)
 add_executable(validate_mesh validate_mesh.cpp)
 target_link_libraries(validate_mesh PRIVATE ms_project_options)
 
+add_executable(manifold_spline_torus manifold_spline_torus.cpp)
+target_link_libraries(manifold_spline_torus PRIVATE ms_project_options)
+
 add_executable(affine_atlas_flat_torus affine_atlas_flat_torus.cpp)
 target_link_libraries(affine_atlas_flat_torus PRIVATE ms_project_options)
 
@@ -14,6 +17,7 @@ target_link_libraries(holomorphic_one_form PRIVATE ms_project_options)
 if(BUILD_TESTING)
   add_test(NAME example.planar_triangular_bspline COMMAND planar_triangular_bspline)
   add_test(NAME example.affine_atlas_flat_torus COMMAND affine_atlas_flat_torus)
+  add_test(NAME example.manifold_spline_torus COMMAND manifold_spline_torus)
   # on its generated default, a torus of revolution
   add_test(NAME example.holomorphic_one_form COMMAND holomorphic_one_form)
   # validate_mesh on one of CGAL's example meshes (Debian libcgal-demo); skipped when absent

@@ -313,6 +313,12 @@ TEST(Generated, StencilsMatchDirectEvaluation)
     worst = std::max({worst, (P.row(Eigen::Index(i)).transpose() - j.value).norm(),
                       (Dx.row(Eigen::Index(i)).transpose() - j.dx).norm(), (Dy.row(Eigen::Index(i)).transpose() - j.dy).norm()});
   }
+  // the allocation-free paths give the same products
+  Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> Cr = C, X, XX, XY, XV;
+  st.apply_into(Cr, X);
+  st.apply_with_derivatives_into(Cr, XV, XX, XY);
+  worst = std::max({worst, (X - P).cwiseAbs().maxCoeff(), (XV - P).cwiseAbs().maxCoeff(),
+                    (XX - Dx).cwiseAbs().maxCoeff(), (XY - Dy).cwiseAbs().maxCoeff()});
   measure("stencil vs direct (values and first derivatives)", worst);
   measure("stencil weights per sample", st.weights_per_sample());
   EXPECT_LE(worst, 1e-12);

@@ -731,6 +731,76 @@ inline std::vector<int> vertex_ball(const Indexed_mesh& m, const std::vector<int
 }
 
 // faces incident to a vertex set (sorted, unique)
+// Fills a face set: every component of its complement (edge-connected through faces outside the
+// set) but the largest is added, and so is the star of every vertex whose faces in the set form
+// several fans; repeated until nothing changes (a few rounds).
+inline void make_simply_filled(const Indexed_mesh& m, std::vector<int>& faces)
+{
+  std::vector<char> in(m.nf, 0);
+  for(int f : faces) in[f] = 1;
+  for(int round = 0; round < 8; ++round)
+  {
+    bool changed = false;
+    // complement components
+    std::vector<int> comp(m.nf, -1);
+    std::vector<std::vector<int>> comps;
+    for(int f0 = 0; f0 < m.nf; ++f0)
+    {
+      if(in[f0] || comp[f0] >= 0) continue;
+      comps.emplace_back();
+      std::vector<int> q{f0};
+      comp[f0] = int(comps.size()) - 1;
+      for(std::size_t i = 0; i < q.size(); ++i)
+      {
+        comps.back().push_back(q[i]);
+        for(int k = 0; k < 3; ++k)
+        {
+          const int g = m.face(m.face_he[q[i]][k] ^ 1);
+          if(g >= 0 && !in[g] && comp[g] < 0) { comp[g] = comp[f0]; q.push_back(g); }
+        }
+      }
+    }
+    std::size_t largest = 0;
+    for(std::size_t c = 1; c < comps.size(); ++c)
+      if(comps[c].size() > comps[largest].size()) largest = c;
+    for(std::size_t c = 0; c < comps.size(); ++c)
+      if(c != largest)
+        for(int f : comps[c]) { in[f] = 1; changed = true; }
+    // pinched vertices: count the fans of set faces around every vertex of the set
+    std::vector<char> seen(m.nv, 0);
+    for(int f = 0; f < m.nf; ++f)
+    {
+      if(!in[f]) continue;
+      for(int k = 0; k < 3; ++k)
+      {
+        const int v = m.face_vertex(f, k);
+        if(seen[v]) continue;
+        seen[v] = 1;
+        // walk around v: count transitions from outside to inside the set
+        const int h0 = m.vertex_out[v];
+        if(h0 < 0) continue;
+        int entries = 0, total = 0;
+        int h = h0;
+        std::vector<int> ring;
+        do { ring.push_back(m.face(h)); h = m.rotate_cw(h); ++total; } while(h != h0 && total < 10000);
+        for(std::size_t i = 0; i < ring.size(); ++i)
+        {
+          const int a = ring[(i + ring.size() - 1) % ring.size()], b = ring[i];
+          const bool ia = a >= 0 && in[a], ib = b >= 0 && in[b];
+          if(!ia && ib) ++entries;
+        }
+        if(entries > 1)
+          for(int g : ring)
+            if(g >= 0 && !in[g]) { in[g] = 1; changed = true; }
+      }
+    }
+    if(!changed) break;
+  }
+  faces.clear();
+  for(int f = 0; f < m.nf; ++f)
+    if(in[f]) faces.push_back(f);
+}
+
 inline std::vector<int> star_faces(const Indexed_mesh& m, const std::vector<int>& verts)
 {
   std::vector<int> f;
@@ -816,6 +886,9 @@ build_one_form_atlas(std::shared_ptr<const typename Atlas::Index> index, const O
         hf.insert(hf.end(), seeds[j].faces.begin(), seeds[j].faces.end());
         std::sort(hf.begin(), hf.end());
         hf.erase(std::unique(hf.begin(), hf.end()), hf.end());
+        // On coarse meshes a ball around a zero cluster often encloses pockets or pinches at a
+        // vertex; fill the pockets and the stars of pinched vertices before growing further.
+        if(topo.disk_test(hf) != Face_set_defect::NONE) make_simply_filled(m, hf);
         const auto d = topo.disk_test(hf);
         if(d == Face_set_defect::NONE && int(hf.size()) < m.nf) { hole_faces[j] = std::move(hf); break; }
         if(seeds[j].rings >= options.max_hole_rings || int(hf.size()) >= m.nf)

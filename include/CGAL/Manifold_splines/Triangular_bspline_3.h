@@ -276,12 +276,13 @@ public:
                        int derivative_order = 0) const
   {
     out.clear();
-    std::map<std::size_t, std::size_t> slot;
     accumulate(f, b, c, derivative_order, [&](std::size_t t, std::size_t bi, const Manifold_splines::internal::Simplex_jet& j) {
       const std::size_t cp = control_of_basis_[t * nb_ + bi];
-      auto it = slot.emplace(cp, out.size());
-      if(it.second) out.push_back(Basis_value{cp, 0, 0, 0, 0, 0, 0});
-      Basis_value& v = out[it.first->second];
+      // a few dozen entries at most: a linear search beats a map
+      std::size_t k = 0;
+      while(k < out.size() && out[k].control_point != cp) ++k;
+      if(k == out.size()) out.push_back(Basis_value{cp, 0, 0, 0, 0, 0, 0});
+      Basis_value& v = out[k];
       v.value += j.v; v.dx += j.dx; v.dy += j.dy; v.dxx += j.dxx; v.dxy += j.dxy; v.dyy += j.dyy;
     }, nullptr);
   }
@@ -322,9 +323,9 @@ private:
     std::size_t i = 0;
     for(vertex_descriptor v : vertices(tm_)) { put(vid_, v, i++); verts_.push_back(v); }
     i = 0;
-    for(face_descriptor f : CGAL::faces(tm_)) put(fid_, f, i++);
+    for(face_descriptor f : faces(tm_)) put(fid_, f, i++);
     tri_of_face_.assign(i, -1);
-    for(face_descriptor f : CGAL::faces(tm_)) {
+    for(face_descriptor f : faces(tm_)) {
       if(atlas_.is_singular(f)) continue;
       tri_of_face_[face_id(f)] = long(faces_.size());
       faces_.push_back(f);
@@ -531,16 +532,26 @@ private:
     // Triangle t developed in chart c itself (translation atlases): anchor = its first vertex in c,
     // knots = anchor + the chart-independent local knots; exact decisions on these coordinates.
     const Point2d x_c{xc[0], xc[1]};
+    // Through any vertex of t that chart cc contains (the local knots are chart independent for
+    // translations): anchor = its chart position minus its local position. Triangles of the star
+    // of f share a vertex with f, which every chart containing f contains.
+    auto develop_anchor = [&](std::size_t cc, std::size_t t, Point2d& anchor) {
+      const Point2d* l = dms_.local_knots(t);
+      int m = 0;
+      while(m < 2 && !atlas_.chart_contains(cc, verts_[tri_verts_[t][m]])) ++m;
+      const Chart_point a = atlas_.chart_point(cc, verts_[tri_verts_[t][m]]);
+      const Point2d& lm = l[m * (n_ + 1)];
+      anchor = Point2d{a[0] - lm.x, a[1] - lm.y};
+    };
     auto develop_in = [&](std::size_t cc, std::size_t t, Point2d& anchor, Point2d* ref) {
-      const Chart_point a = atlas_.chart_point(cc, verts_[tri_verts_[t][0]]);
-      anchor = Point2d{a[0], a[1]};
+      develop_anchor(cc, t, anchor);
       const Point2d* l = dms_.local_knots(t);
       for(int k = 0; k < K_; ++k) ref[k] = Point2d{anchor.x + l[k].x, anchor.y + l[k].y};
     };
     auto has_vertices = [&](std::size_t cc, std::size_t t) {
       for(std::size_t v : tri_verts_[t])
-        if(!atlas_.chart_contains(cc, verts_[v])) return false;
-      return true;
+        if(atlas_.chart_contains(cc, verts_[v])) return true;
+      return false;
     };
     constexpr bool translations = Manifold_splines::internal::Is_translation_traits<typename Atlas::Traits>::value;
     Point2d ref[3 * (Manifold_splines::internal::Dms_triangle_set::max_degree + 1)];
@@ -556,8 +567,13 @@ private:
     for(std::size_t t : star_[t0]) {
       if(translations && has_vertices(c, t)) {
         Point2d anchor;
+        develop_anchor(c, t, anchor);
+        const Point2d xl = x_c - anchor;
+        // reject by the knots' bounding box before developing the knots
+        const double* bb = dms_.local_knot_bbox(t);
+        if(xl.x < bb[0] || xl.x > bb[1] || xl.y < bb[2] || xl.y > bb[3]) continue;
         develop_in(c, t, anchor, ref);
-        dms_.for_each_basis_function(t, ref, x_c, x_c - anchor, order,
+        dms_.for_each_basis_function(t, ref, x_c, xl, order,
                                      [&](std::size_t b, const Manifold_splines::internal::Simplex_jet& j) { fn(t, b, j); });
         continue;
       }

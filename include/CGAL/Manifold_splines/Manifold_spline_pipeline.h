@@ -1,0 +1,271 @@
+// Copyright (c) 2026 Manifold_splines contributors.
+// SPDX-License-Identifier: LGPL-3.0-or-later OR LicenseRef-Commercial
+#ifndef CGAL_MANIFOLD_SPLINES_MANIFOLD_SPLINE_PIPELINE_H
+#define CGAL_MANIFOLD_SPLINES_MANIFOLD_SPLINE_PIPELINE_H
+
+/// \file Manifold_spline_pipeline.h
+/// The steps that turn a triangle mesh of any topology into a manifold spline: a coarse spline
+/// domain of the same topology, the 1-form of its affine atlas (holomorphic for closed genus >= 1,
+/// double cover for surfaces with boundary, two poles for genus 0 and annuli) with its singular
+/// clusters, and control points fitted to the domain geometry.
+
+#include <CGAL/Manifold_splines/Affine_atlas.h>
+#include <CGAL/Manifold_splines/Evaluation_stencils.h>
+#include <CGAL/Manifold_splines/Exceptions.h>
+#include <CGAL/Manifold_splines/Holomorphic_one_form.h>
+#include <CGAL/Manifold_splines/Homology_basis.h>
+#include <CGAL/Manifold_splines/Tessellation.h>
+
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Count_stop_predicate.h>
+#include <CGAL/Surface_mesh_simplification/edge_collapse.h>
+
+#include <Eigen/SparseCholesky>
+
+#include <array>
+#include <complex>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace CGAL {
+namespace Manifold_splines {
+
+/// \ingroup PkgManifoldSplinesRef
+/// A closed complex 1-form for the affine atlas of a mesh, with the singular clusters to remove.
+template <class TriangleMesh>
+struct Atlas_form
+{
+  typedef typename boost::graph_traits<TriangleMesh>::halfedge_descriptor halfedge_descriptor;
+  /// which construction gave the form: "holomorphic", "double_cover", "two_pole" or "annulus"
+  std::string route;
+  long genus = 0;
+  std::size_t boundary_loops = 0;
+  /// the form, as one value per halfedge in `halfedges(tm)` order
+  std::vector<std::complex<double>> values;
+  /// `halfedges(tm)` position of every halfedge
+  std::map<halfedge_descriptor, std::size_t> halfedge_position;
+  /// the clusters whose neighbourhoods the atlas removes (zeros, or pole disks)
+  std::vector<Singular_cluster<TriangleMesh>> clusters;
+  /// representative point and multiplicity of every zero (empty for the two-pole route)
+  std::vector<std::array<double, 3>> zero_positions;
+  std::vector<int> zero_multiplicities;
+  /// the value of the form on `h`
+  std::complex<double> operator()(halfedge_descriptor h) const { return values[halfedge_position.at(h)]; }
+};
+
+namespace internal {
+template <class TriangleMesh, class Form>
+void store_form(const TriangleMesh& tm, const Form& form, Atlas_form<TriangleMesh>& out)
+{
+  for(auto h : halfedges(tm)) {
+    out.halfedge_position.emplace(h, out.values.size());
+    out.values.push_back(read_one_form(form, h, 0));
+  }
+}
+} // namespace internal
+
+/// \ingroup PkgManifoldSplinesRef
+/// Computes the 1-form of the affine atlas of `tm` by the route its topology calls for: closed
+/// genus >= 1: the holomorphic form (`CGAL::Holomorphic_one_form`) and its zero clusters; genus 0
+/// closed: two poles (`CGAL::Two_pole_one_form`), whose removed disks become the clusters; an
+/// annulus: the two-pole form without poles; other surfaces with boundary: the double cover
+/// (`CGAL::Double_cover_one_form`).
+/// \throws No_holomorphic_one_form for a disk (a single chart suffices; not handled by this
+///         pipeline) or several components, and whatever the form classes throw
+template <class TriangleMesh>
+Atlas_form<TriangleMesh> compute_atlas_form(const TriangleMesh& tm)
+{
+  typedef typename boost::graph_traits<TriangleMesh>::vertex_descriptor vertex_descriptor;
+  typedef typename boost::graph_traits<TriangleMesh>::face_descriptor face_descriptor;
+  Atlas_form<TriangleMesh> out;
+  const CGAL::Homology_basis<TriangleMesh> hb(tm);
+  if(hb.number_of_components() != 1)
+    throw No_holomorphic_one_form("compute_atlas_form: the mesh has " + std::to_string(hb.number_of_components()) +
+                                    " components; process them one by one",
+                                  -1, 0);
+  out.genus = hb.genus();
+  out.boundary_loops = hb.number_of_boundary_loops();
+  if(out.boundary_loops == 0 && out.genus >= 1) {
+    const CGAL::Holomorphic_one_form<TriangleMesh> hf(tm);
+    out.route = "holomorphic";
+    internal::store_form(tm, hf.form(), out);
+    out.clusters = zero_clusters_of(hf.zeros());
+    for(const Zero_cluster& z : hf.zeros().clusters()) {
+      out.zero_positions.push_back(z.position);
+      out.zero_multiplicities.push_back(z.multiplicity);
+    }
+    return out;
+  }
+  if(out.boundary_loops == 1 && out.genus == 0)
+    throw No_holomorphic_one_form("compute_atlas_form: the mesh is a topological disk: it needs no 1-form, a single "
+                                  "chart from a planar conformal map (e.g. CGAL::Surface_mesh_parameterization) and "
+                                  "a planar CGAL::Triangular_bspline_2 suffice",
+                                  0, 1);
+  if((out.boundary_loops == 0 && out.genus == 0) || (out.boundary_loops == 2 && out.genus == 0)) {
+    const CGAL::Two_pole_one_form<TriangleMesh> tp(tm);
+    out.route = out.boundary_loops == 0 ? "two_pole" : "annulus";
+    internal::store_form(tm, tp.form(), out);
+    // one cluster per removed pole disk (edge-connected components of the removed faces)
+    const std::vector<face_descriptor> removed = tp.removed_faces();
+    std::set<face_descriptor> rs(removed.begin(), removed.end()), seen;
+    for(face_descriptor f0 : removed) {
+      if(seen.count(f0)) continue;
+      Singular_cluster<TriangleMesh> c;
+      std::vector<face_descriptor> q{f0};
+      seen.insert(f0);
+      for(std::size_t i = 0; i < q.size(); ++i)
+        for(auto h : CGAL::halfedges_around_face(halfedge(q[i], tm), tm)) {
+          const face_descriptor g = face(opposite(h, tm), tm);
+          if(g != boost::graph_traits<TriangleMesh>::null_face() && rs.count(g) && seen.insert(g).second) q.push_back(g);
+        }
+      c.faces = q;
+      out.clusters.push_back(c);
+    }
+    return out;
+  }
+  const CGAL::Double_cover_one_form<TriangleMesh> dc(tm);
+  out.route = "double_cover";
+  internal::store_form(tm, dc.form(), out);
+  // the double cover numbers clusters by positions in vertices(tm) / faces(tm)
+  const std::vector<vertex_descriptor> vs(vertices(tm).begin(), vertices(tm).end());
+  const std::vector<face_descriptor> fs(faces(tm).begin(), faces(tm).end());
+  for(const Zero_cluster& z : dc.zeros()) {
+    Singular_cluster<TriangleMesh> s;
+    for(int v : z.vertices) s.vertices.push_back(vs[std::size_t(v)]);
+    for(int f : z.faces) s.faces.push_back(fs[std::size_t(f)]);
+    out.clusters.push_back(s);
+    out.zero_positions.push_back(z.position);
+    out.zero_multiplicities.push_back(z.multiplicity);
+  }
+  return out;
+}
+
+/// \ingroup PkgManifoldSplinesRef
+/// A spline domain for `input`: a copy simplified by topology-preserving edge collapses (CGAL's
+/// `Surface_mesh_simplification`, Lindstrom-Turk cost and placement) down to about `target_faces`
+/// faces, with contiguous indices. A `target_faces` of 0, or one not below the input's face count,
+/// keeps the input as it is.
+template <class Point_3>
+void make_spline_domain(const CGAL::Surface_mesh<Point_3>& input, std::size_t target_faces,
+                        CGAL::Surface_mesh<Point_3>& domain)
+{
+  domain = input;
+  if(target_faces == 0 || target_faces >= num_faces(domain)) {
+    domain.collect_garbage();
+    return;
+  }
+  if(target_faces < 4) throw Invalid_input("make_spline_domain: at least 4 faces are needed, " +
+                                           std::to_string(target_faces) + " requested");
+  // a closed triangle mesh has E = 3F/2 edges
+  namespace SMS = CGAL::Surface_mesh_simplification;
+  SMS::Count_stop_predicate<CGAL::Surface_mesh<Point_3>> stop(target_faces * 3 / 2);
+  SMS::edge_collapse(domain, stop);
+  domain.collect_garbage();
+}
+
+/// \ingroup PkgManifoldSplinesRef
+/// What `fit_control_points_to_domain()` measured.
+struct Domain_fit_report
+{
+  std::size_t samples = 0;            ///< lattice samples on the domain triangles
+  std::size_t complete_samples = 0;   ///< samples where the basis is complete (used by the fit)
+  double rms_error = 0;               ///< RMS distance spline - domain at the complete samples
+  double max_error = 0;               ///< max distance at the complete samples
+  /// max distance at the other samples, next to the surface boundary and the singular
+  /// neighbourhoods, where the basis functions do not sum to one (ALGORITHMS.md 4.6): there the
+  /// spline is extrapolated from the fitted control points; hole filling replaces it
+  double incomplete_max_error = 0;
+  double weights_per_sample = 0;      ///< stencil weights per sample
+};
+
+/// \ingroup PkgManifoldSplinesRef
+/// Control points of a surface spline (`Triangular_bspline_3`, `Dimension == 3`) that best fit
+/// the piecewise-linear domain itself in least squares, at the lattice samples of `density`
+/// subdivisions per domain edge where the basis is complete (the basis functions sum to one within
+/// 1e-9): \f$\min \|B C - P\|^2 + \lambda \|C - \bar C\|^2\f$, with \f$\lambda\f$ = `regularization`
+/// times the mean diagonal of \f$B^T B\f$ and \f$\bar C\f$ the centroid of the domain (this keeps
+/// the control points that no complete sample sees, around the singular holes, finite and near the
+/// surface). Samples with an incomplete basis are left out: fitting them would pull the control
+/// points they share with the rest. The fit to dense scan data with fairness is the subject of the
+/// fitting layer.
+template <class Spline>
+Domain_fit_report fit_control_points_to_domain(Spline& spline, int density = 4, double regularization = 1e-8)
+{
+  const auto& tm = spline.mesh();
+  const Tessellation_samples ts = manifold_tessellation_samples(spline, density);
+  std::vector<std::pair<typename Spline::face_descriptor, std::array<double, 3>>> samples;
+  Eigen::MatrixXd P(Eigen::Index(ts.samples.size()), 3);
+  Eigen::Index row = 0;
+  for(const auto& s : ts.samples) {
+    const auto f = spline.triangle_face(s.first);
+    samples.push_back({f, s.second});
+    auto h = halfedge(f, tm);
+    Eigen::Vector3d p = Eigen::Vector3d::Zero();
+    for(int m = 0; m < 3; ++m, h = next(h, tm)) {
+      const auto& q = get(CGAL::vertex_point, tm, source(h, tm));
+      p += s.second[m] * Eigen::Vector3d(CGAL::to_double(q.x()), CGAL::to_double(q.y()), CGAL::to_double(q.z()));
+    }
+    P.row(row++) = p.transpose();
+  }
+  const Evaluation_stencils st(spline, samples);
+  const Evaluation_stencils::Matrix& B_all = st.values();
+  // keep the rows whose weights sum to one
+  std::vector<Eigen::Index> complete;
+  for(Eigen::Index i = 0; i < B_all.rows(); ++i) {
+    double sum = 0;
+    for(Evaluation_stencils::Matrix::InnerIterator it(B_all, i); it; ++it) sum += it.value();
+    if(std::abs(sum - 1) <= 1e-9) complete.push_back(i);
+  }
+  if(complete.empty()) throw Numerical_failure("fit_control_points_to_domain: no sample has a complete basis");
+  std::vector<Eigen::Triplet<double>> trip;
+  Eigen::MatrixXd Pc(Eigen::Index(complete.size()), 3);
+  for(std::size_t k = 0; k < complete.size(); ++k) {
+    for(Evaluation_stencils::Matrix::InnerIterator it(B_all, complete[k]); it; ++it)
+      trip.emplace_back(Eigen::Index(k), it.col(), it.value());
+    Pc.row(Eigen::Index(k)) = P.row(complete[k]);
+  }
+  Eigen::SparseMatrix<double> B(Eigen::Index(complete.size()), B_all.cols());
+  B.setFromTriplets(trip.begin(), trip.end());
+  Eigen::SparseMatrix<double> A = B.transpose() * B;
+  double mean_diag = 0;
+  for(Eigen::Index i = 0; i < A.rows(); ++i) mean_diag += A.coeff(i, i);
+  mean_diag /= double((std::max)(Eigen::Index(1), A.rows()));
+  const double lambda = regularization * mean_diag;
+  Eigen::SparseMatrix<double> I(A.rows(), A.cols());
+  I.setIdentity();
+  A += lambda * I;
+  const Eigen::RowVector3d centroid = P.colwise().mean();
+  Eigen::MatrixXd rhs = B.transpose() * Pc;
+  rhs.rowwise() += lambda * centroid;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(A);
+  if(solver.info() != Eigen::Success)
+    throw Numerical_failure("fit_control_points_to_domain: the normal equations could not be factored");
+  const Eigen::MatrixXd C = solver.solve(rhs);
+  std::vector<typename Spline::Value> cps(std::size_t(C.rows()));
+  for(Eigen::Index i = 0; i < C.rows(); ++i) cps[std::size_t(i)] = C.row(i).transpose();
+  spline.set_control_points(cps);
+  const Eigen::MatrixXd E = st.apply(C) - P;
+  Domain_fit_report r;
+  r.samples = samples.size();
+  r.complete_samples = complete.size();
+  r.weights_per_sample = st.weights_per_sample();
+  std::vector<char> is_complete(samples.size(), 0);
+  for(Eigen::Index i : complete) is_complete[std::size_t(i)] = 1;
+  double sq = 0;
+  for(Eigen::Index i = 0; i < E.rows(); ++i) {
+    const double e = E.row(i).norm();
+    if(is_complete[std::size_t(i)]) {
+      sq += e * e;
+      r.max_error = (std::max)(r.max_error, e);
+    } else
+      r.incomplete_max_error = (std::max)(r.incomplete_max_error, e);
+  }
+  r.rms_error = std::sqrt(sq / double(complete.size()));
+  return r;
+}
+
+} // namespace Manifold_splines
+} // namespace CGAL
+
+#endif
