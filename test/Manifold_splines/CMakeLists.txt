@@ -65,6 +65,10 @@ if(TARGET manifold_splines)
     -P ${CMAKE_CURRENT_SOURCE_DIR}/run_tool_demo.cmake)
   add_test(NAME tool.bad_arguments COMMAND manifold_splines demo --degree 9 --output ${CMAKE_CURRENT_BINARY_DIR}/bad_out)
   set_tests_properties(tool.bad_arguments PROPERTIES WILL_FAIL TRUE)
+  add_test(NAME tool.build COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:manifold_splines>
+    -DMESH=${MANIFOLD_SPLINES_CGAL_DATA_DIR}/eight.off -DOUT=${CMAKE_CURRENT_BINARY_DIR}/tool_build
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/run_tool_build.cmake)
+  set_tests_properties(tool.build PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
   # one-form on a real mesh (exit 0, outputs), on a bad mesh (exit 1, no outputs); skipped without data
   add_test(NAME tool.one_form COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:manifold_splines>
     -DDATA=${MANIFOLD_SPLINES_DATA_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/tool_one_form
