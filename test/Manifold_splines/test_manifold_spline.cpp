@@ -7,6 +7,7 @@
 #include <CGAL/Manifold_splines/Affine_atlas.h>
 #include <CGAL/Manifold_splines/Evaluation_stencils.h>
 #include <CGAL/Manifold_splines/IO/Manifold_spline_file.h>
+#include <CGAL/Manifold_splines/Manifold_spline_pipeline.h>
 #include <CGAL/Manifold_splines/Tessellation.h>
 #include <CGAL/Manifold_splines/Holomorphic_one_form.h>
 #include <CGAL/Manifold_splines/Mesh_validation.h>
@@ -133,6 +134,42 @@ TEST(Generated, ChartIndependenceFlatTorus)
                 " chart independence (rel. to max |c|)", w);
       EXPECT_LE(w, 1e-12);
     }
+}
+
+// Each basis value is the same whichever chart the point is evaluated from (translation invariance
+// of the DMS basis under the transitions), and the unit normal is orthogonal to both tangents.
+TEST(Generated, BasisTranslationInvarianceAndNormals)
+{
+  Flat_torus<Mesh> T(10, 8);
+  auto atlas = MS::make_one_form_atlas(T.tm, T, {});
+  Spline<Mesh, std::decay_t<decltype(*atlas)>, 3> s(T.tm, *atlas, 3);
+  s.set_control_points(random_controls(s, 21));
+  std::vector<typename decltype(s)::Basis_value> a, b;
+  double worst = 0, normal_defect = 0;
+  std::size_t compared = 0;
+  for(auto f : faces(T.tm))
+    for(const auto& bc : sample_barycentrics(3, 12)) {
+      const auto& charts = atlas->charts_of_face(f);
+      s.basis_functions(f, bc, charts.front(), a, 1);
+      for(std::size_t c : charts) {
+        s.basis_functions(f, bc, c, b, 1);
+        ASSERT_EQ(a.size(), b.size());
+        for(const auto& x : a) {
+          const auto it = std::find_if(b.begin(), b.end(), [&](const auto& y) { return y.control_point == x.control_point; });
+          ASSERT_TRUE(it != b.end());
+          worst = std::max({worst, std::abs(x.value - it->value), std::abs(x.dx - it->dx), std::abs(x.dy - it->dy)});
+          ++compared;
+        }
+      }
+      const auto j = s.evaluate(f, bc, 1);
+      const Eigen::Vector3d nrm = s.normal(f, bc);
+      normal_defect = std::max({normal_defect, std::abs(nrm.norm() - 1), std::abs(nrm.dot(j.dx)) / j.dx.norm(),
+                                std::abs(nrm.dot(j.dy)) / j.dy.norm()});
+    }
+  measure("basis values and gradients over charts (" + std::to_string(compared) + " pairs)", worst);
+  measure("normal: |n|-1 and n.F_x, n.F_y", normal_defect);
+  EXPECT_LE(worst, 1e-11);
+  EXPECT_LE(normal_defect, 1e-12);
 }
 
 // Control-point counts: the shared net has V + (n-1)E + (n-1)(n-2)/2 F points, the full set F(n+1)(n+2)/2.
@@ -482,8 +519,58 @@ TEST_P(RealMesh, ChartIndependenceAndPartitionOfUnity)
               atlas->number_of_charts(), s.number_of_control_points(), worst, pu, complete);
   EXPECT_LE(worst, 1e-10);
   EXPECT_LE(pu, 1e-12);
-  if(hf.genus() == 1) EXPECT_EQ(atlas->number_of_singular_neighbourhoods(), 0u);
+  if(hf.genus() == 1) {
+    EXPECT_EQ(atlas->number_of_singular_neighbourhoods(), 0u);
+  }
 }
+
+// Genus 0 (two poles) and surfaces with boundary (double cover, annulus), through the pipeline:
+// chart independence everywhere, partition of unity where the basis is complete.
+class RealMeshAnyTopology : public ::testing::TestWithParam<const char*>
+{};
+
+TEST_P(RealMeshAnyTopology, PipelineChartIndependence)
+{
+  MS_REQUIRE_DATA_FILE(path, GetParam());
+  Mesh input, tm;
+  MS::read_triangle_mesh(path, input);
+  MS::make_spline_domain(input, 1500, tm);
+  const MS::Atlas_form<Mesh> form = MS::compute_atlas_form(tm);
+  auto atlas = MS::make_one_form_atlas(tm, form, form.clusters);
+  typedef std::decay_t<decltype(*atlas)> Atlas;
+  Spline<Mesh, Atlas, 3> s(tm, *atlas, 3);
+  s.set_control_points(random_controls(s, 9));
+  Spline<Mesh, Atlas, 1> one(tm, *atlas, 3);
+  one.set_control_points(std::vector<Eigen::Matrix<double, 1, 1>>(one.number_of_control_points(), Eigen::Matrix<double, 1, 1>(1.0)));
+  double worst = 0, pu = 0;
+  std::size_t complete = 0;
+  std::vector<typename Spline<Mesh, Atlas, 1>::Basis_value> row;
+  for(auto f : faces(tm)) {
+    if(atlas->is_singular(f)) continue;
+    for(const auto& b : sample_barycentrics(2, 4)) {
+      worst = std::max(worst, s.chart_independence(f, b));
+      one.basis_functions(f, b, atlas->preferred_chart(f), row);
+      double sum = 0;
+      for(const auto& v : row) sum += v.value;
+      if(std::abs(sum - 1) < 1e-6) { // complete basis (away from boundary and holes)
+        ++complete;
+        pu = std::max(pu, std::abs(one.evaluate(f, b).value(0) - 1));
+      }
+    }
+  }
+  std::printf("[ measure ] %s: %s form, genus %ld, %zu boundary loops, %zu holes, chart independence %.3e, "
+              "partition of unity %.3e on %zu complete samples\n",
+              GetParam(), form.route.c_str(), form.genus, form.boundary_loops, atlas->number_of_singular_neighbourhoods(),
+              worst, pu, complete);
+  EXPECT_LE(worst, 1e-10);
+  // edge collapse leaves thin domain triangles (their knot clouds are small): round-off of the
+  // recurrence grows with their aspect ratio, measured 7e-13 .. 2.4e-12 here
+  EXPECT_LE(pu, 1e-11);
+  EXPECT_GT(complete, 100u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Meshes, RealMeshAnyTopology,
+                         ::testing::Values("closed_g0/cgal_cactus.off", "open/cgal_head.off", "open/cgal_blade.off"));
 
 INSTANTIATE_TEST_SUITE_P(Meshes, RealMesh,
                          ::testing::Values("closed_g1/cgal_pipe.off", "closed_g1/gc_bob_small.off",

@@ -112,13 +112,7 @@ public:
                        const Manifold_splines::Knot_cloud_options& options = Manifold_splines::Knot_cloud_options())
     : tm_(tm), atlas_(atlas), n_(degree), layout_(layout), dms_(degree < 1 ? 1 : (degree > 5 ? 5 : degree))
   {
-    using Manifold_splines::Invalid_input;
-    if(degree < 1 || degree > Manifold_splines::internal::Dms_triangle_set::max_degree)
-      throw Invalid_input("Triangular_bspline_3: degree " + std::to_string(degree) + " out of range [1, 5]");
-    nb_ = Manifold_splines::internal::number_of_multi_indices(n_);
-    K_ = 3 * (n_ + 1);
-    index_mesh();
-    choose_charts();
+    prepare_domain();
     place_clouds(options);
     build_control_layout();
     cps_.assign(number_of_control_points(), Value::Zero());
@@ -132,12 +126,7 @@ public:
     : tm_(tm), atlas_(atlas), n_(degree), layout_(layout), dms_(degree < 1 ? 1 : (degree > 5 ? 5 : degree))
   {
     using Manifold_splines::Invalid_input;
-    if(degree < 1 || degree > Manifold_splines::internal::Dms_triangle_set::max_degree)
-      throw Invalid_input("Triangular_bspline_3: degree " + std::to_string(degree) + " out of range [1, 5]");
-    nb_ = Manifold_splines::internal::number_of_multi_indices(n_);
-    K_ = 3 * (n_ + 1);
-    index_mesh();
-    choose_charts();
+    prepare_domain();
     if(offsets.size() != verts_.size())
       throw Invalid_input("Triangular_bspline_3: " + std::to_string(offsets.size()) + " knot clouds for " +
                           std::to_string(verts_.size()) + " vertices");
@@ -306,6 +295,17 @@ private:
   typedef Manifold_splines::internal::Point2d Point2d;
 
   // ---------------------------------------------------------------- indexing
+  // degree check, mesh indexing and home charts: what both constructors do before the knots
+  void prepare_domain()
+  {
+    if(n_ < 1 || n_ > Manifold_splines::internal::Dms_triangle_set::max_degree)
+      throw Manifold_splines::Invalid_input("Triangular_bspline_3: degree " + std::to_string(n_) + " out of range [1, 5]");
+    nb_ = Manifold_splines::internal::number_of_multi_indices(n_);
+    K_ = 3 * (n_ + 1);
+    index_mesh();
+    choose_charts();
+  }
+
   std::size_t vertex_id(vertex_descriptor v) const { return get(vid_, v); }
   std::size_t face_id(face_descriptor f) const { return get(fid_, f); }
   face_descriptor check_face(face_descriptor f) const
