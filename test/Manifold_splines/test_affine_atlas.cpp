@@ -561,15 +561,21 @@ TEST(Generated, Synthetic_zero_clusters_holes_and_merging)
     const auto st = check_translation_atlas(*atlas, tm, w);
     print("synthetic_merged", rep, st);
   }
-  // a cluster whose 1-ring neighbourhood is not a disk (two vertices at distance 2 make an annulus
-  // around the middle vertex): grown until it is one
+  // a cluster whose 1-ring neighbourhood is not a disk (four vertices around a middle vertex make an
+  // annulus around it): made a disk by filling the enclosed pocket (or, failing that, by growing)
   {
     std::vector<MS::Singular_cluster<Mesh>> z(1);
     z[0].vertices = {vtx(8, 8), vtx(8, 10), vtx(10, 10), vtx(10, 8)};
     MS::One_form_atlas_report rep;
     auto atlas = MS::make_one_form_atlas(tm, w, z, {}, &rep);
     EXPECT_EQ(atlas->number_of_singular_neighbourhoods(), 1u);
-    EXPECT_GE(rep.holes_grown, 1u);
+    EXPECT_GE(rep.holes_grown + rep.holes_filled, 1u);
+    // the vertex enclosed by the four is inside the hole
+    const auto& hole = atlas->singular_neighbourhood(0);
+    bool middle_inside = false;
+    for(auto f : hole.faces)
+      for(auto v : CGAL::vertices_around_face(halfedge(f, tm), tm)) middle_inside = middle_inside || v == vtx(9, 9);
+    EXPECT_TRUE(middle_inside);
     check_translation_atlas(*atlas, tm, w, 200);
   }
 }

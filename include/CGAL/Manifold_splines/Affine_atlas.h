@@ -95,6 +95,7 @@ struct One_form_atlas_report
   std::size_t holes = 0;                       ///< singular neighbourhoods
   std::size_t holes_grown = 0;                 ///< growth steps (a neighbourhood that was not a disk)
   std::size_t holes_merged = 0;                ///< merges of neighbourhoods closer than the separation
+  std::size_t holes_filled = 0;                ///< neighbourhoods made disks by adding enclosed pockets / pinched stars
   std::vector<std::string> hole_events;        ///< one line per growth or merge
   double max_closedness_defect = 0;            ///< max relative `|d1 ω|` outside the holes
   double max_integration_residual = 0;         ///< max relative per-edge residual over the charts
@@ -888,7 +889,17 @@ build_one_form_atlas(std::shared_ptr<const typename Atlas::Index> index, const O
         hf.erase(std::unique(hf.begin(), hf.end()), hf.end());
         // On coarse meshes a ball around a zero cluster often encloses pockets or pinches at a
         // vertex; fill the pockets and the stars of pinched vertices before growing further.
-        if(topo.disk_test(hf) != Face_set_defect::NONE) make_simply_filled(m, hf);
+        if(topo.disk_test(hf) != Face_set_defect::NONE)
+        {
+          const std::size_t before = hf.size();
+          make_simply_filled(m, hf);
+          if(hf.size() != before)
+          {
+            ++rep.holes_filled;
+            rep.hole_events.push_back("cluster " + std::to_string(j) + ": neighbourhood not a disk, " +
+                                      std::to_string(hf.size() - before) + " enclosed or pinched faces added");
+          }
+        }
         const auto d = topo.disk_test(hf);
         if(d == Face_set_defect::NONE && int(hf.size()) < m.nf) { hole_faces[j] = std::move(hf); break; }
         if(seeds[j].rings >= options.max_hole_rings || int(hf.size()) >= m.nf)
