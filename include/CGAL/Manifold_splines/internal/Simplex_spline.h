@@ -68,7 +68,7 @@ public:
   {
     if(order_ == 0) {
       Simplex_jet j;
-      j.v = double(value(mask));
+      j.v = double(value<long double>(mask));
       return j;
     }
     return eval(mask, order_);
@@ -105,79 +105,57 @@ private:
     }
   }
 
-  // One knot per cloud: the highest-index knot of each cloud present first, then the
-  // next-highest ones; the first well-shaped triple is W.
+  // W, one knot per cloud: the highest-index knot of every cloud present. With three clouds these
+  // three form a well-shaped triangle (for the sets V^I_beta it is the beta-triangle itself).
+  // Otherwise the top knots are completed by the remaining knot of largest |det|: a thin W (two
+  // close knots of one cloud and a far one, nearly aligned) amplifies round-off by its aspect ratio
+  // at every level. Ratios of determinants are affine invariant, so this choice (unlike a shape
+  // measure) is the same after any affine map of the knots.
   bool choose_W(std::uint32_t mask, int W[3])
   {
-    int order_list[32];
-    int m = 0;
-    int top[3] = {-1, -1, -1};
     const int nc = (nk_ + kpc_ - 1) / kpc_;
     const std::uint32_t cloud_bits = (1u << kpc_) - 1u;
+    int tops[3];
     int present = 0;
     for(int c = 0; c < nc; ++c) {
       const std::uint32_t bits = (mask >> (c * kpc_)) & cloud_bits;
-      if(bits) {
-        top[c] = 31 - __builtin_clz(bits);
-        ++present;
-      }
+      if(bits) tops[present++] = c * kpc_ + 31 - __builtin_clz(bits);
     }
     if(present == 3) {
-      // the three top knots; the clouds are in generic position (validated), so this W is a proper
-      // triangle, and for the sets V^I_beta it is the beta-triangle itself
-      W[0] = top[0];
-      W[1] = kpc_ + top[1];
-      W[2] = 2 * kpc_ + top[2];
+      W[0] = tops[0];
+      W[1] = tops[1];
+      W[2] = tops[2];
+      // the clouds are in generic position (validated), so this W is a proper triangle
       if(det3(local_[W[0]], local_[W[1]], local_[W[2]]) != 0) return true;
     }
-    // interleave clouds by decreasing index below their top knot
-    for(int depth = 0; depth < kpc_; ++depth)
-      for(int c = 0; c < nc; ++c) {
-        if(top[c] < 0) continue;
-        int seen = 0;
-        for(int r = top[c]; r >= 0; --r) {
-          const int k = c * kpc_ + r;
-          if(mask >> k & 1u) {
-            if(seen == depth) { order_list[m++] = k; break; }
-            ++seen;
-          }
-        }
-      }
-    // Otherwise keep the top knots and complete them with the remaining knot of largest |det|.
-    // A thin W (two close knots of one cloud and a far one, nearly aligned) amplifies round-off by
-    // its aspect ratio at every level of the recurrence. Ratios of determinants are affine
-    // invariant, so this choice (unlike a shape measure) is the same after any affine map of the
-    // knots, which keeps evaluation affine invariant to round-off.
-    {
-      int best[3] = {-1, -1, -1};
-      double best_det = 0;
-      auto consider = [&](int a, int b, int c) {
-        const double d = std::abs(det3(local_[a], local_[b], local_[c]));
-        if(d > best_det) { best_det = d; best[0] = a; best[1] = b; best[2] = c; }
-      };
-      if(present == 2) {
-        for(int i = 2; i < m; ++i) consider(order_list[0], order_list[1], order_list[i]);
-      } else {
-        for(int a = 0; a < m; ++a)
-          for(int b = a + 1; b < m; ++b)
-            for(int c = b + 1; c < m; ++c) consider(order_list[a], order_list[b], order_list[c]);
-      }
-      if(best_det > 0) {
-        W[0] = best[0]; W[1] = best[1]; W[2] = best[2];
-        if(orientation(global_[W[0]], global_[W[1]], global_[W[2]]) != 0) return true;
-      }
+    double best_det = 0;
+    auto consider = [&](int a, int b, int c) {
+      const double d = std::abs(det3(local_[a], local_[b], local_[c]));
+      if(d > best_det) { best_det = d; W[0] = a; W[1] = b; W[2] = c; }
+    };
+    if(present == 2) {
+      const std::uint32_t rest = mask & ~((1u << tops[0]) | (1u << tops[1]));
+      for(std::uint32_t bits = rest; bits; bits &= bits - 1) consider(tops[0], tops[1], __builtin_ctz(bits));
+    } else {
+      int ids[32], m = 0;
+      for(std::uint32_t bits = mask; bits; bits &= bits - 1) ids[m++] = __builtin_ctz(bits);
+      for(int a = 0; a < m; ++a)
+        for(int b = a + 1; b < m; ++b)
+          for(int c = b + 1; c < m; ++c) consider(ids[a], ids[b], ids[c]);
     }
-    // no well-shaped triple: any exactly non-degenerate one is still correct
+    if(best_det > 0 && orientation(global_[W[0]], global_[W[1]], global_[W[2]]) != 0) return true;
+    // no triple that is non-degenerate in floating point: any exactly non-degenerate one is correct
+    int ids[32], m = 0;
+    for(std::uint32_t bits = mask; bits; bits &= bits - 1) ids[m++] = __builtin_ctz(bits);
     for(int a = 0; a < m; ++a)
       for(int b = a + 1; b < m; ++b)
         for(int c = b + 1; c < m; ++c)
-          if(orientation(global_[order_list[a]], global_[order_list[b]], global_[order_list[c]]) != 0) {
-            W[0] = order_list[a]; W[1] = order_list[b]; W[2] = order_list[c];
+          if(orientation(global_[ids[a]], global_[ids[b]], global_[ids[c]]) != 0) {
+            W[0] = ids[a]; W[1] = ids[b]; W[2] = ids[c];
             return true;
           }
     return false; // all knots collinear: a line measure, zero off that line
   }
-
 
   // bounding-box rejection and base case shared by both recursions; returns true when `out` is final
   bool leaf_or_outside(std::uint32_t mask, double& out)
@@ -185,7 +163,9 @@ private:
     out = 0;
     // the support is conv(S): strictly outside its bounding box the value is zero
     if((mask & ~left_) == 0 || (mask & ~right_) == 0 || (mask & ~below_) == 0 || (mask & ~above_) == 0) return true;
-    if(__builtin_popcount(mask) != 3) return false;
+    // exactly three knots? (clear the two lowest bits; one bit must remain)
+    const std::uint32_t r2 = mask & (mask - 1) & ((mask & (mask - 1)) - 1);
+    if(r2 == 0 || (r2 & (r2 - 1)) != 0) return false;
     int ids[3];
     std::uint32_t bits = mask;
     for(int i = 0; i < 3; ++i, bits &= bits - 1) ids[i] = __builtin_ctz(bits);
@@ -200,9 +180,10 @@ private:
 
   // The value recursion runs in extended precision (x87 long double on x86-64: 64-bit mantissa):
   // sets with knots of only one or two clouds have thin W triangles whose barycentric coordinates
-  // reach ~edge/cloud radius, and at degree 4 double precision loses ~1e-12 in them.
-  typedef long double Real;
-
+  // reach ~edge/cloud radius; in double precision degree 4 loses ~1e-12 (affine-map drift 1.4e-12
+  // vs 1.3e-14 extended) and cubic manifold splines on real charts miss partition of unity at 1e-12.
+  // Double would be ~15 % faster on the full path.
+  template <class Real>
   Real value(std::uint32_t mask)
   {
     std::uint32_t h = (mask * 2654435761u) >> (32 - table_bits);
@@ -226,7 +207,8 @@ private:
         const Real det = e1x * e2y - e1y * e2x;
         const Real l1 = (xrx * e2y - xry * e2x) / det, l2 = (e1x * xry - e1y * xrx) / det;
         const Real l0 = 1 - l1 - l2;
-        r = l0 * value(mask & ~(1u << W[0])) + l1 * value(mask & ~(1u << W[1])) + l2 * value(mask & ~(1u << W[2]));
+        r = l0 * value<Real>(mask & ~(1u << W[0])) + l1 * value<Real>(mask & ~(1u << W[1])) +
+            l2 * value<Real>(mask & ~(1u << W[2]));
       }
     }
     // insert after the recursion (which may have filled the slot found before)
