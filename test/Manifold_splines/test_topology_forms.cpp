@@ -336,7 +336,9 @@ TEST(GeneratedTorus, Conjugation_defect_decreases_under_refinement)
     const double d = hf.conjugation_defect();
     std::printf("torus %dx%d: |L^2+I|_max = %.5g\n", 20 * k, 10 * k, d);
     EXPECT_LT(d, prev);
-    if(k > 1) EXPECT_LT(d, 0.5 * prev); // roughly ×4 per halving on a smooth surface
+    if(k > 1) {
+      EXPECT_LT(d, 0.5 * prev); // roughly ×4 per halving on a smooth surface
+    }
     prev = d;
   }
 }

@@ -236,7 +236,7 @@ struct Tree_cotree
       dual_depth.assign(nd, -1);
       for(int root = 0; root < nd; ++root)
       {
-        if(dual_depth[root] >= 0 || tree_adj[root].empty() && !(root < nf)) continue;
+        if(dual_depth[root] >= 0 || (tree_adj[root].empty() && !(root < nf))) continue;
         dual_depth[root] = 0;
         std::deque<int> q{root};
         while(!q.empty())
