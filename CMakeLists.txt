@@ -33,6 +33,13 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 include(CGAL_Eigen3_support)
 find_package(Boost 1.74 REQUIRED)
 
+# Optional: CHOLMOD (Debian libsuitesparse-dev) for the factorization of large cotan Laplacians.
+option(MANIFOLD_SPLINES_WITH_CHOLMOD "Use CHOLMOD's supernodal Cholesky for large meshes when found" ON)
+if(MANIFOLD_SPLINES_WITH_CHOLMOD)
+  find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse)
+  find_library(CHOLMOD_LIBRARY cholmod)
+endif()
+
 # ---- the header-only library target
 add_library(Manifold_splines INTERFACE)
 add_library(CGAL::Manifold_splines ALIAS Manifold_splines)
@@ -41,6 +48,12 @@ target_include_directories(Manifold_splines INTERFACE
   $<INSTALL_INTERFACE:include>)
 target_compile_features(Manifold_splines INTERFACE cxx_std_17)
 target_link_libraries(Manifold_splines INTERFACE CGAL::CGAL CGAL::Eigen3_support)
+if(MANIFOLD_SPLINES_WITH_CHOLMOD AND CHOLMOD_INCLUDE_DIR AND CHOLMOD_LIBRARY)
+  message(STATUS "CHOLMOD found: large Laplacians use the supernodal factorization")
+  target_include_directories(Manifold_splines INTERFACE ${CHOLMOD_INCLUDE_DIR})
+  target_link_libraries(Manifold_splines INTERFACE ${CHOLMOD_LIBRARY})
+  target_compile_definitions(Manifold_splines INTERFACE CGAL_MANIFOLD_SPLINES_HAS_CHOLMOD)
+endif()
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)

@@ -3,7 +3,8 @@
 # (run as root on a fresh machine; a no-op when they are present).
 set -euo pipefail
 packages="build-essential cmake ccache libcgal-dev libcgal-demo libeigen3-dev libgmp-dev libmpfr-dev
-          libboost-dev libboost-graph-dev nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev libosd-dev"
+          libboost-dev libboost-graph-dev nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev libosd-dev
+          libsuitesparse-dev libopenblas0-pthread"
 missing=""
 for p in $packages; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"

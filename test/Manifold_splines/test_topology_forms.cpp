@@ -457,6 +457,37 @@ TEST(GeneratedGenus2, Solver_is_a_template_parameter)
   EXPECT_LT(b.harmonic_basis().coclosedness_residual(), 1e-10);
 }
 
+// The default solver picks CHOLMOD's supernodal factorization above a size threshold (when built with
+// CHOLMOD); forced on a small mesh it must give the same forms as the simplicial LDLT.
+struct Always_supernodal : MS::Size_adaptive_laplacian_solver
+{
+  Always_supernodal() : MS::Size_adaptive_laplacian_solver(0) {}
+};
+struct Never_supernodal : MS::Size_adaptive_laplacian_solver
+{
+  Never_supernodal() : MS::Size_adaptive_laplacian_solver(std::size_t(-1)) {}
+};
+
+TEST(GeneratedGenus2, Size_adaptive_solver_backends_agree)
+{
+  const Mesh tm = to_mesh<Mesh>(genus2(24, 12));
+  CGAL::Holomorphic_one_form<Mesh, CGAL::Default, CGAL::Default, Never_supernodal> a(tm);
+  CGAL::Holomorphic_one_form<Mesh, CGAL::Default, CGAL::Default, Always_supernodal> b(tm);
+  EXPECT_LT((a.period_matrix() - b.period_matrix()).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT(b.harmonic_basis().coclosedness_residual(), 1e-10);
+  Always_supernodal s;
+  CGAL::Eigen_sparse_matrix<double> A(2, 2);
+  A.set_coef(0, 0, 2, true);
+  A.set_coef(1, 1, 3, true);
+  double D;
+  ASSERT_TRUE(s.factor(A, D));
+#ifdef CGAL_MANIFOLD_SPLINES_HAS_CHOLMOD
+  EXPECT_STREQ(s.backend(), "cholmod_supernodal");
+#else
+  EXPECT_STREQ(s.backend(), "simplicial_ldlt");
+#endif
+}
+
 // --------------------------------------------------------------------------------- boundary, genus 0
 
 TEST(GeneratedDisk, No_form_needed)

@@ -15,6 +15,15 @@
 
 #include <CGAL/Default.h>
 #include <CGAL/Eigen_solver_traits.h>
+#include <CGAL/Eigen_matrix.h>
+#include <CGAL/Eigen_vector.h>
+
+#include <Eigen/SparseCholesky>
+#ifdef CGAL_MANIFOLD_SPLINES_HAS_CHOLMOD
+#include <Eigen/CholmodSupport>
+#endif
+
+#include <memory>
 #include <CGAL/Eigen_sparse_matrix.h>
 #include <CGAL/Eigen_vector.h>
 
@@ -28,9 +37,70 @@ namespace CGAL {
 namespace Manifold_splines {
 
 /// \ingroup PkgManifoldSplinesRef
-/// The default sparse solver: Eigen's simplicial LDLᵀ through CGAL's solver traits.
-using Default_laplacian_solver =
-  CGAL::Eigen_solver_traits<Eigen::SimplicialLDLT<CGAL::Eigen_sparse_matrix<double>::EigenType>>;
+/// A model of `SparseLinearAlgebraTraits_d` (the `factor()` / `linear_solver()` part) for the
+/// symmetric positive definite cotan Laplacian that picks the factorization by size: Eigen's
+/// simplicial LDLᵀ below `threshold` unknowns (fastest there), CHOLMOD's supernodal Cholesky above
+/// it when the package is built with CHOLMOD (`CGAL_MANIFOLD_SPLINES_HAS_CHOLMOD`, Debian
+/// `libsuitesparse-dev`; measured: 1.07M faces, 29 s LDLᵀ vs 2 s supernodal with OpenBLAS).
+/// Without CHOLMOD it is always LDLᵀ.
+class Size_adaptive_laplacian_solver
+{
+public:
+  typedef CGAL::Eigen_sparse_matrix<double> Matrix;
+  typedef CGAL::Eigen_vector<double> Vector;
+  typedef double NT;
+
+  explicit Size_adaptive_laplacian_solver(std::size_t threshold = 60000) : threshold_(threshold) {}
+  Size_adaptive_laplacian_solver(const Size_adaptive_laplacian_solver& o) : threshold_(o.threshold_) {}
+  Size_adaptive_laplacian_solver(Size_adaptive_laplacian_solver&& o) noexcept : threshold_(o.threshold_) {}
+
+  /// factors `A` (kept by reference: it must outlive the solves)
+  bool factor(const Matrix& A, NT& D)
+  {
+    D = 1;
+    const Matrix::EigenType& M = A.eigen_object();
+#ifdef CGAL_MANIFOLD_SPLINES_HAS_CHOLMOD
+    if(std::size_t(M.rows()) >= threshold_) {
+      supernodal_ = true;
+      cholmod_ = std::make_unique<Eigen::CholmodSupernodalLLT<Matrix::EigenType>>();
+      cholmod_->compute(M);
+      return cholmod_->info() == Eigen::Success;
+    }
+#endif
+    supernodal_ = false;
+    ldlt_ = std::make_unique<Eigen::SimplicialLDLT<Matrix::EigenType>>();
+    ldlt_->compute(M);
+    return ldlt_->info() == Eigen::Success;
+  }
+  /// solves with the factorization of the last `factor()`
+  bool linear_solver(const Vector& B, Vector& X)
+  {
+#ifdef CGAL_MANIFOLD_SPLINES_HAS_CHOLMOD
+    if(supernodal_) {
+      X = cholmod_->solve(B);
+      return cholmod_->info() == Eigen::Success;
+    }
+#endif
+    if(!ldlt_) return false;
+    X = ldlt_->solve(B);
+    return ldlt_->info() == Eigen::Success;
+  }
+  /// "cholmod_supernodal" or "simplicial_ldlt": what the last `factor()` used
+  const char* backend() const { return supernodal_ ? "cholmod_supernodal" : "simplicial_ldlt"; }
+
+private:
+  std::size_t threshold_;
+  bool supernodal_ = false;
+  std::unique_ptr<Eigen::SimplicialLDLT<Matrix::EigenType>> ldlt_;
+#ifdef CGAL_MANIFOLD_SPLINES_HAS_CHOLMOD
+  std::unique_ptr<Eigen::CholmodSupernodalLLT<Matrix::EigenType>> cholmod_;
+#endif
+};
+
+/// \ingroup PkgManifoldSplinesRef
+/// The default sparse solver: `Size_adaptive_laplacian_solver` (Eigen simplicial LDLᵀ, CHOLMOD
+/// supernodal for large meshes when available).
+using Default_laplacian_solver = Size_adaptive_laplacian_solver;
 
 /// \ingroup PkgManifoldSplinesRef
 /// Which discrete Hodge star `⋆1` the harmonic forms are harmonic for.
