@@ -18,6 +18,7 @@
 #include <memory>
 #include <numeric>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace ms_tool {
@@ -31,6 +32,10 @@ struct One_form_options
   std::vector<double> coefficients;
   int hole_rings = 2;
   bool allow_spurious = false;
+  /// local refinement repair when spurious clusters remain: rounds (0: off), rings, keep the form
+  int refine_rounds = 3;
+  int refine_rings = 1;
+  bool refine_reselect = false;
 };
 
 namespace one_form_detail {
@@ -178,6 +183,19 @@ inline nlohmann::json zeros_json(const std::vector<MS::Zero_cluster>& cl)
   return z;
 }
 
+/// The local refinement report as JSON (one entry per computation, round 0 on the input).
+inline nlohmann::json refinement_json(const MS::Local_refinement_report& r)
+{
+  nlohmann::json a = nlohmann::json::array();
+  for(const auto& x : r.rounds)
+    a.push_back({{"vertices", x.vertices}, {"faces", x.faces}, {"spurious_clusters_found", x.spurious_found},
+                 {"spurious_clusters_left_before_intrinsic_delaunay", x.spurious_left_before_intrinsic_delaunay},
+                 {"spurious_clusters_left", x.spurious_left}, {"clusters", x.clusters},
+                 {"intrinsic_delaunay", x.intrinsic_delaunay}, {"zero_check_passed", x.valid},
+                 {"faces_marked", x.faces_marked}, {"faces_split", x.faces_split}, {"seconds", x.seconds}});
+  return a;
+}
+
 inline MS::IO::Attributed_mesh zeros_mesh(const std::vector<MS::Zero_cluster>& cl)
 {
   MS::IO::Attributed_mesh z;
@@ -235,12 +253,27 @@ inline int run_one_form(const One_form_options& o)
     ho.validate_input = false; // done by read_triangle_mesh
     ho.throw_on_failed_zero_check = false;
     if(!o.coefficients.empty()) { ho.selection = MS::Form_selection::USER_COEFFICIENTS; ho.coefficients = o.coefficients; }
-    CGAL::Holomorphic_one_form<Mesh> hf(tm, ho);
+    static_assert(std::is_same<Mesh, CGAL::Locally_refined_mesh>::value, "the refined form has the type of the direct one");
+    auto direct = std::make_unique<CGAL::Holomorphic_one_form<Mesh>>(tm, ho);
+    std::unique_ptr<CGAL::Locally_refined_one_form<CGAL::Holomorphic_one_form<Mesh>>> refined;
+    MS::Local_refinement_options ro;
+    ro.max_rounds = o.refine_rounds;
+    ro.rings = o.refine_rings;
+    ro.keep_form = !o.refine_reselect;
+    if(!direct->zeros().is_valid() && o.refine_rounds > 0)
+    {
+      timer.stage("holomorphic_one_form");
+      std::cerr << "  " << direct->zeros().spurious_clusters_left() << " spurious zero cluster(s) left: local refinement\n";
+      refined = std::make_unique<CGAL::Locally_refined_one_form<CGAL::Holomorphic_one_form<Mesh>>>(
+        CGAL::refine_until_zeros_are_valid(tm, ho, ro));
+      timer.stage("local_refinement");
+    }
+    const auto& hf = refined ? *refined->form : *direct;
     const auto& t = hf.timings();
     timings["indexing"] = t.indexing; timings["tree_cotree"] = t.homology; timings["assembly"] = t.assembly;
     timings["factorization"] = t.factorization; timings["harmonic_solves"] = t.harmonic_solves;
     timings["conjugate"] = t.conjugate; timings["selection"] = t.selection; timings["zeros"] = t.zeros;
-    timer.stage("holomorphic_one_form");
+    if(!refined) timer.stage("holomorphic_one_form");
     const auto& z = hf.zeros();
     report["route"] = "holomorphic";
     report["closedness_residual_max"] = std::max(hf.harmonic_basis().closedness_residual(), hf.conjugate_closedness_residual());
@@ -262,11 +295,18 @@ inline int run_one_form(const One_form_options& o)
     clusters = z.clusters();
     report["zero_multiplicity_total"] = z.multiplicity_total();
     report["expected_zero_total"] = 2 * g - 2;
-    report["spurious_clusters_found"] = hf.spurious_clusters_found_initially();
-    report["spurious_clusters_left_before_intrinsic_delaunay"] = hf.spurious_clusters_before_repair();
+    report["spurious_clusters_found"] = direct->spurious_clusters_found_initially();
+    report["spurious_clusters_left_before_intrinsic_delaunay"] = direct->spurious_clusters_before_repair();
+    report["spurious_clusters_left_before_refinement"] = direct->zeros().spurious_clusters_left();
     report["repaired_with_intrinsic_delaunay"] = hf.repaired_with_intrinsic_delaunay();
     report["spurious_clusters_merged"] = z.spurious_clusters_merged();
     report["spurious_clusters_left"] = z.spurious_clusters_left();
+    report["refinement_rounds"] = refined ? refined->report.refinement_rounds() : 0;
+    report["refined_faces"] = refined ? std::size_t(refined->mesh->number_of_faces()) : std::size_t(num_faces(tm));
+    report["refined_vertices"] = refined ? std::size_t(refined->mesh->number_of_vertices()) : std::size_t(num_vertices(tm));
+    if(refined) report["local_refinement"] = refinement_json(refined->report);
+    if(refined) report["refinement_chosen_round"] = refined->report.chosen_round;
+    if(refined) timings["local_refinement"] = refined->report.seconds;
     report["flipped_faces"] = z.number_of_flipped_faces();
     report["flipped_faces_outside_zeros"] = z.flipped_faces_outside_zeros();
     report["laplacian_weights"] = hf.harmonic_basis().laplacian_weights() == MS::Laplacian_weights::COTAN ? "cotan" : "intrinsic_delaunay";
@@ -318,13 +358,28 @@ inline int run_one_form(const One_form_options& o)
     ho.homology.tree = o.trees == "bfs" ? MS::Generator_tree::BREADTH_FIRST : MS::Generator_tree::SHORTEST_PATH;
     ho.validate_input = false;
     ho.throw_on_failed_zero_check = false;
-    CGAL::Double_cover_one_form<Mesh> dc(tm, ho);
+    auto direct = std::make_unique<CGAL::Double_cover_one_form<Mesh>>(tm, ho);
+    std::unique_ptr<CGAL::Locally_refined_one_form<CGAL::Double_cover_one_form<Mesh>>> refined;
+    MS::Local_refinement_options ro;
+    ro.max_rounds = o.refine_rounds;
+    ro.rings = o.refine_rings;
+    ro.keep_form = !o.refine_reselect;
+    if(!direct->cover_form().zeros().is_valid() && o.refine_rounds > 0)
+    {
+      timer.stage("double_cover_one_form");
+      std::cerr << "  " << direct->cover_form().zeros().spurious_clusters_left()
+                << " spurious zero cluster(s) left on the double cover: local refinement\n";
+      refined = std::make_unique<CGAL::Locally_refined_one_form<CGAL::Double_cover_one_form<Mesh>>>(
+        CGAL::refine_double_cover_until_zeros_are_valid(tm, ho, ro));
+      timer.stage("local_refinement");
+    }
+    const auto& dc = refined ? *refined->form : *direct;
     const auto& hf = dc.cover_form();
     const auto& t = hf.timings();
     timings["indexing"] = t.indexing; timings["tree_cotree"] = t.homology; timings["assembly"] = t.assembly;
     timings["factorization"] = t.factorization; timings["harmonic_solves"] = t.harmonic_solves;
     timings["conjugate"] = t.conjugate; timings["selection"] = t.selection; timings["zeros"] = t.zeros; timings["repair"] = t.repair;
-    timer.stage("double_cover_one_form");
+    if(!refined) timer.stage("double_cover_one_form");
     const auto& z = hf.zeros();
     report["route"] = "double_cover";
     report["cover_genus"] = dc.cover_genus();
@@ -336,9 +391,17 @@ inline int run_one_form(const One_form_options& o)
     clusters = dc.zeros();
     report["zero_multiplicity_total"] = 0.5 * double(dc.twice_zero_multiplicity_total());
     report["expected_zero_total"] = 2 * g - 2 + long(b);
-    report["spurious_clusters_found"] = hf.spurious_clusters_found_initially();
+    report["spurious_clusters_found"] = direct->cover_form().spurious_clusters_found_initially();
+    report["spurious_clusters_left_before_intrinsic_delaunay"] = direct->cover_form().spurious_clusters_before_repair();
+    report["spurious_clusters_left_before_refinement"] = direct->cover_form().zeros().spurious_clusters_left();
     report["spurious_clusters_left"] = z.spurious_clusters_left();
     report["repaired_with_intrinsic_delaunay"] = hf.repaired_with_intrinsic_delaunay();
+    report["refinement_rounds"] = refined ? refined->report.refinement_rounds() : 0;
+    report["refined_faces"] = refined ? std::size_t(refined->mesh->number_of_faces()) : std::size_t(num_faces(tm));
+    report["refined_vertices"] = refined ? std::size_t(refined->mesh->number_of_vertices()) : std::size_t(num_vertices(tm));
+    if(refined) report["local_refinement"] = refinement_json(refined->report);
+    if(refined) report["refinement_chosen_round"] = refined->report.chosen_round;
+    if(refined) timings["local_refinement"] = refined->report.seconds;
     report["flipped_faces_outside_zeros"] = z.flipped_faces_outside_zeros();
     report["zero_multiplicity_note"] = "multiplicities are orders on the double cover; boundary zeros count 1/2 on the surface";
     check_passed = z.is_valid();
@@ -410,6 +473,14 @@ inline void register_one_form_command(CLI::App& app, std::function<int()>& actio
   c->add_option("--coefficients", o->coefficients, "2g real coefficients of the form in the basis phi_k (instead of the energy minimum)");
   c->add_option("--hole-rings", o->hole_rings, "genus 0: vertex rings removed around each pole")->check(CLI::Range(1, 50));
   c->add_flag("--allow-spurious", o->allow_spurious, "exit 0 even when spurious zero clusters remain (report only)");
+  c->add_option("--refine-rounds", o->refine_rounds,
+                "local refinement repair when spurious zero clusters remain after the other repairs: at most this "
+                "many rounds of 1->4 splits around them (0: off); the outputs are then on the refined mesh")
+    ->check(CLI::Range(0, 8));
+  c->add_option("--refine-rings", o->refine_rings, "local refinement: further vertex rings split around each spurious cluster")
+    ->check(CLI::Range(0, 10));
+  c->add_flag("--refine-reselect", o->refine_reselect,
+              "local refinement: choose the form again by energy on the refined mesh (default: keep the input's form)");
   c->callback([o, &action] { action = [o] { return run_one_form(*o); }; });
 }
 

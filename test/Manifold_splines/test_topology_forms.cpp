@@ -19,6 +19,7 @@
 #include <cmath>
 #include <complex>
 #include <cstdio>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -422,6 +423,97 @@ TEST(GeneratedGenus2, Deterministic_and_user_coefficients)
   EXPECT_THROW(CGAL::Holomorphic_one_form<Mesh>(tm, o), MS::Invalid_input);
 }
 
+TEST(GeneratedGenus2, Real_part_class_selects_the_same_form)
+{
+  const Mesh tm = to_mesh<Mesh>(genus2(24, 12));
+  CGAL::Holomorphic_one_form<Mesh> a(tm);
+  const auto& m = a.shared_index()->mesh;
+  std::map<std::pair<std::size_t, std::size_t>, double> re;
+  for(int e = 0; e < m.ne; ++e)
+  {
+    re[{std::size_t(m.source(2 * e)), std::size_t(m.target(2 * e))}] = a.omega_values()[e].real();
+    re[{std::size_t(m.target(2 * e)), std::size_t(m.source(2 * e))}] = -a.omega_values()[e].real();
+  }
+  MS::Holomorphic_one_form_options o;
+  o.selection = MS::Form_selection::REAL_PART_CLASS;
+  o.real_part_class = [&](std::size_t s, std::size_t t) { return re.at({s, t}); };
+  o.throw_on_failed_zero_check = false;
+  CGAL::Holomorphic_one_form<Mesh> b(tm, o);
+  // the same form up to the gauge (a rotation of the order of the conjugation defect, and the scale)
+  const Eigen::VectorXcd& wa = a.omega_values();
+  const Eigen::VectorXcd& wb = b.omega_values();
+  const std::complex<double> k = wa.dot(wb) / wa.squaredNorm(); // wb ≈ k wa
+  const double rel = (wb - k * wa).norm() / wb.norm();
+  std::printf("real part class: relative difference %.3g, |k| = %.6f, arg k = %.3g\n", rel, std::abs(k), std::arg(k));
+  EXPECT_LT(rel, 0.05);
+  EXPECT_EQ(a.zeros().number_of_clusters(), b.zeros().number_of_clusters());
+  EXPECT_EQ(b.zeros().multiplicity_total(), 2);
+  o.real_part_class = nullptr;
+  EXPECT_THROW((CGAL::Holomorphic_one_form<Mesh>{tm, o}), MS::Invalid_input);
+}
+
+TEST(GeneratedGenus2, Local_refinement_is_conforming_and_keeps_provenance)
+{
+  const Soup s = genus2(24, 12);
+  MS::internal::Refinable_soup r;
+  r.init(s.p, s.f);
+  std::vector<char> marked(s.f.size(), 0);
+  for(std::size_t f = 0; f < s.f.size(); f += 7) marked[f] = 1;
+  const std::size_t reds = r.refine(marked);
+  EXPECT_GE(reds, std::size_t(std::count(marked.begin(), marked.end(), char(1))));
+  const std::size_t once = r.tris.size();
+  r.refine(std::vector<char>(r.tris.size(), 0)); // nothing marked: unchanged
+  EXPECT_EQ(r.tris.size(), once);
+  std::vector<char> some(r.tris.size(), 0);
+  some[3] = some[100] = 1;
+  r.refine(some);
+  Soup t{r.points, r.tris};
+  const Mesh tm = to_mesh<Mesh>(t);
+  EXPECT_TRUE(CGAL::is_closed(tm));
+  CGAL::Homology_basis<Mesh> hb(tm);
+  EXPECT_EQ(hb.genus(), 2);
+  // areas: the refined faces of an input face tile it; their corners' barycentric coordinates agree with their points
+  auto area = [](const std::array<double, 3>& a, const std::array<double, 3>& b, const std::array<double, 3>& c) {
+    const Eigen::Vector3d u(b[0] - a[0], b[1] - a[1], b[2] - a[2]), v(c[0] - a[0], c[1] - a[1], c[2] - a[2]);
+    return 0.5 * u.cross(v).norm();
+  };
+  std::vector<double> sum(s.f.size(), 0.);
+  double worst = 0;
+  for(std::size_t f = 0; f < r.tris.size(); ++f)
+  {
+    const int p = r.parent[f];
+    ASSERT_GE(p, 0);
+    ASSERT_LT(p, int(s.f.size()));
+    sum[p] += area(r.points[r.tris[f][0]], r.points[r.tris[f][1]], r.points[r.tris[f][2]]);
+    for(int k = 0; k < 3; ++k)
+      for(int d = 0; d < 3; ++d)
+      {
+        double x = 0;
+        for(int i = 0; i < 3; ++i) x += r.bary[f][k][i] * s.p[s.f[p][i]][d];
+        worst = std::max(worst, std::abs(x - r.points[r.tris[f][k]][d]));
+      }
+  }
+  EXPECT_LT(worst, 1e-12);
+  for(std::size_t f = 0; f < s.f.size(); ++f)
+    EXPECT_NEAR(sum[f], area(s.p[s.f[f][0]], s.p[s.f[f][1]], s.p[s.f[f][2]]), 1e-12);
+  for(std::size_t v = 0; v < s.p.size(); ++v) EXPECT_EQ(r.points[v], s.p[v]); // input vertices first
+}
+
+TEST(GeneratedGenus2, Local_refinement_repair_leaves_valid_input_alone)
+{
+  const Mesh tm = to_mesh<Mesh>(genus2(40, 20));
+  CGAL::Holomorphic_one_form<Mesh> direct(tm);
+  ASSERT_TRUE(direct.zeros().is_valid());
+  const auto r = CGAL::refine_until_zeros_are_valid(tm);
+  EXPECT_EQ(r.report.refinement_rounds(), 0);
+  EXPECT_TRUE(r.report.valid());
+  EXPECT_EQ(r.mesh->number_of_faces(), num_faces(tm));
+  EXPECT_EQ(r.face_origin.size(), num_faces(tm));
+  // round 0 is the direct computation on an identically numbered copy
+  EXPECT_LT((r.form->omega_values() - direct.omega_values()).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_EQ(r.form->zeros().number_of_clusters(), direct.zeros().number_of_clusters());
+}
+
 TEST(GeneratedGenus2, Mesh_types_and_kernels_agree)
 {
   const Soup s = genus2(24, 12);
@@ -659,7 +751,8 @@ INSTANTIATE_TEST_SUITE_P(
   });
 
 // Meshes on which spurious flip pairs survive the implemented repairs (merging into a neighbouring
-// zero, other combinations): the failure must be loud (Numerical_failure) and fully reported.
+// zero, other combinations, intrinsic Delaunay weights, local refinement): the failure must be loud
+// (Numerical_failure) and fully reported.
 class RealMeshSpuriousLeft : public ::testing::TestWithParam<std::pair<const char*, int>> {};
 
 TEST_P(RealMeshSpuriousLeft, Failure_is_loud_and_reported)
@@ -688,6 +781,37 @@ TEST_P(RealMeshSpuriousLeft, Failure_is_loud_and_reported)
               std::max(hf.harmonic_basis().closedness_residual(), hf.conjugate_closedness_residual()),
               hf.harmonic_basis().coclosedness_residual(), hf.timings(), z.spurious_clusters_found(),
               z.spurious_clusters_merged(), z.spurious_clusters_left(), z.number_of_flipped_faces());
+  // the local refinement repair does not fix this mesh either (measured: the spurious clusters
+  // crowd the region of small |ω| around the two nearby zeros, and new flip pairs appear as the old
+  // ones are refined away): the failure stays loud, and every round is reported
+  EXPECT_THROW(CGAL::refine_until_zeros_are_valid(tm), MS::Numerical_failure);
+  const auto r = CGAL::refine_until_zeros_are_valid(tm, o);
+  const MS::Local_refinement_options ro;
+  ASSERT_EQ(r.report.refinement_rounds(), ro.max_rounds);
+  EXPECT_FALSE(r.report.valid());
+  EXPECT_FALSE(r.form->zeros().is_valid());
+  EXPECT_GT(r.report.spurious_clusters_left(), 0);
+  EXPECT_EQ(r.report.rounds[0].faces, num_faces(tm));
+  EXPECT_EQ(r.report.rounds[0].spurious_found, hf.spurious_clusters_found_initially());
+  EXPECT_EQ(r.report.rounds[0].spurious_left, z.spurious_clusters_left());
+  for(std::size_t i = 1; i < r.report.rounds.size(); ++i) EXPECT_GT(r.report.rounds[i].faces, r.report.rounds[i - 1].faces);
+  // the round with the fewest spurious clusters left is returned (never worse than no refinement)
+  ASSERT_LT(r.report.chosen_round, r.report.rounds.size());
+  for(const auto& x : r.report.rounds) EXPECT_LE(r.report.spurious_clusters_left(), x.spurious_left);
+  EXPECT_LE(r.report.spurious_clusters_left(), z.spurious_clusters_left());
+  EXPECT_EQ(r.mesh->number_of_faces(), r.report.rounds[r.report.chosen_round].faces);
+  EXPECT_EQ(r.face_origin.size(), r.mesh->number_of_faces());
+  EXPECT_EQ(r.form->zeros().spurious_clusters_left(), r.report.spurious_clusters_left());
+  const auto& rz = r.form->zeros();
+  // the identity of §2.2 holds unless image faces are degenerate (measured: 2 degenerate faces on the
+  // third round, where an edge value vanishes exactly); they are singular and inside the clusters
+  if(rz.number_of_degenerate_faces() == 0)
+  {
+    EXPECT_EQ(rz.winding_excess() + rz.number_of_flipped_faces(), 2 * g - 2);
+  }
+  EXPECT_EQ(rz.flipped_faces_outside_zeros(), 0);
+  std::printf("femur local refinement: degenerate image faces on the kept round %d\n", rz.number_of_degenerate_faces());
+  std::printf("femur local refinement: %s (%.3f s)\n", r.report.summary().c_str(), r.report.seconds);
 }
 
 INSTANTIATE_TEST_SUITE_P(RealMesh, RealMeshSpuriousLeft,
@@ -758,8 +882,30 @@ TEST_P(RealMeshOpen, Homology_and_harmonic_basis)
   }
   else
   {
-    EXPECT_FALSE(cz.is_valid()); // known: 2 spurious clusters survive the repairs (reported)
+    // 2 spurious clusters survive the first repairs (loud failure of the direct computation) ...
+    EXPECT_FALSE(cz.is_valid());
+    EXPECT_GT(cz.spurious_clusters_left(), 0);
     EXPECT_THROW(CGAL::Double_cover_one_form<Mesh>{tm}, MS::Numerical_failure);
+    // ... and the local refinement repair removes them: the §2.4b invariants on the refined surface
+    const auto r = CGAL::refine_double_cover_until_zeros_are_valid(tm);
+    ASSERT_TRUE(r.report.valid());
+    EXPECT_GE(r.report.refinement_rounds(), 1);
+    EXPECT_EQ(r.report.chosen_round, r.report.rounds.size() - 1);
+    EXPECT_EQ(r.report.rounds[0].spurious_left, cz.spurious_clusters_left());
+    EXPECT_EQ(r.report.spurious_clusters_left(), 0);
+    const auto& rdc = *r.form;
+    const auto& rz = rdc.cover_form().zeros();
+    EXPECT_TRUE(rz.is_valid());
+    EXPECT_EQ(rz.flipped_faces_outside_zeros(), 0);
+    EXPECT_EQ(rz.winding_excess() + rz.number_of_flipped_faces(), 2 * rdc.cover_genus() - 2);
+    EXPECT_EQ(rdc.twice_zero_multiplicity_total(), 2 * (2 * c.genus - 2 + long(c.boundary_loops)));
+    for(const auto& z : rdc.zeros()) EXPECT_GE(z.multiplicity, 1);
+    EXPECT_EQ(rdc.genus(), c.genus);
+    EXPECT_EQ(rdc.number_of_boundary_loops(), c.boundary_loops);
+    EXPECT_LT(rdc.form().closedness_residual(), 1e-12);
+    EXPECT_GT(r.mesh->number_of_faces(), num_faces(tm));
+    EXPECT_EQ(r.face_origin.size(), r.mesh->number_of_faces());
+    std::printf("beetle local refinement: %s (%.3f s)\n", r.report.summary().c_str(), r.report.seconds);
   }
 }
 
