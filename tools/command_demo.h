@@ -163,7 +163,7 @@ inline int run_demo(const Demo_options& o)
 inline void register_demo_command(CLI::App& app, std::function<int()>& action)
 {
   auto o = std::make_shared<Demo_options>();
-  CLI::App* c = app.add_subcommand("demo", "Planar triangular B-spline (DMS) surface over a generated triangulation, "
+  CLI::App* c = app.add_subcommand("planar-demo", "Planar triangular B-spline (DMS) surface over a generated triangulation, "
                                            "tessellated; writes DIR/tessellation.ply and DIR/knots.ply");
   c->add_option("--degree", o->degree, "spline degree")->check(CLI::Range(1, 5));
   c->add_option("--resolution", o->resolution, "grid resolution of the shown region (2 r^2 triangles, plus a ring)")->check(CLI::Range(1, 400));

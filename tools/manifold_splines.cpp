@@ -3,6 +3,7 @@
 #include "Tool_support.h"
 #include "command_build.h"
 #include "command_demo.h"
+#include "command_fit.h"
 #include "command_one_form.h"
 
 #include <CLI/CLI.hpp>
@@ -22,6 +23,8 @@ int main(int argc, char** argv)
   std::function<int()> action;
   ms_tool::register_demo_command(app, action);
   ms_tool::register_build_command(app, action);
+  ms_tool::register_fit_command(app, action);
+  ms_tool::register_fit_demo_command(app, action);
   ms_tool::register_one_form_command(app, action);
   try {
     app.parse(argc, argv);

@@ -26,3 +26,9 @@ if(MS_OSDCPU_LIBRARY AND MS_OSD_INCLUDE_DIR)
 else()
   message(STATUS "bench_manifold_spline: OpenSubdiv (libosdCPU, headers) not found: built without its entries (apt-get install libosd-dev)")
 endif()
+
+# Error against control points and time per stage of the fitting pipeline on real meshes (plain driver, JSON).
+add_executable(bench_fitting bench_fitting.cpp)
+target_link_libraries(bench_fitting PRIVATE ms_project_options nlohmann_json::nlohmann_json)
+target_compile_definitions(bench_fitting PRIVATE MS_BENCH_DATA_DIR_DEFAULT="${MANIFOLD_SPLINES_DATA_DIR}")
+target_compile_options(bench_fitting PRIVATE -O3)

@@ -14,12 +14,16 @@ target_link_libraries(affine_atlas_flat_torus PRIVATE ms_project_options)
 add_executable(holomorphic_one_form holomorphic_one_form.cpp)
 target_link_libraries(holomorphic_one_form PRIVATE ms_project_options)
 
+add_executable(fit_surface fit_surface.cpp)
+target_link_libraries(fit_surface PRIVATE ms_project_options)
+
 if(BUILD_TESTING)
   add_test(NAME example.planar_triangular_bspline COMMAND planar_triangular_bspline)
   add_test(NAME example.affine_atlas_flat_torus COMMAND affine_atlas_flat_torus)
   add_test(NAME example.manifold_spline_torus COMMAND manifold_spline_torus)
   # on its generated default, a torus of revolution
   add_test(NAME example.holomorphic_one_form COMMAND holomorphic_one_form)
+  add_test(NAME example.fit_surface COMMAND fit_surface)
   # validate_mesh on one of CGAL's example meshes (Debian libcgal-demo); skipped when absent
   set(_ms_example_mesh "${MANIFOLD_SPLINES_CGAL_DATA_DIR}/elephant.off")
   if(MANIFOLD_SPLINES_CGAL_DATA_DIR AND EXISTS "${_ms_example_mesh}")

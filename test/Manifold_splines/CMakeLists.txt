@@ -32,7 +32,7 @@ ms_add_ctest(triangular_bspline.smoothness triangular_bspline "Smoothness*:Deriv
 ms_add_ctest(triangular_bspline.invariance triangular_bspline "Invariance*:Kernels*:Errors*")
 
 # the other areas: one executable each, generated inputs and real meshes (skipped without data)
-foreach(area validation topology_forms affine_atlas manifold_spline)
+foreach(area validation topology_forms affine_atlas manifold_spline fitting)
   ms_add_test(${area} test_${area}.cpp)
 endforeach()
 ms_add_ctest(validation.generated validation "Generated*")
@@ -43,6 +43,8 @@ ms_add_ctest(affine_atlas.generated affine_atlas "Generated*:Concept*")
 ms_add_ctest(affine_atlas.real_meshes affine_atlas "RealMesh*")
 ms_add_ctest(manifold_spline.generated manifold_spline "Generated*")
 ms_add_ctest(manifold_spline.real_meshes manifold_spline "*RealMesh*")
+ms_add_ctest(fitting.generated fitting "Generated*")
+ms_add_ctest(fitting.real_meshes fitting "*RealMesh*")
 
 # The command-line tool and the examples are run by tests too.
 if(TARGET manifold_splines)

@@ -50,6 +50,9 @@ struct Atlas_form
   /// representative point and multiplicity of every zero (empty for the two-pole route)
   std::vector<std::array<double, 3>> zero_positions;
   std::vector<int> zero_multiplicities;
+  /// two-pole route: clusters of flipped image faces, removed like singular neighbourhoods (see
+  /// `compute_atlas_form()`); they are the last entries of `clusters`
+  std::size_t flip_clusters = 0;
   /// the value of the form on `h`
   std::complex<double> operator()(halfedge_descriptor h) const { return values[halfedge_position.at(h)]; }
 };
@@ -68,7 +71,9 @@ void store_form(const TriangleMesh& tm, const Form& form, Atlas_form<TriangleMes
 /// \ingroup PkgManifoldSplinesRef
 /// Computes the 1-form of the affine atlas of `tm` by the route its topology calls for: closed
 /// genus >= 1: the holomorphic form (`CGAL::Holomorphic_one_form`) and its zero clusters; genus 0
-/// closed: two poles (`CGAL::Two_pole_one_form`), whose removed disks become the clusters; an
+/// closed: two poles (`CGAL::Two_pole_one_form`), whose removed disks become the clusters, together
+/// with the clusters of flipped image faces the form may have where the shape is far from both
+/// poles (`flip_clusters`; the atlas removes them, hole filling covers them); an
 /// annulus: the two-pole form without poles; other surfaces with boundary: the double cover
 /// (`CGAL::Double_cover_one_form`).
 /// \throws No_holomorphic_one_form for a disk (a single chart suffices; not handled by this
@@ -103,7 +108,12 @@ Atlas_form<TriangleMesh> compute_atlas_form(const TriangleMesh& tm)
                                   "a planar CGAL::Triangular_bspline_2 suffice",
                                   0, 1);
   if((out.boundary_loops == 0 && out.genus == 0) || (out.boundary_loops == 2 && out.genus == 0)) {
-    const CGAL::Two_pole_one_form<TriangleMesh> tp(tm);
+    // Coarse or strongly non-convex shapes (limbs far from both poles) can give regions where the
+    // conformal factor is so small that image triangles flip. Those regions are removed like the
+    // singular neighbourhoods (hole filling covers them) and counted in `flip_clusters`.
+    Two_pole_options tpo;
+    tpo.throw_on_failed_zero_check = false;
+    const CGAL::Two_pole_one_form<TriangleMesh> tp(tm, tpo);
     out.route = out.boundary_loops == 0 ? "two_pole" : "annulus";
     internal::store_form(tm, tp.form(), out);
     // one cluster per removed pole disk (edge-connected components of the removed faces)
@@ -122,6 +132,9 @@ Atlas_form<TriangleMesh> compute_atlas_form(const TriangleMesh& tm)
       c.faces = q;
       out.clusters.push_back(c);
     }
+    const auto flips = zero_clusters_of(tp.zeros());
+    out.flip_clusters = flips.size();
+    out.clusters.insert(out.clusters.end(), flips.begin(), flips.end());
     return out;
   }
   const CGAL::Double_cover_one_form<TriangleMesh> dc(tm);

@@ -80,6 +80,9 @@ public:
   /// \name Types
   /// @{
   typedef AffineAtlas Atlas;
+  typedef TriangleMesh Mesh;
+  /// the dimension of the values
+  static constexpr int dimension = Dimension;
   typedef typename boost::graph_traits<TriangleMesh>::vertex_descriptor vertex_descriptor;
   typedef typename boost::graph_traits<TriangleMesh>::halfedge_descriptor halfedge_descriptor;
   typedef typename boost::graph_traits<TriangleMesh>::face_descriptor face_descriptor;

@@ -1,0 +1,111 @@
+// Error against control points and time per stage of the fitting pipeline (issue 5), on real meshes:
+// for each model, fits with initial domains of increasing size (no refinement: one point of the
+// curve each), then one adaptive run to the default tolerance. Plain timed driver, JSON output.
+//
+// Run: bench_fitting [--data DIR] [--json FILE] [--models a,b,...]
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Manifold_splines/Manifold_spline_fitting.h>
+#include <CGAL/Manifold_splines/Mesh_validation.h>
+#include <CGAL/Surface_mesh.h>
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#ifndef MS_BENCH_DATA_DIR_DEFAULT
+#define MS_BENCH_DATA_DIR_DEFAULT "../shared/data"
+#endif
+
+namespace {
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Mesh = CGAL::Surface_mesh<K::Point_3>;
+namespace MS = CGAL::Manifold_splines;
+
+nlohmann::json run(const Mesh& input, const Eigen::MatrixXd& P, MS::Manifold_spline_fitting_options o)
+{
+  const auto t0 = std::chrono::steady_clock::now();
+  nlohmann::json j;
+  try {
+    const auto fit = MS::fit_manifold_spline<3>(input, P, o);
+    j["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    j["control_points"] = fit->spline->number_of_control_points();
+    j["hole_control_points"] = fit->total_control_points() - fit->spline->number_of_control_points();
+    j["domain_faces"] = num_faces(fit->domain);
+    j["rms_error"] = fit->rms_error;
+    j["max_error"] = fit->max_error;
+    j["tolerance_met"] = fit->tolerance_met;
+    j["rounds"] = fit->history.size();
+    j["hole_patches"] = fit->patches.size();
+    double gap = 0, angle = 0;
+    for(const auto& p : fit->patches) {
+      gap = std::max(gap, p->report().position_gap_max / fit->scale);
+      angle = std::max(angle, p->report().normal_deviation_max_deg);
+    }
+    j["hole_position_gap_max"] = gap;
+    j["hole_normal_deviation_max_deg"] = angle;
+    for(const auto& kv : fit->timings_s) j["timings_s"][kv.first] = kv.second;
+  } catch(const std::exception& e) {
+    j["failed"] = e.what();
+    j["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  return j;
+}
+} // namespace
+
+int main(int argc, char** argv)
+{
+  std::string data = MS_BENCH_DATA_DIR_DEFAULT, json;
+  std::vector<std::string> models = {"closed_g0/c3d_horse.off", "closed_g1/c3d_rocker-arm.off", "closed_g2/cgal_femur.off",
+                                     "closed_g3plus/cgal_refined_elephant.off", "closed_g0/c3d_igea.off"};
+  for(int i = 1; i + 1 < argc; i += 2) {
+    const std::string a = argv[i];
+    if(a == "--data") data = argv[i + 1];
+    else if(a == "--json") json = argv[i + 1];
+    else if(a == "--models") {
+      models.clear();
+      std::stringstream ss(argv[i + 1]);
+      for(std::string m; std::getline(ss, m, ',');) models.push_back(m);
+    }
+  }
+  nlohmann::json out;
+  out["benchmark"] = "fitting";
+  for(const std::string& m : models) {
+    Mesh input;
+    try {
+      MS::read_triangle_mesh(data + "/" + m, input);
+    } catch(const std::exception& e) {
+      std::cerr << m << ": skipped (" << e.what() << ")\n";
+      continue;
+    }
+    Eigen::MatrixXd P(Eigen::Index(num_vertices(input)), 3);
+    Eigen::Index r = 0;
+    for(auto v : vertices(input)) P.row(r++) << input.point(v).x(), input.point(v).y(), input.point(v).z();
+    nlohmann::json model;
+    model["vertices"] = num_vertices(input);
+    model["faces"] = num_faces(input);
+    for(std::size_t faces : {1000, 1500, 2000, 2600}) {
+      MS::Manifold_spline_fitting_options o;
+      o.domain_faces = faces;
+      o.max_refinements = 0;
+      o.max_control_points = 1000000;
+      nlohmann::json j = run(input, P, o);
+      j["initial_domain_faces"] = faces;
+      std::cerr << m << " @" << faces << ": " << j.dump() << "\n";
+      model["curve"].push_back(j);
+    }
+    MS::Manifold_spline_fitting_options o; // defaults: adaptive to 5e-3 within 12000 control points
+    o.domain_faces = 1500;
+    nlohmann::json j = run(input, P, o);
+    std::cerr << m << " adaptive: " << j.dump() << "\n";
+    model["adaptive"] = j;
+    out["models"][m] = model;
+  }
+  if(!json.empty()) std::ofstream(json) << out.dump(2) << "\n";
+  else std::cout << out.dump(2) << "\n";
+  return 0;
+}

@@ -1,0 +1,551 @@
+// Copyright (c) 2026 Manifold_splines contributors.
+// SPDX-License-Identifier: LGPL-3.0-or-later OR LicenseRef-Commercial
+#ifndef CGAL_MANIFOLD_SPLINES_HOLE_FILLING_H
+#define CGAL_MANIFOLD_SPLINES_HOLE_FILLING_H
+
+/// \file Hole_filling.h
+/// Filling a hole of a manifold spline (a singular neighbourhood and the faces next to it where the
+/// basis is incomplete) by a cubic triangular B-spline patch that minimizes thin-plate energy, fits
+/// the data inside the hole and meets the spline with position and normal (G1) constraints along
+/// the hole boundary: a KKT system (ALGORITHMS.md 7.4).
+
+#include <CGAL/Manifold_splines/Exceptions.h>
+#include <CGAL/Manifold_splines/Spline_fitting.h>
+#include <CGAL/Manifold_splines/Triangular_bspline_2.h>
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Surface_mesh.h>
+
+#include <Eigen/OrderingMethods>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseLU>
+#include <Eigen/SparseQR>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace CGAL {
+namespace Manifold_splines {
+
+/// \ingroup PkgManifoldSplinesRef
+/// Options of `Hole_patch`.
+struct Hole_filling_options
+{
+  int degree = 3;                 ///< degree of the patch (the papers use cubics)
+  int constraint_samples_per_edge = 2; ///< constraint points on every hole boundary edge
+  int check_samples_per_edge = 16;     ///< points per boundary edge where gap and normal angle are measured
+  int rings = 2;                  ///< rings of faces around the hole in the patch's domain (>= 1)
+  double fairness = 1e-6;         ///< thin-plate weight over the unit disk of the patch (see the class)
+  std::uint64_t seed = 1;         ///< seed of the patch's knot clouds
+};
+
+/// \ingroup PkgManifoldSplinesRef
+/// What a `Hole_patch` measured.
+struct Hole_patch_report
+{
+  std::size_t hole_faces = 0, patch_triangles = 0, control_points = 0;
+  std::size_t data_points = 0;          ///< data points inside the hole fitted by the patch
+  std::size_t constraints = 0;          ///< constraint rows given
+  std::size_t independent_constraints = 0; ///< rows kept after the rank-revealing QR
+  double constraint_residual_max = 0;   ///< max |C g - d| of the kept rows after the solve
+  double kkt_residual = 0;              ///< relative residual of the KKT solve
+  double normal_constraint_max = 0;     ///< max |n . G_s|, |n . G_t| / |G_s| at the constraint samples
+  double position_gap_max = 0;          ///< max |G - F| along the boundary, densely sampled
+  double normal_deviation_max_deg = 0;  ///< max angle between the normals of G and F there
+  double normal_deviation_at_constraints_max_deg = 0; ///< the same angle at the constraint samples
+  double position_gap_mean = 0;         ///< mean |G - F| along the boundary
+  std::size_t spline_normal_flips = 0, patch_normal_flips = 0; ///< boundary samples whose normal opposes the domain face's
+  double normal_deviation_mean_deg = 0; ///< mean angle along the boundary
+  double data_rms = 0, data_max = 0;    ///< errors at the data points inside
+};
+
+/// \ingroup PkgManifoldSplinesRef
+///
+/// A patch \f$G(w) = \sum_K g_K D_K(w)\f$ covering one hole of a manifold spline \f$F\f$
+/// (`Triangular_bspline_3` over a `CGAL::Surface_mesh` domain).
+///
+/// The hole \f$H\f$ is a set of faces of the domain mesh (a disk). The patch is a planar DMS spline
+/// (`Triangular_bspline_2`) over a convex-combination (mean value, Floater) embedding in the unit disk of \f$H\f$ plus one ring of faces
+/// around it (so the basis is complete on \f$H\f$, which does not touch the embedding's boundary). Its
+/// control points minimize
+/// \f[ \|A_H g - P_H\|^2 + \hat\lambda\, N A \int \|\mathrm{Hess}\, G\|^2 \f]
+/// (data inside the hole; thin-plate energy with per-face factor |w-area|/|3D area| as in
+/// `thin_plate_matrix()`) subject to \f$G(w_m) = F(u_m)\f$ and, for surfaces, \f$n_m\cdot G_s(w_m) =
+/// n_m\cdot G_t(w_m) = 0\f$ with \f$n_m\f$ the unit normal of \f$F\f$, at samples \f$q_m\f$ on the
+/// hole boundary edges. Dependent constraint rows are dropped by a rank-revealing sparse QR of
+/// \f$C^T\f$; the KKT system is solved by sparse LU. For values of dimension other than 3 only the
+/// position constraints are imposed.
+template <class Spline>
+class Hole_patch
+{
+public:
+  typedef typename Spline::Mesh Mesh;
+  typedef typename Mesh::Face_index Face_index;
+  typedef typename Mesh::Vertex_index Vertex_index;
+  typedef typename Mesh::Halfedge_index Halfedge_index;
+  static constexpr int d = Spline::dimension;
+  typedef CGAL::Triangular_bspline_2<CGAL::Epick, d> Patch_spline;
+  typedef typename Spline::Value Value;
+
+  /// Builds and solves the patch of the hole `hole_faces` of `spline` (whose control points are
+  /// already fitted), with `data` the parameters of the data points (those on the faces of the
+  /// patch are used) and `values` their values (one row each). `complete` flags the domain triangles where `spline` is used.
+  /// The objective is that of `fit_spline_least_squares()` restricted to the patch and multiplied
+  /// by \f$N\f$: \f$\|A_H g - P_H\|^2 + \hat\lambda\, s \int\|\mathrm{Hess}\,G\|^2\f$ with
+  /// `fairness_scale` \f$s = N A\f$ (all data points, surface area); without data inside the hole
+  /// the thin-plate energy alone is minimized.
+  /// \throws Numerical_failure if the hole plus its ring is not a disk or the KKT system fails,
+  ///         Invalid_knot_configuration if no valid knot clouds are found for the patch
+  Hole_patch(const Spline& spline, const std::vector<Face_index>& hole_faces, const std::vector<char>& complete,
+             const std::vector<Surface_parameter<Face_index>>& data, const Eigen::MatrixXd& values, double fairness_scale,
+             const Hole_filling_options& options = Hole_filling_options())
+    : spline_(spline)
+  {
+    const Mesh& tm = spline.mesh();
+    auto is_complete = [&](Face_index f) {
+      const long t = spline.domain_triangle(f);
+      return t >= 0 && complete[std::size_t(t)];
+    };
+    in_hole_.assign(num_faces(tm), 0);
+    for(Face_index f : hole_faces) in_hole_[std::size_t(f)] = 1;
+    report_.hole_faces = hole_faces.size();
+    // 1. the patch faces: the hole and `options.rings` rings of faces around it; the basis of the
+    // patch is complete on the faces that do not touch the boundary of that disk, which include
+    // the hole and its first ring when rings >= 2 (the data of both are fitted)
+    std::set<Face_index> patch(hole_faces.begin(), hole_faces.end());
+    std::vector<char> fitted(num_faces(tm), 0);
+    for(int ring = 0; ring < (std::max)(1, options.rings); ++ring) {
+      if(ring <= 1)
+        for(Face_index f : patch) fitted[std::size_t(f)] = 1;
+      const std::vector<Face_index> current(patch.begin(), patch.end());
+      for(Face_index f : current)
+        for(Vertex_index v : internal::face_corners(f, tm))
+          for(Face_index g : faces_around_target(halfedge(v, tm), tm))
+            if(g != Mesh::null_face()) patch.insert(g);
+    }
+    if(options.rings <= 1)
+      for(Face_index f : patch) fitted[std::size_t(f)] = 1;
+    std::vector<Face_index> pf(patch.begin(), patch.end());
+    std::map<Vertex_index, std::size_t> local;
+    for(Face_index f : pf)
+      for(Vertex_index v : internal::face_corners(f, tm)) local.emplace(v, 0);
+    std::size_t nv = 0;
+    for(auto& p : local) p.second = nv++;
+    // 2. disk check and the boundary loop in order
+    std::vector<char> in_patch(num_faces(tm), 0);
+    for(Face_index f : pf) in_patch[std::size_t(f)] = 1;
+    auto inside = [&](Halfedge_index h) {
+      const Face_index f = face(h, tm);
+      return f != Mesh::null_face() && in_patch[std::size_t(f)];
+    };
+    std::set<std::size_t> edges_seen;
+    std::vector<Halfedge_index> border;
+    for(Face_index f : pf)
+      for(Halfedge_index h : halfedges_around_face(halfedge(f, tm), tm)) {
+        edges_seen.insert(std::size_t(edge(h, tm)));
+        if(!inside(opposite(h, tm))) border.push_back(h);
+      }
+    const long chi = long(nv) - long(edges_seen.size()) + long(pf.size());
+    std::vector<Vertex_index> loop;
+    if(!border.empty()) {
+      Halfedge_index h = border.front();
+      do {
+        loop.push_back(source(h, tm));
+        Halfedge_index g = next(h, tm);
+        while(inside(opposite(g, tm))) g = next(opposite(g, tm), tm);
+        h = g;
+      } while(h != border.front() && loop.size() <= border.size());
+    }
+    if(chi != 1 || loop.size() != border.size())
+      throw Numerical_failure("Hole_patch: the hole of " + std::to_string(hole_faces.size()) + " faces (first face " +
+                              std::to_string(std::size_t(hole_faces.front())) +
+                              ") with its ring of faces is not a topological disk (Euler characteristic " +
+                              std::to_string(chi) + ", " + std::to_string(border.size()) + " boundary edges, loop of " +
+                              std::to_string(loop.size()) + ")");
+    // 3. disk embedding: the loop on the unit circle by arc length, mean value weights inside
+    std::vector<double> arc(loop.size() + 1, 0);
+    for(std::size_t i = 0; i < loop.size(); ++i)
+      arc[i + 1] = arc[i] + std::sqrt(CGAL::squared_distance(tm.point(loop[i]), tm.point(loop[(i + 1) % loop.size()])));
+    w_.assign(nv, {0, 0});
+    std::vector<char> fixed(nv, 0);
+    for(std::size_t i = 0; i < loop.size(); ++i) {
+      const double a = 2 * CGAL_PI * arc[i] / arc.back();
+      const std::size_t k = local[loop[i]];
+      w_[k] = {std::cos(a), std::sin(a)};
+      fixed[k] = 1;
+    }
+    {
+      // Floater's mean value weights: positive, so the embedding into the convex disk is a
+      // bijection (as Tutte's uniform weights), with much less distortion of the 3-D triangles
+      std::vector<std::size_t> unknown(nv, std::size_t(-1));
+      std::size_t nu = 0;
+      for(std::size_t k = 0; k < nv; ++k)
+        if(!fixed[k]) unknown[k] = nu++;
+      std::vector<Vertex_index> vertex_of(nv);
+      for(const auto& p : local) vertex_of[p.second] = p.first;
+      std::map<std::pair<std::size_t, std::size_t>, double> weight; // w_ij of vertex i for neighbour j
+      auto angle = [&](Vertex_index at, Vertex_index u, Vertex_index v) {
+        const auto a = tm.point(u) - tm.point(at), b = tm.point(v) - tm.point(at);
+        const double c = a * b / std::sqrt(a.squared_length() * b.squared_length());
+        return std::acos((std::max)(-1.0, (std::min)(1.0, c)));
+      };
+      for(Face_index f : pf) {
+        const auto cv = internal::face_corners(f, tm);
+        for(int m = 0; m < 3; ++m) {
+          const Vertex_index vi = cv[std::size_t(m)], vj = cv[std::size_t((m + 1) % 3)], vk = cv[std::size_t((m + 2) % 3)];
+          const double t = std::tan(0.5 * angle(vi, vj, vk)); // the angle at vi between its two edges
+          const std::size_t i = local[vi];
+          weight[{i, local[vj]}] += t / std::sqrt(CGAL::squared_distance(tm.point(vi), tm.point(vj)));
+          weight[{i, local[vk]}] += t / std::sqrt(CGAL::squared_distance(tm.point(vi), tm.point(vk)));
+        }
+      }
+      if(nu > 0) {
+        std::vector<Eigen::Triplet<double>> trip;
+        Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(Eigen::Index(nu), 2);
+        for(const auto& kv : weight) {
+          const std::size_t k = kv.first.first, j = kv.first.second;
+          if(fixed[k]) continue;
+          const double wk = kv.second;
+          trip.emplace_back(Eigen::Index(unknown[k]), Eigen::Index(unknown[k]), wk);
+          if(fixed[j]) {
+            rhs(Eigen::Index(unknown[k]), 0) += wk * w_[j][0];
+            rhs(Eigen::Index(unknown[k]), 1) += wk * w_[j][1];
+          } else
+            trip.emplace_back(Eigen::Index(unknown[k]), Eigen::Index(unknown[j]), -wk);
+        }
+        Eigen::SparseMatrix<double> L{Eigen::Index(nu), Eigen::Index(nu)};
+        L.setFromTriplets(trip.begin(), trip.end());
+        Eigen::SparseLU<Eigen::SparseMatrix<double>> lu(L);
+        if(lu.info() != Eigen::Success) throw Numerical_failure("Hole_patch: the disk embedding could not be solved");
+        const Eigen::MatrixXd X = lu.solve(rhs);
+        for(std::size_t k = 0; k < nv; ++k)
+          if(!fixed[k]) w_[k] = {X(Eigen::Index(unknown[k]), 0), X(Eigen::Index(unknown[k]), 1)};
+      }
+    }
+    // 4. the planar spline over the embedding
+    std::vector<CGAL::Epick::Point_2> pts;
+    for(const auto& p : w_) pts.emplace_back(p[0], p[1]);
+    std::vector<std::array<std::size_t, 3>> tris;
+    triangle_of_face_.assign(num_faces(tm), -1);
+    for(Face_index f : pf) {
+      std::array<std::size_t, 3> c;
+      int m = 0;
+      for(Vertex_index v : internal::face_corners(f, tm)) c[m++] = local[v];
+      if(internal::signed_area_2(pts[c[0]], pts[c[1]], pts[c[2]]) <= 0)
+        throw Numerical_failure("Hole_patch: the disk embedding of the hole at face " +
+                                std::to_string(std::size_t(hole_faces.front())) + " has a flipped or degenerate triangle");
+      triangle_of_face_[std::size_t(f)] = long(tris.size());
+      tris.push_back(c);
+      corners_.push_back(c);
+    }
+    Knot_cloud_options ko;
+    ko.seed = options.seed;
+    patch_ = std::make_unique<Patch_spline>(pts, tris, options.degree, ko);
+    report_.patch_triangles = tris.size();
+    const std::size_t ng = patch_->number_of_basis_functions();
+    report_.control_points = ng;
+    const Eigen::Index N = Eigen::Index(ng) * d;
+
+    // 5. objective: data on the patch faces (the hole and its ring, so that the patch is also
+    // determined along the hole boundary between the constraint samples) and thin-plate energy
+    // (per-face factor as thin_plate_matrix)
+    std::vector<Eigen::Triplet<double>> hq;
+    Eigen::VectorXd b = Eigen::VectorXd::Zero(N);
+    std::vector<typename Patch_spline::Basis_value> row;
+    const double data_weight = 1.0;
+    std::size_t used = 0;
+    for(std::size_t i = 0; i < data.size(); ++i) {
+      if(!in_patch[std::size_t(data[i].first)] || !fitted[std::size_t(data[i].first)]) continue;
+      ++used;
+      if(in_hole_[std::size_t(data[i].first)]) ++report_.data_points;
+      patch_->basis_functions(point_of(data[i]), row, 0);
+      for(const auto& x : row) {
+        for(const auto& y : row)
+          for(int j = 0; j < d; ++j)
+            hq.emplace_back(Eigen::Index(x.index) * d + j, Eigen::Index(y.index) * d + j, data_weight * x.value * y.value);
+        for(int j = 0; j < d; ++j) b(Eigen::Index(x.index) * d + j) += data_weight * x.value * values(Eigen::Index(i), j);
+      }
+    }
+    (void)fairness_scale;
+    static const double q[3][3] = {{2.0 / 3, 1.0 / 6, 1.0 / 6}, {1.0 / 6, 2.0 / 3, 1.0 / 6}, {1.0 / 6, 1.0 / 6, 2.0 / 3}};
+    // without data, the energy alone decides: scale does not matter then
+    // E = |A g - P|^2 + fairness * N_used * ||Hess G||^2 over the unit disk: both terms scale like
+    // a squared length times the number of data points
+    const double tp_weight = used == 0 ? 1.0 : options.fairness * double(used);
+    for(Face_index f : pf) {
+      const auto& c = corners_[std::size_t(triangle_of_face_[std::size_t(f)])];
+      const double aw = internal::signed_area_2(pts[c[0]], pts[c[1]], pts[c[2]]);
+      const double a3 = internal::face_area_3(tm, f);
+      if(!(a3 > 0)) continue;
+      // plain thin-plate energy of the disk coordinates: the embedding is not conformal, and an
+      // intrinsic factor would leave the most compressed triangles without fairness
+      const double wgt = tp_weight * aw / 3.0;
+      for(const auto& bq : q) {
+        const CGAL::Epick::Point_2 x(bq[0] * w_[c[0]][0] + bq[1] * w_[c[1]][0] + bq[2] * w_[c[2]][0],
+                                     bq[0] * w_[c[0]][1] + bq[1] * w_[c[1]][1] + bq[2] * w_[c[2]][1]);
+        patch_->basis_functions(x, row, 2);
+        for(const auto& u : row)
+          for(const auto& v : row) {
+            const double k = wgt * (u.dxx * v.dxx + 2 * u.dxy * v.dxy + u.dyy * v.dyy);
+            for(int j = 0; j < d; ++j) hq.emplace_back(Eigen::Index(u.index) * d + j, Eigen::Index(v.index) * d + j, k);
+          }
+      }
+    }
+    Eigen::SparseMatrix<double> Q(N, N);
+    Q.setFromTriplets(hq.begin(), hq.end());
+    {
+      double md = 0;
+      for(Eigen::Index i = 0; i < N; ++i) md += Q.coeff(i, i);
+      md /= double((std::max)(Eigen::Index(1), N));
+      Eigen::SparseMatrix<double> I(N, N);
+      I.setIdentity();
+      Q += 1e-10 * (md > 0 ? md : 1.0) * I;
+    }
+
+    // 6. constraints on the hole boundary edges (between a hole face and a complete face)
+    std::vector<Eigen::Triplet<double>> ct; // rows of C
+    std::vector<double> rhs_c;
+    std::vector<int> kind; // 0 position, 1 normal
+    const int k_c = options.constraint_samples_per_edge;
+    for(Face_index f : hole_faces)
+      for(Halfedge_index h : halfedges_around_face(halfedge(f, tm), tm)) {
+        const Face_index g = face(opposite(h, tm), tm);
+        if(g == Mesh::null_face() || in_hole_[std::size_t(g)] || !is_complete(g)) continue;
+        boundary_.push_back(h);
+        for(int s = 0; s < k_c; ++s) {
+          const double t = double(s + 1) / double(k_c + 1);
+          const Boundary_point bp = boundary_point(h, t);
+          const auto Fj = spline.evaluate(bp.outside_face, bp.outside_b, 1);
+          patch_->basis_functions(bp.w, row, 1);
+          for(int j = 0; j < d; ++j) {
+            const Eigen::Index r = Eigen::Index(rhs_c.size());
+            for(const auto& x : row) ct.emplace_back(r, Eigen::Index(x.index) * d + j, x.value);
+            rhs_c.push_back(Fj.value(j));
+            kind.push_back(0);
+          }
+          if(d == 3) {
+            const Eigen::Vector3d n = spline_normal(bp, Fj);
+            for(int dir = 0; dir < 2; ++dir) {
+              const Eigen::Index r = Eigen::Index(rhs_c.size());
+              for(const auto& x : row)
+                for(int j = 0; j < 3; ++j) ct.emplace_back(r, Eigen::Index(x.index) * 3 + j, n(j) * (dir == 0 ? x.dx : x.dy));
+              rhs_c.push_back(0);
+              kind.push_back(1);
+            }
+          }
+        }
+      }
+    if(boundary_.empty())
+      throw Numerical_failure("Hole_patch: the hole at face " + std::to_string(std::size_t(hole_faces.front())) +
+                              " has no boundary edge next to the spline");
+    const Eigen::Index m = Eigen::Index(rhs_c.size());
+    report_.constraints = std::size_t(m);
+    Eigen::SparseMatrix<double> C(m, N);
+    C.setFromTriplets(ct.begin(), ct.end());
+    // rank-revealing QR of C^T picks independent rows
+    std::vector<Eigen::Index> keep;
+    {
+      Eigen::SparseMatrix<double> Ct = C.transpose();
+      Ct.makeCompressed();
+      Eigen::SparseQR<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> qr;
+      qr.setPivotThreshold(1e-10);
+      qr.compute(Ct);
+      if(qr.info() != Eigen::Success) throw Numerical_failure("Hole_patch: the QR factorization of the constraints failed");
+      const Eigen::Index rank = qr.rank();
+      for(Eigen::Index i = 0; i < rank; ++i) keep.push_back(qr.colsPermutation().indices()(i));
+      std::sort(keep.begin(), keep.end());
+    }
+    report_.independent_constraints = keep.size();
+    const Eigen::Index r = Eigen::Index(keep.size());
+    // 7. KKT system [2Q C^T; C 0] [g; mu] = [2b; d]
+    std::vector<Eigen::Triplet<double>> kt;
+    for(int k = 0; k < Q.outerSize(); ++k)
+      for(Eigen::SparseMatrix<double>::InnerIterator it(Q, k); it; ++it) kt.emplace_back(it.row(), it.col(), 2 * it.value());
+    Eigen::SparseMatrix<double, Eigen::RowMajor> Cr(C);
+    Eigen::VectorXd rhs(N + r);
+    rhs.head(N) = 2 * b;
+    for(Eigen::Index i = 0; i < r; ++i) {
+      for(Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(Cr, keep[std::size_t(i)]); it; ++it) {
+        kt.emplace_back(N + i, it.col(), it.value());
+        kt.emplace_back(it.col(), N + i, it.value());
+      }
+      rhs(N + i) = rhs_c[std::size_t(keep[std::size_t(i)])];
+    }
+    Eigen::SparseMatrix<double> KKT(N + r, N + r);
+    KKT.setFromTriplets(kt.begin(), kt.end());
+    KKT.makeCompressed();
+    Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
+    lu.analyzePattern(KKT);
+    lu.factorize(KKT);
+    if(lu.info() != Eigen::Success)
+      throw Numerical_failure("Hole_patch: the KKT system of the hole at face " + std::to_string(std::size_t(hole_faces.front())) +
+                              " is singular");
+    Eigen::VectorXd x = lu.solve(rhs);
+    // the system is indefinite and badly scaled (data, energy and constraint rows): two steps of
+    // iterative refinement bring the residual down to round-off
+    for(int step = 0; step < 2 && x.allFinite(); ++step) x += lu.solve(rhs - KKT * x);
+    if(!x.allFinite()) throw Numerical_failure("Hole_patch: the KKT solve produced non-finite values");
+    report_.kkt_residual = (KKT * x - rhs).norm() / (std::max)(rhs.norm(), 1e-300);
+    const Eigen::VectorXd g = x.head(N);
+    std::vector<Value> cps(ng);
+    for(std::size_t i = 0; i < ng; ++i)
+      for(int j = 0; j < d; ++j) cps[i](j) = g(Eigen::Index(i) * d + j);
+    patch_->set_control_points(cps);
+    const Eigen::VectorXd res = C * g - Eigen::Map<const Eigen::VectorXd>(rhs_c.data(), m);
+    for(Eigen::Index i : keep) {
+      if(kind[std::size_t(i)] == 0)
+        report_.constraint_residual_max = (std::max)(report_.constraint_residual_max, std::abs(res(i)));
+    }
+    // 8. measurements: normal constraints relative to the tangent length, dense gap and angle, data errors
+    for(Halfedge_index h : boundary_)
+      for(int s = 0; s < k_c; ++s) {
+        const Boundary_point bp = boundary_point(h, double(s + 1) / double(k_c + 1));
+        if(d != 3) break;
+        const auto Fj = spline.evaluate(bp.outside_face, bp.outside_b, 1);
+        const auto Gj = patch_->evaluate(bp.w, 1);
+        const Eigen::Vector3d n = spline_normal(bp, Fj);
+        {
+          const Eigen::Vector3d ng3 = unit_normal(Gj.dx, Gj.dy);
+          const double c = (std::max)(-1.0, (std::min)(1.0, n.dot(ng3)));
+          report_.normal_deviation_at_constraints_max_deg =
+            (std::max)(report_.normal_deviation_at_constraints_max_deg, std::acos(c) * 180.0 / CGAL_PI);
+        }
+        report_.normal_constraint_max = (std::max)(
+          report_.normal_constraint_max, (std::max)(std::abs(n.dot(Eigen::Vector3d(Gj.dx.template head<3>()))) / Gj.dx.norm(),
+                                                    std::abs(n.dot(Eigen::Vector3d(Gj.dy.template head<3>()))) / Gj.dy.norm()));
+      }
+    std::size_t checks = 0;
+    for(Halfedge_index h : boundary_)
+      for(int s = 0; s <= options.check_samples_per_edge; ++s) {
+        const Boundary_point bp = boundary_point(h, double(s) / double(options.check_samples_per_edge));
+        const auto Fj = spline.evaluate(bp.outside_face, bp.outside_b, 1);
+        const auto Gj = patch_->evaluate(bp.w, 1);
+        report_.position_gap_max = (std::max)(report_.position_gap_max, (Fj.value - Gj.value).norm());
+        report_.position_gap_mean += (Fj.value - Gj.value).norm();
+        ++checks;
+        if(d == 3) {
+          const Eigen::Vector3d nf = spline_normal(bp, Fj), ng3 = unit_normal(Gj.dx, Gj.dy);
+          {
+            const auto cv = internal::face_corners(bp.outside_face, tm);
+            const auto fa = tm.point(cv[1]) - tm.point(cv[0]), fb = tm.point(cv[2]) - tm.point(cv[0]);
+            const auto fn = CGAL::cross_product(fa, fb);
+            const Eigen::Vector3d nm(fn.x(), fn.y(), fn.z());
+            if(nm.dot(nf) < 0) ++report_.spline_normal_flips;
+            if(nm.dot(ng3) < 0) ++report_.patch_normal_flips;
+          }
+          const double c = (std::max)(-1.0, (std::min)(1.0, nf.dot(ng3)));
+          report_.normal_deviation_max_deg = (std::max)(report_.normal_deviation_max_deg, std::acos(c) * 180.0 / CGAL_PI);
+          report_.normal_deviation_mean_deg += std::acos(c) * 180.0 / CGAL_PI;
+        }
+      }
+    if(checks > 0) {
+      report_.position_gap_mean /= double(checks);
+      report_.normal_deviation_mean_deg /= double(checks);
+    }
+    double sq = 0;
+    for(std::size_t i = 0; i < data.size(); ++i) {
+      if(!in_hole_[std::size_t(data[i].first)]) continue;
+      const double e = (evaluate(data[i].first, data[i].second).value - Value(values.row(Eigen::Index(i)).transpose())).norm();
+      sq += e * e;
+      report_.data_max = (std::max)(report_.data_max, e);
+    }
+    report_.data_rms = report_.data_points == 0 ? 0.0 : std::sqrt(sq / double(report_.data_points));
+  }
+
+  /// whether `f` is a face of the hole
+  bool covers(Face_index f) const { return in_hole_[std::size_t(f)] != 0; }
+  /// the patch at the surface point `(f, b)` of a face of the hole (derivatives are with respect to
+  /// the disk coordinates of the patch)
+  typename Patch_spline::Jet evaluate(Face_index f, const std::array<double, 3>& b, int derivative_order = 0) const
+  {
+    const long t = triangle_of_face_[std::size_t(f)];
+    if(t < 0) throw Invalid_input("Hole_patch::evaluate: face " + std::to_string(std::size_t(f)) + " is not in the patch");
+    return patch_->evaluate(std::size_t(t), b, derivative_order);
+  }
+  /// the disk coordinates of the surface point `(f, b)`
+  CGAL::Epick::Point_2 disk_point(Face_index f, const std::array<double, 3>& b) const { return point_of({f, b}); }
+  const Patch_spline& patch() const { return *patch_; }
+  const Hole_patch_report& report() const { return report_; }
+  /// the hole boundary halfedges (hole face on their side)
+  const std::vector<Halfedge_index>& boundary() const { return boundary_; }
+
+private:
+  struct Boundary_point
+  {
+    Face_index outside_face;
+    std::array<double, 3> outside_b;
+    CGAL::Epick::Point_2 w;
+  };
+  static Eigen::Vector3d unit_normal(const Value& a, const Value& b)
+  {
+    const Eigen::Vector3d n = Eigen::Vector3d(a.template head<3>()).cross(Eigen::Vector3d(b.template head<3>()));
+    const double l = n.norm();
+    return l > 0 ? Eigen::Vector3d(n / l) : n;
+  }
+  // unit normal of the spline oriented like the mesh: a chart may reverse the orientation of the
+  // faces (the patch's disk coordinates never do: its triangles are checked counter-clockwise)
+  template <class Jet>
+  Eigen::Vector3d spline_normal(const Boundary_point& bp, const Jet& Fj) const
+  {
+    const auto& atlas = spline_.atlas();
+    const auto p = atlas.chart_points(atlas.preferred_chart(bp.outside_face), bp.outside_face);
+    const Eigen::Vector3d n = unit_normal(Fj.dx, Fj.dy);
+    return internal::signed_area_2(p[0], p[1], p[2]) < 0 ? Eigen::Vector3d(-n) : n;
+  }
+  // point at parameter t on the edge of h (from source to target), seen from the outside face
+  Boundary_point boundary_point(Halfedge_index h, double t) const
+  {
+    const Mesh& tm = spline_.mesh();
+    const Halfedge_index o = opposite(h, tm);
+    const Face_index g = face(o, tm);
+    const Vertex_index a = source(h, tm), bv = target(h, tm);
+    std::array<double, 3> bc{{0, 0, 0}};
+    int m = 0;
+    for(Vertex_index v : internal::face_corners(g, tm)) {
+      if(v == a) bc[m] = 1 - t;
+      if(v == bv) bc[m] = t;
+      ++m;
+    }
+    const Face_index f = face(h, tm);
+    std::array<double, 3> bf{{0, 0, 0}};
+    m = 0;
+    for(Vertex_index v : internal::face_corners(f, tm)) {
+      if(v == a) bf[m] = 1 - t;
+      if(v == bv) bf[m] = t;
+      ++m;
+    }
+    return Boundary_point{g, bc, point_of({f, bf})};
+  }
+  CGAL::Epick::Point_2 point_of(const Surface_parameter<Face_index>& s) const
+  {
+    const long t = triangle_of_face_[std::size_t(s.first)];
+    if(t < 0) throw Invalid_input("Hole_patch: face " + std::to_string(std::size_t(s.first)) + " is not in the patch");
+    const auto& c = corners_[std::size_t(t)];
+    double x = 0, y = 0;
+    for(int k = 0; k < 3; ++k) {
+      x += s.second[k] * w_[c[k]][0];
+      y += s.second[k] * w_[c[k]][1];
+    }
+    return CGAL::Epick::Point_2(x, y);
+  }
+
+  const Spline& spline_;
+  std::vector<char> in_hole_;
+  std::vector<long> triangle_of_face_;
+  std::vector<std::array<std::size_t, 3>> corners_;
+  std::vector<std::array<double, 2>> w_;
+  std::vector<Halfedge_index> boundary_;
+  std::unique_ptr<Patch_spline> patch_;
+  Hole_patch_report report_;
+};
+
+} // namespace Manifold_splines
+} // namespace CGAL
+
+#endif

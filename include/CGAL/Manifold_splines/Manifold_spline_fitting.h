@@ -1,0 +1,529 @@
+// Copyright (c) 2026 Manifold_splines contributors.
+// SPDX-License-Identifier: LGPL-3.0-or-later OR LicenseRef-Commercial
+#ifndef CGAL_MANIFOLD_SPLINES_MANIFOLD_SPLINE_FITTING_H
+#define CGAL_MANIFOLD_SPLINES_MANIFOLD_SPLINE_FITTING_H
+
+/// \file Manifold_spline_fitting.h
+/// The whole fitting pipeline: a dense mesh of any topology (and optionally a field on it) ->
+/// coarse spline domain -> 1-form atlas -> manifold spline fitted with fairness and parameter
+/// correction -> hole patches -> adaptive refinement of the domain until the maximum error is within
+/// the tolerance or the control-point budget is spent.
+
+#include <CGAL/Manifold_splines/Affine_atlas.h>
+#include <CGAL/Manifold_splines/Domain_refinement.h>
+#include <CGAL/Manifold_splines/Exceptions.h>
+#include <CGAL/Manifold_splines/Hole_filling.h>
+#include <CGAL/Manifold_splines/Manifold_spline_pipeline.h>
+#include <CGAL/Manifold_splines/Spline_fitting.h>
+#include <CGAL/Manifold_splines/Tessellation.h>
+#include <CGAL/Manifold_splines/Triangular_bspline_3.h>
+
+#include <CGAL/AABB_face_graph_triangle_primitive.h>
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/boost/graph/copy_face_graph.h>
+#include <CGAL/bounding_box.h>
+
+#include <chrono>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace CGAL {
+namespace Manifold_splines {
+
+/// \ingroup PkgManifoldSplinesRef
+/// Options of `fit_manifold_spline()`. The defaults are those of `manifold_splines fit --help`.
+struct Manifold_spline_fitting_options
+{
+  int degree = 3;                        ///< spline degree
+  /// target: max error <= tolerance x (bounding-box diagonal for surfaces, value range for fields)
+  double tolerance = 5e-3;
+  std::size_t max_control_points = 12000; ///< budget of the refinement (spline plus hole patches not counted)
+  std::size_t domain_faces = 1000;       ///< faces of the initial spline domain
+  double fairness = 1e-9;                ///< \f$\hat\lambda\f$ (see `fit_spline_least_squares()`)
+  int parameter_corrections = 3;         ///< Gauss-Newton rounds per fit (surfaces)
+  double tikhonov = 1e-10;               ///< see `Least_squares_options::tikhonov`
+  int max_refinements = 8;               ///< refinement rounds at most
+  std::uint64_t seed = 1;                ///< seed of the knot clouds
+  Control_point_layout layout = Control_point_layout::SHARED_CONTROL_NET;
+  /// options of the hole patches; their fairness weight is separate: a patch has more control points
+  /// per data point than the spline (one per triangle and multi-index) and needs more of it
+  Hole_filling_options holes;
+  /// called with a one-line message at every stage (e.g. to print progress)
+  std::function<void(const std::string&)> progress;
+};
+
+/// \ingroup PkgManifoldSplinesRef
+/// One round of the adaptive refinement.
+struct Fitting_iteration
+{
+  std::size_t domain_faces = 0, domain_triangles = 0, control_points = 0, hole_patches = 0;
+  std::size_t hole_control_points = 0;
+  double rms_error = 0, max_error = 0;   ///< relative (to the diagonal or the value range), all data points
+  double spline_max_error = 0, hole_max_error = 0; ///< relative, split by where the point is evaluated
+  double hole_position_gap_max = 0, hole_normal_deviation_max_deg = 0; ///< relative gap, degrees
+  std::size_t refined_faces = 0;         ///< faces marked for refinement after this round
+  double seconds = 0;
+};
+
+/// \ingroup PkgManifoldSplinesRef
+///
+/// A fitted manifold spline with its hole patches: the complete surface (or field). Owns the
+/// domain mesh, the 1-form, the atlas, the spline and the patches.
+template <int Dimension>
+class Manifold_spline_fit
+{
+public:
+  typedef CGAL::Epick Kernel;
+  typedef CGAL::Surface_mesh<Kernel::Point_3> Mesh;
+  typedef Mesh::Face_index Face_index;
+  typedef CGAL::Affine_atlas<Mesh, CGAL::Affine_atlas_traits<>> Atlas;
+  typedef CGAL::Triangular_bspline_3<Mesh, Atlas, Dimension> Spline;
+  typedef Hole_patch<Spline> Patch;
+  typedef typename Spline::Value Value;
+
+  /// \name Results
+  /// @{
+  Mesh domain;                           ///< the (refined) spline domain
+  Atlas_form<Mesh> form;                 ///< its 1-form and singular clusters
+  std::unique_ptr<Atlas> atlas;
+  std::unique_ptr<Spline> spline;
+  std::vector<std::unique_ptr<Patch>> patches; ///< one per hole
+  std::vector<char> complete;            ///< per domain triangle: the spline is used there
+  std::vector<Surface_parameter<Face_index>> parameters; ///< of every data point
+  std::vector<double> errors;            ///< absolute error of every data point
+  double scale = 1;                      ///< the diagonal (surfaces) or value range (fields)
+  double rms_error = 0, max_error = 0;   ///< relative
+  bool tolerance_met = false;
+  std::vector<Fitting_iteration> history;
+  std::map<std::string, double> timings_s; ///< seconds per stage, summed over the rounds
+  /// @}
+
+  /// the patch covering face `f`, or null for a face where the spline is used
+  const Patch* patch_of(Face_index f) const
+  {
+    const long t = spline->domain_triangle(f);
+    if(t >= 0 && complete[std::size_t(t)]) return nullptr;
+    for(const auto& p : patches)
+      if(p->covers(f)) return p.get();
+    throw Numerical_failure("Manifold_spline_fit: face " + std::to_string(std::size_t(f)) + " is covered by nothing");
+  }
+  /// The complete surface at the domain point `(f, b)`: the spline where it is used, else the
+  /// patch; a point on an edge or vertex shared with a face where the spline is used takes the
+  /// spline value (so the tessellation is watertight whatever face a point is reached from).
+  Value evaluate(Face_index f, const std::array<double, 3>& b) const
+  {
+    if(!patch_of(f)) return spline->evaluate(f, b, 0).value;
+    int zeros = 0, nz = -1;
+    for(int k = 0; k < 3; ++k)
+      if(b[k] == 0) ++zeros;
+      else nz = k;
+    const Mesh& tm = domain;
+    std::array<Mesh::Vertex_index, 3> vs;
+    {
+      int m = 0;
+      for(auto v : internal::face_corners(f, tm)) vs[m++] = v;
+    }
+    auto try_face = [&](Face_index g) -> bool {
+      if(g == Mesh::null_face() || patch_of(g)) return false;
+      return true;
+    };
+    auto in_face = [&](Face_index g) {
+      std::array<double, 3> bg{{0, 0, 0}};
+      int m = 0;
+      for(auto v : internal::face_corners(g, tm)) {
+        for(int k = 0; k < 3; ++k)
+          if(vs[k] == v) bg[m] = b[k];
+        ++m;
+      }
+      return bg;
+    };
+    if(zeros == 1) {
+      int k = 0;
+      while(b[k] != 0) ++k;
+      auto h = halfedge(f, tm);
+      for(int m = 0; m < (k + 1) % 3; ++m) h = next(h, tm);
+      const Face_index g = face(opposite(h, tm), tm);
+      if(try_face(g)) return spline->evaluate(g, in_face(g), 0).value;
+    } else if(zeros == 2) {
+      for(Face_index g : faces_around_target(halfedge(vs[nz], tm), tm))
+        if(try_face(g)) return spline->evaluate(g, in_face(g), 0).value;
+    }
+    return patch_of(f)->evaluate(f, b, 0).value;
+  }
+  /// control points of the spline plus those of the hole patches
+  std::size_t total_control_points() const
+  {
+    std::size_t n = spline->number_of_control_points();
+    for(const auto& p : patches) n += p->report().control_points;
+    return n;
+  }
+};
+
+namespace internal {
+inline double seconds_between(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b)
+{
+  return std::chrono::duration<double>(b - a).count();
+}
+
+// one fitting round on the current domain of `fit`
+template <int D>
+void fit_round(Manifold_spline_fit<D>& fit, const Eigen::MatrixXd& P, const Manifold_spline_fitting_options& o,
+               double surface_area, Fitting_iteration& it, std::map<std::string, double>& timings)
+{
+  typedef Manifold_spline_fit<D> Fit;
+  typedef typename Fit::Mesh Mesh;
+  typedef typename Fit::Face_index Face_index;
+  auto say = [&](const std::string& s) { if(o.progress) o.progress(s); };
+  auto t0 = std::chrono::steady_clock::now();
+  auto stage = [&](const char* name) {
+    const auto t = std::chrono::steady_clock::now();
+    timings[name] += seconds_between(t0, t);
+    t0 = t;
+  };
+  fit.patches.clear();
+  fit.spline.reset();
+  fit.atlas.reset();
+  One_form_atlas_options ao;
+  fit.atlas = make_one_form_atlas(fit.domain, fit.form, fit.form.clusters, ao);
+  stage("atlas");
+  Knot_cloud_options ko;
+  ko.seed = o.seed;
+  fit.spline = std::make_unique<typename Fit::Spline>(fit.domain, *fit.atlas, o.degree, o.layout, ko);
+  fit.complete = complete_basis_triangles(*fit.spline);
+  stage("spline_space");
+  const std::size_t nf = num_faces(fit.domain);
+  std::vector<char> in_spline(nf, 0);
+  for(Face_index f : faces(fit.domain)) {
+    const long t = fit.spline->domain_triangle(f);
+    in_spline[std::size_t(f)] = t >= 0 && fit.complete[std::size_t(t)];
+  }
+  // Main fit on the data points of all domain triangles: on the triangles next to the holes the
+  // basis is incomplete (the patch is used there), but their data still determine the control
+  // points shared with the complete triangles (without them those control points are left to the
+  // fairness term and the spline ripples along the hole boundary).
+  std::vector<std::size_t> main_ids;
+  for(std::size_t i = 0; i < fit.parameters.size(); ++i)
+    if(fit.spline->domain_triangle(fit.parameters[i].first) >= 0) main_ids.push_back(i);
+  if(main_ids.empty()) throw Numerical_failure("fit_manifold_spline: no data point falls where the spline basis is complete");
+  std::vector<Surface_parameter<Face_index>> ps;
+  Eigen::MatrixXd Pm(Eigen::Index(main_ids.size()), D);
+  for(std::size_t k = 0; k < main_ids.size(); ++k) {
+    ps.push_back(fit.parameters[main_ids[k]]);
+    Pm.row(Eigen::Index(k)) = P.row(Eigen::Index(main_ids[k]));
+  }
+  const std::vector<char> all_triangles(fit.spline->number_of_triangles(), 1);
+  const Eigen::SparseMatrix<double> K = thin_plate_matrix(*fit.spline, all_triangles);
+  stage("thin_plate");
+  Least_squares_options lo;
+  lo.fairness = o.fairness;
+  lo.surface_area = surface_area;
+  lo.parameter_corrections = o.parameter_corrections;
+  lo.tikhonov = o.tikhonov;
+  say("fit: " + std::to_string(fit.spline->number_of_control_points()) + " control points, " +
+      std::to_string(main_ids.size()) + " data points on the spline");
+  fit_spline_least_squares(*fit.spline, ps, Pm, K, all_triangles, lo);
+  for(std::size_t k = 0; k < main_ids.size(); ++k) fit.parameters[main_ids[k]] = ps[k];
+  stage("least_squares");
+  // holes: vertex-connected components of the faces where the spline is not used
+  std::vector<int> comp(nf, -1);
+  int ncomp = 0;
+  for(Face_index f0 : faces(fit.domain)) {
+    if(in_spline[std::size_t(f0)] || comp[std::size_t(f0)] >= 0) continue;
+    std::vector<Face_index> q{f0};
+    comp[std::size_t(f0)] = ncomp;
+    for(std::size_t i = 0; i < q.size(); ++i)
+      for(auto v : internal::face_corners(q[i], fit.domain))
+        for(Face_index g : faces_around_target(halfedge(v, fit.domain), fit.domain))
+          if(g != Mesh::null_face() && !in_spline[std::size_t(g)] && comp[std::size_t(g)] < 0) {
+            comp[std::size_t(g)] = ncomp;
+            q.push_back(g);
+          }
+    ++ncomp;
+  }
+  std::vector<std::vector<Face_index>> hole_faces((std::size_t(ncomp)));
+  for(Face_index f : faces(fit.domain))
+    if(comp[std::size_t(f)] >= 0) hole_faces[std::size_t(comp[std::size_t(f)])].push_back(f);
+  std::vector<std::vector<std::size_t>> hole_ids((std::size_t(ncomp)));
+  for(std::size_t i = 0; i < fit.parameters.size(); ++i) {
+    const int c = comp[std::size_t(fit.parameters[i].first)];
+    if(c >= 0) hole_ids[std::size_t(c)].push_back(i);
+  }
+  Hole_filling_options ho = o.holes;
+  ho.seed = o.seed;
+  for(int c = 0; c < ncomp; ++c) {
+    fit.patches.push_back(std::make_unique<typename Fit::Patch>(*fit.spline, hole_faces[std::size_t(c)], fit.complete,
+                                                                fit.parameters, P, surface_area * double(P.rows()), ho));
+  }
+  stage("hole_filling");
+  // errors at all data points against the complete surface
+  fit.errors.assign(fit.parameters.size(), 0);
+  double sq = 0, mx = 0, mxs = 0, mxh = 0;
+  {
+    const Evaluation_stencils st(*fit.spline, ps, false);
+    const Eigen::MatrixXd V = st.values() * [&] {
+      Eigen::MatrixXd C(Eigen::Index(fit.spline->number_of_control_points()), D);
+      for(std::size_t i = 0; i < fit.spline->control_points().size(); ++i) C.row(Eigen::Index(i)) = fit.spline->control_points()[i].transpose();
+      return C;
+    }();
+    for(std::size_t k = 0; k < main_ids.size(); ++k) {
+      if(!in_spline[std::size_t(ps[k].first)]) continue; // measured on the patch below
+      const double e = (V.row(Eigen::Index(k)) - P.row(Eigen::Index(main_ids[k]))).norm();
+      fit.errors[main_ids[k]] = e;
+      mxs = (std::max)(mxs, e);
+    }
+  }
+  for(int c = 0; c < ncomp; ++c)
+    for(std::size_t i : hole_ids[std::size_t(c)]) {
+      const auto& s = fit.parameters[i];
+      const double e = (fit.patches[std::size_t(c)]->evaluate(s.first, s.second, 0).value -
+                        typename Fit::Value(P.row(Eigen::Index(i)).transpose())).norm();
+      fit.errors[i] = e;
+      mxh = (std::max)(mxh, e);
+    }
+  for(double e : fit.errors) {
+    sq += e * e;
+    mx = (std::max)(mx, e);
+  }
+  stage("errors");
+  fit.rms_error = std::sqrt(sq / double(fit.errors.size())) / fit.scale;
+  fit.max_error = mx / fit.scale;
+  it.domain_faces = nf;
+  it.domain_triangles = fit.spline->number_of_triangles();
+  it.control_points = fit.spline->number_of_control_points();
+  it.hole_patches = fit.patches.size();
+  for(const auto& p : fit.patches) {
+    it.hole_control_points += p->report().control_points;
+    it.hole_position_gap_max = (std::max)(it.hole_position_gap_max, p->report().position_gap_max / fit.scale);
+    it.hole_normal_deviation_max_deg = (std::max)(it.hole_normal_deviation_max_deg, p->report().normal_deviation_max_deg);
+  }
+  it.rms_error = fit.rms_error;
+  it.max_error = fit.max_error;
+  it.spline_max_error = mxs / fit.scale;
+  it.hole_max_error = mxh / fit.scale;
+}
+
+// control points of a cubic-or-other shared-layout spline on `tm` minus nothing (an upper estimate)
+inline std::size_t estimated_control_points(std::size_t V, std::size_t E, std::size_t F, int n, Control_point_layout l)
+{
+  if(l == Control_point_layout::FULL) return F * std::size_t((n + 1) * (n + 2) / 2);
+  return V + std::size_t(n - 1) * E + std::size_t((n - 1) * (n - 2) / 2) * F;
+}
+} // namespace internal
+
+/// \ingroup PkgManifoldSplinesRef
+///
+/// Fits a manifold spline to the values `P` (one row per vertex of `input`, in `vertices(input)`
+/// order; the vertex positions for a surface) over a domain made from `input`:
+/// 1. the spline domain: `input` simplified to `options.domain_faces` faces (`make_spline_domain()`);
+/// 2. every vertex gets a parameter `(domain face, barycentric)` by closest-point projection
+///    onto the domain (AABB tree);
+/// 3. the 1-form of the atlas (`compute_atlas_form()`) on the domain, and per round:
+///    the atlas, the spline space, the least-squares fit with fairness and parameter correction
+///    (`fit_spline_least_squares()`) on the data where the basis is complete, a `Hole_patch` for every
+///    other region (singular neighbourhoods with their incomplete rim), and the error at every data
+///    point against this complete surface;
+/// 4. while the max error exceeds `options.tolerance` times the scale (diagonal of the bounding box
+///    of the vertices for surfaces, range of the values for fields), the faces holding data points
+///    above the tolerance are refined (`refine_domain()`: red-green, the form transferred exactly)
+///    and the round is redone, unless the refined domain would exceed
+///    `options.max_control_points` or `options.max_refinements` rounds are done.
+///
+/// The round with the smallest max error is returned (refined DMS spaces are not nested, so the
+/// error is not promised to decrease); `tolerance_met` says whether it meets the tolerance.
+///
+/// \tparam FaceGraph a model of `FaceListGraph` with a vertex point map (e.g. `CGAL::Surface_mesh`,
+///         `CGAL::Polyhedron_3`), closed of genus >= 0 (see `compute_atlas_form()`)
+/// \throws Invalid_input for bad options or sizes, and whatever the steps throw
+template <int D, class FaceGraph>
+std::unique_ptr<Manifold_spline_fit<D>> fit_manifold_spline(const FaceGraph& input, const Eigen::MatrixXd& P,
+                                                            const Manifold_spline_fitting_options& options)
+{
+  typedef Manifold_spline_fit<D> Fit;
+  typedef typename Fit::Mesh Mesh;
+  typedef typename Fit::Face_index Face_index;
+  const auto& o = options;
+  if(!(o.tolerance > 0) || !std::isfinite(o.tolerance))
+    throw Invalid_input("fit_manifold_spline: the tolerance must be > 0 (got " + std::to_string(o.tolerance) + ")");
+  if(!(o.fairness >= 0) || !std::isfinite(o.fairness))
+    throw Invalid_input("fit_manifold_spline: the fairness weight must be >= 0 (got " + std::to_string(o.fairness) + ")");
+  if(o.degree < 2 || o.degree > 5) throw Invalid_input("fit_manifold_spline: the degree must be in [2, 5]");
+  if(o.parameter_corrections < 0 || o.max_refinements < 0)
+    throw Invalid_input("fit_manifold_spline: parameter_corrections and max_refinements must be >= 0");
+  if(P.rows() != Eigen::Index(num_vertices(input)) || P.cols() != D)
+    throw Invalid_input("fit_manifold_spline: " + std::to_string(P.rows()) + " values given for " +
+                        std::to_string(num_vertices(input)) + " vertices");
+  if(!P.allFinite()) throw Invalid_input("fit_manifold_spline: the values are not all finite");
+  auto say = [&](const std::string& s) { if(o.progress) o.progress(s); };
+  auto t0 = std::chrono::steady_clock::now();
+  std::map<std::string, double> timings;
+  auto stage = [&](const char* name) {
+    const auto t = std::chrono::steady_clock::now();
+    timings[name] += internal::seconds_between(t0, t);
+    t0 = t;
+  };
+  Mesh dense;
+  CGAL::copy_face_graph(input, dense);
+  // the data points in `vertices(input)` order, the order of the rows of `P` (the copy may renumber)
+  std::vector<typename Mesh::Point> points;
+  for(auto v : vertices(input)) {
+    const auto& p = get(CGAL::vertex_point, input, v);
+    points.emplace_back(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z()));
+  }
+  double area = 0;
+  for(auto f : faces(dense)) area += internal::face_area_3(dense, f);
+  auto fit = std::make_unique<Fit>();
+  if(D == 3) {
+    const auto bb = CGAL::bounding_box(points.begin(), points.end());
+    fit->scale = std::sqrt(CGAL::squared_distance(bb.min(), bb.max()));
+  } else {
+    fit->scale = (P.colwise().maxCoeff() - P.colwise().minCoeff()).norm();
+  }
+  if(!(fit->scale > 0)) throw Invalid_input("fit_manifold_spline: the data have zero extent; nothing to fit");
+  say("domain: simplifying " + std::to_string(num_faces(dense)) + " faces to " + std::to_string(o.domain_faces));
+  make_spline_domain(dense, o.domain_faces, fit->domain);
+  stage("domain");
+  {
+    typedef CGAL::AABB_face_graph_triangle_primitive<Mesh> Primitive;
+    typedef CGAL::AABB_tree<CGAL::AABB_traits<CGAL::Epick, Primitive>> Tree;
+    Tree tree(faces(fit->domain).first, faces(fit->domain).second, fit->domain);
+    tree.accelerate_distance_queries();
+    for(const auto& p : points) {
+      const auto cp = tree.closest_point_and_primitive(p);
+      const Face_index f = cp.second;
+      std::array<CGAL::Epick::Point_3, 3> t;
+      int m = 0;
+      for(auto v : internal::face_corners(f, fit->domain)) t[m++] = fit->domain.point(v);
+      // barycentric coordinates of the foot point (areas of the sub-triangles)
+      const CGAL::Epick::Vector_3 n = CGAL::cross_product(t[1] - t[0], t[2] - t[0]);
+      std::array<double, 3> b;
+      double s = 0;
+      for(int k = 0; k < 3; ++k) {
+        b[k] = (std::max)(0.0, CGAL::cross_product(t[(k + 1) % 3] - cp.first, t[(k + 2) % 3] - cp.first) * n);
+        s += b[k];
+      }
+      if(!(s > 0)) b = {{1.0 / 3, 1.0 / 3, 1.0 / 3}};
+      else for(double& x : b) x /= s;
+      fit->parameters.push_back({f, b});
+    }
+  }
+  stage("parameterization");
+  say("one-form: " + std::to_string(num_faces(fit->domain)) + " domain faces");
+  fit->form = compute_atlas_form(fit->domain);
+  stage("one_form");
+  std::unique_ptr<Fit> best;
+  for(int round = 0;; ++round) {
+    Fitting_iteration it;
+    const auto tr = std::chrono::steady_clock::now();
+    internal::fit_round<D>(*fit, P, o, area, it, timings);
+    t0 = std::chrono::steady_clock::now();
+    it.seconds = internal::seconds_between(tr, std::chrono::steady_clock::now());
+    fit->tolerance_met = fit->max_error <= o.tolerance;
+    say("round " + std::to_string(round) + ": " + std::to_string(it.control_points) + " control points, RMS " +
+        std::to_string(it.rms_error) + ", max " + std::to_string(it.max_error) + " (spline " +
+        std::to_string(it.spline_max_error) + ", holes " + std::to_string(it.hole_max_error) + ")");
+    // mark the faces that hold points above the tolerance
+    std::vector<char> marked(num_faces(fit->domain), 0);
+    for(std::size_t i = 0; i < fit->errors.size(); ++i)
+      if(fit->errors[i] > o.tolerance * fit->scale) marked[std::size_t(fit->parameters[i].first)] = 1;
+    for(char c : marked) it.refined_faces += std::size_t(c);
+    std::vector<Fitting_iteration> hist = fit->history;
+    hist.push_back(it);
+    fit->history = hist;
+    if(!best || fit->max_error < best->max_error) {
+      // keep this round: move it out and continue from a copy of its domain, form and parameters
+      auto next = std::make_unique<Fit>();
+      next->domain = fit->domain;
+      next->form = fit->form;
+      next->parameters = fit->parameters;
+      next->scale = fit->scale;
+      next->history = fit->history;
+      best = std::move(fit);
+      fit = std::move(next);
+    }
+    best->history = hist;
+    if(best->tolerance_met || round >= o.max_refinements) break;
+    // refine; stop when the budget would be exceeded
+    Mesh refined;
+    Atlas_form<Mesh> refined_form;
+    const Domain_refinement_map map = refine_domain(fit->domain, fit->form, marked, refined, refined_form);
+    const std::size_t estimate =
+      internal::estimated_control_points(num_vertices(refined), num_edges(refined), num_faces(refined), o.degree, o.layout);
+    if(estimate > o.max_control_points) {
+      say("refinement stopped: " + std::to_string(estimate) + " control points would exceed the budget of " +
+          std::to_string(o.max_control_points));
+      break;
+    }
+    for(auto& s : fit->parameters) {
+      const auto np = map.map_point(std::size_t(s.first), s.second);
+      s = {Face_index(np.first), np.second};
+    }
+    fit->domain = std::move(refined);
+    fit->form = std::move(refined_form);
+    stage("refinement");
+  }
+  best->timings_s = timings;
+  return best;
+}
+
+/// \ingroup PkgManifoldSplinesRef
+/// A watertight tessellation of a fitted complete surface (or field): every face of the domain,
+/// singular neighbourhoods included, split into `density`² triangles with shared lattice points
+/// (`uniform_tessellation_samples()`), evaluated by `Manifold_spline_fit::evaluate()`. The
+/// tessellation has the topology of the domain: a closed domain gives a closed manifold mesh of
+/// the same genus. `region[i]` is -1 where the spline is used and the patch index elsewhere.
+template <int D>
+struct Complete_tessellation
+{
+  Tessellation_samples lattice;          ///< `first` of each sample: face index in `faces(domain)`
+  Eigen::MatrixXd values;                ///< one row per lattice point
+  Eigen::MatrixXd domain_points;         ///< the lattice points on the piecewise-linear domain
+  std::vector<std::int32_t> region;
+};
+
+/// \ingroup PkgManifoldSplinesRef
+/// Tessellates `fit` at `density` subdivisions per domain edge (see `Complete_tessellation`).
+template <int D>
+Complete_tessellation<D> tessellate_complete(const Manifold_spline_fit<D>& fit, int density)
+{
+  typedef typename Manifold_spline_fit<D>::Face_index Face_index;
+  Complete_tessellation<D> out;
+  std::vector<std::array<std::size_t, 3>> tris;
+  for(auto f : faces(fit.domain)) {
+    std::array<std::size_t, 3> t;
+    int m = 0;
+    for(auto v : internal::face_corners(f, fit.domain)) t[m++] = std::size_t(v);
+    tris.push_back(t);
+  }
+  out.lattice = uniform_tessellation_samples(tris, density);
+  const Eigen::Index n = Eigen::Index(out.lattice.samples.size());
+  out.values.resize(n, D);
+  out.domain_points.resize(n, 3);
+  out.region.assign(std::size_t(n), -1);
+  for(Eigen::Index i = 0; i < n; ++i) {
+    const auto& s = out.lattice.samples[std::size_t(i)];
+    const Face_index f(static_cast<typename Face_index::size_type>(s.first));
+    out.values.row(i) = fit.evaluate(f, s.second).transpose();
+    const auto* p = fit.patch_of(f);
+    for(std::size_t k = 0; p && k < fit.patches.size(); ++k)
+      if(fit.patches[k].get() == p) out.region[std::size_t(i)] = std::int32_t(k);
+    Eigen::Vector3d q = Eigen::Vector3d::Zero();
+    int m = 0;
+    for(auto v : internal::face_corners(f, fit.domain)) {
+      const auto& x = fit.domain.point(v);
+      q += s.second[m++] * Eigen::Vector3d(x.x(), x.y(), x.z());
+    }
+    out.domain_points.row(i) = q.transpose();
+  }
+  return out;
+}
+
+} // namespace Manifold_splines
+} // namespace CGAL
+
+#endif

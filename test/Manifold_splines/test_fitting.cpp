@@ -1,0 +1,306 @@
+// Tests of the fitting layer: least squares with thin-plate fairness and parameter correction,
+// red-green domain refinement with exact transfer of the form, hole patches (KKT), the whole
+// adaptive pipeline with its error report, watertightness and genus of the output, scalar fields.
+#include "flat_torus.h"
+#include "test_support.h"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Manifold_splines/Affine_atlas.h>
+#include <CGAL/Manifold_splines/Domain_refinement.h>
+#include <CGAL/Manifold_splines/Manifold_spline_fitting.h>
+#include <CGAL/Manifold_splines/Mesh_validation.h>
+#include <CGAL/Manifold_splines/Spline_fitting.h>
+#include <CGAL/Manifold_splines/Triangular_bspline_3.h>
+#include <CGAL/Polyhedron_3.h>
+#include <CGAL/Surface_mesh.h>
+
+#include <cmath>
+#include <map>
+#include <random>
+
+namespace {
+
+namespace MS = CGAL::Manifold_splines;
+using ms_test::Flat_torus;
+typedef CGAL::Exact_predicates_inexact_constructions_kernel K;
+typedef CGAL::Surface_mesh<K::Point_3> Mesh;
+typedef Mesh::Face_index Face_index;
+
+std::vector<MS::Surface_parameter<Face_index>> random_parameters(const Mesh& tm, int per_face, unsigned seed)
+{
+  std::mt19937 gen(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<MS::Surface_parameter<Face_index>> out;
+  for(Face_index f : faces(tm))
+    for(int k = 0; k < per_face; ++k) {
+      double a = u(gen), b = u(gen);
+      if(a + b > 1) { a = 1 - a; b = 1 - b; }
+      out.push_back({f, {{1 - a - b, a, b}}});
+    }
+  return out;
+}
+
+void measure(const std::string& what, double v) { std::printf("[ measure ] %-60s %.3e\n", what.c_str(), v); }
+
+// Data sampled from a spline of the space are recovered exactly with lambda = 0.
+TEST(Generated, ExactRecoveryWithoutFairness)
+{
+  Flat_torus<Mesh> t(8, 6);
+  auto atlas = MS::make_one_form_atlas(t.tm, t, {});
+  typedef std::decay_t<decltype(*atlas)> Atlas;
+  CGAL::Triangular_bspline_3<Mesh, Atlas, 3> truth(t.tm, *atlas, 3), fit(t.tm, *atlas, 3);
+  std::mt19937 gen(3);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<Eigen::Vector3d> c(truth.number_of_control_points());
+  for(auto& x : c) x = Eigen::Vector3d(u(gen), u(gen), u(gen));
+  truth.set_control_points(c);
+  auto params = random_parameters(t.tm, 25, 7);
+  Eigen::MatrixXd P(Eigen::Index(params.size()), 3);
+  for(std::size_t i = 0; i < params.size(); ++i) P.row(Eigen::Index(i)) = truth.evaluate(params[i].first, params[i].second).value.transpose();
+  const std::vector<char> all(fit.number_of_triangles(), 1);
+  const Eigen::SparseMatrix<double> Kt = MS::thin_plate_matrix(fit, all);
+  MS::Least_squares_options o;
+  o.fairness = 0;
+  o.parameter_corrections = 0;
+  o.tikhonov = 1e-14;
+  const MS::Least_squares_report r = MS::fit_spline_least_squares(fit, params, P, Kt, all, o);
+  double cmax = 0;
+  for(std::size_t i = 0; i < c.size(); ++i) cmax = std::max(cmax, (fit.control_points()[i] - c[i]).norm());
+  measure("exact recovery: control point error", cmax);
+  measure("exact recovery: RMS at the samples", r.rms_error);
+  EXPECT_LE(cmax, 1e-9);
+  EXPECT_LE(r.rms_error, 1e-11);
+}
+
+// The thin-plate energy vanishes on affine functions of the chart coordinates and is positive
+// semi-definite; fitting constant data reproduces them for every lambda.
+TEST(Generated, ThinPlateAffineNullSpaceAndReproduction)
+{
+  Flat_torus<Mesh> t(8, 6);
+  auto atlas = MS::make_one_form_atlas(t.tm, t, {});
+  typedef std::decay_t<decltype(*atlas)> Atlas;
+  CGAL::Triangular_bspline_3<Mesh, Atlas, 1> s(t.tm, *atlas, 3);
+  const std::vector<char> all(s.number_of_triangles(), 1);
+  const Eigen::SparseMatrix<double> Kt = MS::thin_plate_matrix(s, all);
+  const Eigen::VectorXd one = Eigen::VectorXd::Ones(Kt.rows());
+  const double k1 = (Kt * one).cwiseAbs().maxCoeff() / Kt.cwiseAbs().sum() * double(Kt.rows());
+  measure("|K 1| / mean |K| row sum", k1);
+  EXPECT_LE(k1, 1e-9);
+  std::mt19937 gen(1);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for(int trial = 0; trial < 5; ++trial) {
+    Eigen::VectorXd x(Kt.rows());
+    for(Eigen::Index i = 0; i < x.size(); ++i) x(i) = u(gen);
+    EXPECT_GE(x.dot(Kt * x), -1e-12 * x.squaredNorm() * Kt.cwiseAbs().sum());
+  }
+  for(double lambda : {0.0, 1e-6, 1e-2, 1.0}) {
+    auto params = random_parameters(t.tm, 4, 11);
+    Eigen::MatrixXd P = Eigen::MatrixXd::Constant(Eigen::Index(params.size()), 1, 2.5);
+    MS::Least_squares_options o;
+    o.fairness = lambda;
+    o.surface_area = 10;
+    const MS::Least_squares_report r = MS::fit_spline_least_squares(s, params, P, Kt, all, o);
+    measure("constant reproduced, lambda = " + std::to_string(lambda), r.max_error);
+    EXPECT_LE(r.max_error, 1e-9);
+  }
+}
+
+// Red-green refinement keeps the form closed and antisymmetric, every surface point where it was,
+// and gives an atlas whose spline is chart independent.
+TEST(Generated, RefinementTransfersTheFormExactly)
+{
+  Flat_torus<Mesh> t(8, 6);
+  MS::Atlas_form<Mesh> form;
+  for(auto h : halfedges(t.tm)) {
+    form.halfedge_position.emplace(h, form.values.size());
+    form.values.push_back(t(h));
+  }
+  std::vector<char> marked(num_faces(t.tm), 0);
+  marked[3] = marked[17] = marked[40] = 1;
+  Mesh refined;
+  MS::Atlas_form<Mesh> rform;
+  const MS::Domain_refinement_map map = MS::refine_domain(t.tm, form, marked, refined, rform);
+  EXPECT_GE(map.red, 3u);
+  EXPECT_EQ(num_faces(refined), num_faces(t.tm) + 3 * map.red + map.green);
+  EXPECT_TRUE(CGAL::is_closed(refined));
+  double closed = 0, anti = 0;
+  for(auto f : faces(refined)) {
+    std::complex<double> s = 0;
+    for(auto h : CGAL::halfedges_around_face(halfedge(f, refined), refined)) s += rform(h);
+    closed = std::max(closed, std::abs(s));
+  }
+  for(auto h : halfedges(refined)) anti = std::max(anti, std::abs(rform(h) + rform(opposite(h, refined))));
+  measure("refined form: max |sum over a face|", closed);
+  EXPECT_LE(closed, 1e-13);
+  EXPECT_EQ(anti, 0.0);
+  // old surface points are the same 3-D points in the refined mesh
+  double moved = 0;
+  for(const auto& p : random_parameters(t.tm, 5, 2)) {
+    const auto q = map.map_point(std::size_t(p.first), p.second);
+    auto point = [](const Mesh& m, Face_index f, const std::array<double, 3>& b) {
+      Eigen::Vector3d x = Eigen::Vector3d::Zero();
+      int k = 0;
+      for(auto v : MS::internal::face_corners(f, m)) x += b[k++] * Eigen::Vector3d(m.point(v).x(), m.point(v).y(), m.point(v).z());
+      return x;
+    };
+    moved = std::max(moved, (point(t.tm, p.first, p.second) - point(refined, Face_index(std::uint32_t(q.first)), q.second)).norm());
+  }
+  measure("refinement: max displacement of mapped points", moved);
+  EXPECT_LE(moved, 1e-12);
+  auto atlas = MS::make_one_form_atlas(refined, rform, rform.clusters);
+  typedef std::decay_t<decltype(*atlas)> Atlas;
+  CGAL::Triangular_bspline_3<Mesh, Atlas, 3> s(refined, *atlas, 3);
+  std::vector<Eigen::Vector3d> c(s.number_of_control_points());
+  std::mt19937 gen(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for(auto& x : c) x = Eigen::Vector3d(u(gen), u(gen), u(gen));
+  s.set_control_points(c);
+  double ci = 0;
+  for(auto f : faces(refined)) ci = std::max(ci, s.chart_independence(f, {{0.2, 0.3, 0.5}}));
+  measure("refined atlas: chart independence", ci);
+  EXPECT_LE(ci, 1e-10);
+}
+
+Mesh dense_torus(int n, int m)
+{
+  Flat_torus<Mesh> t(n, m);
+  return t.tm;
+}
+
+// The whole pipeline on a generated dense torus: tolerance met, error history, watertight genus-1
+// tessellation, errors at all vertices within the tolerance.
+TEST(Generated, PipelineTorusMeetsTolerance)
+{
+  const Mesh input = dense_torus(90, 40);
+  Eigen::MatrixXd P(Eigen::Index(num_vertices(input)), 3);
+  Eigen::Index i = 0;
+  for(auto v : vertices(input)) P.row(i++) << input.point(v).x(), input.point(v).y(), input.point(v).z();
+  MS::Manifold_spline_fitting_options o;
+  o.domain_faces = 300;
+  o.tolerance = 2e-3;
+  o.fairness = 1e-9;
+  const auto fit = MS::fit_manifold_spline<3>(input, P, o);
+  ASSERT_FALSE(fit->history.empty());
+  for(const auto& it : fit->history)
+    std::printf("[ measure ] round: %zu faces, %zu control points, RMS %.3e, max %.3e\n", it.domain_faces, it.control_points,
+                it.rms_error, it.max_error);
+  EXPECT_TRUE(fit->tolerance_met);
+  EXPECT_LE(fit->max_error, o.tolerance);
+  double mx = 0;
+  for(double e : fit->errors) mx = std::max(mx, e);
+  EXPECT_NEAR(mx / fit->scale, fit->max_error, 1e-15);
+  EXPECT_TRUE(fit->patches.empty()); // genus 1: no singular points
+  const MS::Complete_tessellation<3> tess = MS::tessellate_complete(*fit, 3);
+  std::map<std::pair<std::uint32_t, std::uint32_t>, int> e;
+  for(const auto& tr : tess.lattice.triangles)
+    for(int k = 0; k < 3; ++k) ++e[std::minmax(tr[k], tr[(k + 1) % 3])];
+  std::size_t border = 0;
+  for(const auto& x : e) border += x.second != 2;
+  EXPECT_EQ(border, 0u);
+  const long chi = long(tess.values.rows()) - long(e.size()) + long(tess.lattice.triangles.size());
+  EXPECT_EQ(chi, 0); // genus 1
+}
+
+// A smooth scalar field on the torus is fitted within the tolerance (relative to its range).
+TEST(Generated, ScalarFieldFit)
+{
+  const Mesh input = dense_torus(90, 40);
+  Eigen::MatrixXd F(Eigen::Index(num_vertices(input)), 1);
+  Eigen::Index i = 0;
+  for(auto v : vertices(input)) {
+    const auto& p = input.point(v);
+    F(i++, 0) = std::sin(2 * p.x()) * std::cos(p.y()) + p.z();
+  }
+  MS::Manifold_spline_fitting_options o;
+  o.domain_faces = 300;
+  o.tolerance = 2e-3;
+  o.fairness = 1e-9;
+  const auto fit = MS::fit_manifold_spline<1>(input, F, o);
+  measure("scalar field: max error / range", fit->max_error);
+  measure("scalar field: RMS error / range", fit->rms_error);
+  EXPECT_TRUE(fit->tolerance_met);
+}
+
+TEST(Generated, BadParameters)
+{
+  const Mesh input = dense_torus(20, 10);
+  Eigen::MatrixXd P = Eigen::MatrixXd::Zero(Eigen::Index(num_vertices(input)), 3);
+  MS::Manifold_spline_fitting_options o;
+  o.tolerance = 0;
+  EXPECT_THROW(MS::fit_manifold_spline<3>(input, P, o), MS::Invalid_input);
+  o.tolerance = 1e-3;
+  o.fairness = -1;
+  EXPECT_THROW(MS::fit_manifold_spline<3>(input, P, o), MS::Invalid_input);
+  o.fairness = 1e-9;
+  EXPECT_THROW(MS::fit_manifold_spline<3>(input, Eigen::MatrixXd::Zero(3, 3), o), MS::Invalid_input);
+  Eigen::MatrixXd Q = P;
+  Q(0, 0) = std::nan("");
+  EXPECT_THROW(MS::fit_manifold_spline<3>(input, Q, o), MS::Invalid_input);
+}
+
+// Polyhedron_3 input goes through the same pipeline.
+TEST(Generated, PolyhedronInput)
+{
+  const Mesh sm = dense_torus(60, 30);
+  CGAL::Polyhedron_3<K> poly;
+  CGAL::copy_face_graph(sm, poly);
+  Eigen::MatrixXd P(Eigen::Index(num_vertices(poly)), 3);
+  Eigen::Index i = 0;
+  for(auto v : vertices(poly)) P.row(i++) << v->point().x(), v->point().y(), v->point().z();
+  MS::Manifold_spline_fitting_options o;
+  o.domain_faces = 300;
+  o.tolerance = 5e-3;
+  o.fairness = 1e-9;
+  const auto fit = MS::fit_manifold_spline<3>(poly, P, o);
+  EXPECT_TRUE(fit->tolerance_met);
+}
+
+class RealMeshFit : public ::testing::TestWithParam<const char*>
+{};
+
+// Real meshes: rounds, errors at all vertices, hole patches (KKT residuals and G1 constraints at
+// the samples), watertight output of the input's genus.
+TEST_P(RealMeshFit, FitWithHoles)
+{
+  MS_REQUIRE_DATA_FILE(path, GetParam());
+  Mesh input;
+  MS::read_triangle_mesh(path, input);
+  Eigen::MatrixXd P(Eigen::Index(num_vertices(input)), 3);
+  Eigen::Index i = 0;
+  for(auto v : vertices(input)) P.row(i++) << input.point(v).x(), input.point(v).y(), input.point(v).z();
+  MS::Manifold_spline_fitting_options o;
+  o.domain_faces = 2000;
+  o.max_refinements = 0;
+  o.fairness = 1e-9;
+  const auto fit = MS::fit_manifold_spline<3>(input, P, o);
+  std::printf("[ measure ] %s: genus %ld, %zu patches, %zu control points, RMS %.3e, max %.3e\n", GetParam(),
+              fit->form.genus, fit->patches.size(), fit->spline->number_of_control_points(), fit->rms_error, fit->max_error);
+  for(const auto& p : fit->patches) {
+    const auto& r = p->report();
+    std::printf("[ measure ]   patch: %zu faces, %zu cps, KKT %.1e, position constraint %.1e, normal constraint %.1e, "
+                "gap %.3e, angle %.2f deg\n",
+                r.hole_faces, r.control_points, r.kkt_residual, r.constraint_residual_max / fit->scale,
+                r.normal_constraint_max, r.position_gap_max / fit->scale, r.normal_deviation_max_deg);
+    // the constraints hold to round-off; the optimality rows of the indefinite KKT system (data,
+    // energy and constraint rows of very different scales) are solved to a relative residual
+    // measured 1e-14 .. 2.4e-8 on the horse after two steps of iterative refinement
+    EXPECT_LE(r.kkt_residual, 1e-6);
+    EXPECT_LE(r.constraint_residual_max / fit->scale, 1e-10);
+    EXPECT_LE(r.normal_constraint_max, 1e-10);
+  }
+  EXPECT_LE(fit->rms_error, 2e-3);
+  const MS::Complete_tessellation<3> tess = MS::tessellate_complete(*fit, 2);
+  std::map<std::pair<std::uint32_t, std::uint32_t>, int> e;
+  for(const auto& tr : tess.lattice.triangles)
+    for(int k = 0; k < 3; ++k) ++e[std::minmax(tr[k], tr[(k + 1) % 3])];
+  std::size_t border = 0;
+  for(const auto& x : e) border += x.second != 2;
+  EXPECT_EQ(border, 0u);
+  const long chi = long(tess.values.rows()) - long(e.size()) + long(tess.lattice.triangles.size());
+  EXPECT_EQ(chi, 2 - 2 * fit->form.genus);
+}
+
+INSTANTIATE_TEST_SUITE_P(Meshes, RealMeshFit,
+                         ::testing::Values("closed_g1/c3d_rocker-arm.off", "closed_g0/c3d_horse.off"));
+
+} // namespace

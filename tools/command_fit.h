@@ -1,0 +1,439 @@
+// `manifold_splines fit`: dense mesh (and optionally a scalar field on it) -> manifold spline fitted
+// with fairness, parameter correction and adaptive refinement, plus hole patches; writes the
+// spline, a watertight tessellation with per-vertex error, the control net, the singular points,
+// the hole patches and a JSON report.
+#ifndef MANIFOLD_SPLINES_COMMAND_FIT_H
+#define MANIFOLD_SPLINES_COMMAND_FIT_H
+
+#include "Tool_support.h"
+
+#include <CGAL/AABB_face_graph_triangle_primitive.h>
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Manifold_splines/IO/Manifold_spline_file.h>
+#include <CGAL/Manifold_splines/IO/PLY_writer.h>
+#include <CGAL/Manifold_splines/Manifold_spline_fitting.h>
+#include <CGAL/Manifold_splines/Mesh_validation.h>
+#include <CGAL/Surface_mesh.h>
+
+#include <CLI/CLI.hpp>
+
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace ms_tool {
+
+struct Fit_options
+{
+  std::string input;
+  int degree = 3;
+  double tolerance = 5e-3;
+  std::size_t max_control_points = 12000;
+  std::size_t domain_faces = 1000;
+  double fairness = 1e-9;
+  double tikhonov = 1e-10;
+  double hole_fairness = 1e-6;
+  int corrections = 3;
+  int max_refinements = 8;
+  int density = 4;
+  std::uint64_t seed = 1;
+  std::string field;
+  std::string output;
+  std::string json;
+};
+
+/// one value per vertex: a PLY of the input with a per-vertex scalar property, or one number per line
+inline Eigen::MatrixXd read_field(const std::string& file, std::size_t vertices)
+{
+  namespace MS = CGAL::Manifold_splines;
+  std::vector<double> v;
+  const bool ply = file.size() > 4 && file.substr(file.size() - 4) == ".ply";
+  if(ply) {
+    CGAL::Surface_mesh<CGAL::Epick::Point_3> m;
+    std::ifstream is(file, std::ios::binary);
+    if(!is || !CGAL::IO::read_PLY(is, m)) throw MS::Invalid_input("--field: cannot read the PLY file '" + file + "'");
+    static const std::set<std::string> skip{"v:point", "v:connectivity", "v:removed", "v:normal", "v:color", "v:red",
+                                            "v:green", "v:blue", "v:nx", "v:ny", "v:nz"};
+    for(const std::string& name : m.properties<CGAL::Surface_mesh<CGAL::Epick::Point_3>::Vertex_index>()) {
+      if(skip.count(name)) continue;
+      typedef CGAL::Surface_mesh<CGAL::Epick::Point_3>::Vertex_index V;
+      if(auto pf = m.property_map<V, float>(name); pf.second) {
+        for(V x : m.vertices()) v.push_back(pf.first[x]);
+        break;
+      }
+      if(auto pd = m.property_map<V, double>(name); pd.second) {
+        for(V x : m.vertices()) v.push_back(pd.first[x]);
+        break;
+      }
+    }
+    if(v.empty()) throw MS::Invalid_input("--field: the PLY file '" + file + "' has no scalar vertex property");
+  } else {
+    std::ifstream is(file);
+    if(!is) throw MS::Invalid_input("--field: cannot open '" + file + "'");
+    std::string line;
+    std::size_t ln = 0;
+    while(std::getline(is, line)) {
+      ++ln;
+      if(line.find_first_not_of(" \t\r") == std::string::npos) continue;
+      std::istringstream ss(line);
+      double x;
+      if(!(ss >> x)) throw MS::Invalid_input("--field: line " + std::to_string(ln) + " of '" + file + "' is not a number");
+      v.push_back(x);
+    }
+  }
+  if(v.size() != vertices)
+    throw MS::Invalid_input("--field: " + std::to_string(v.size()) + " values for " + std::to_string(vertices) +
+                            " vertices in '" + file + "'");
+  Eigen::MatrixXd P(Eigen::Index(v.size()), 1);
+  for(std::size_t i = 0; i < v.size(); ++i) {
+    if(!std::isfinite(v[i])) throw MS::Invalid_input("--field: value " + std::to_string(i) + " is not finite");
+    P(Eigen::Index(i), 0) = v[i];
+  }
+  return P;
+}
+
+/// Euler characteristic and boundary edge count of a triangle soup with shared vertices
+inline std::pair<long, std::size_t> soup_topology(std::size_t nv, const std::vector<std::array<std::uint32_t, 3>>& t)
+{
+  std::map<std::pair<std::uint32_t, std::uint32_t>, int> e;
+  for(const auto& f : t)
+    for(int k = 0; k < 3; ++k) ++e[std::minmax(f[k], f[(k + 1) % 3])];
+  std::size_t border = 0;
+  for(const auto& x : e) border += x.second == 1;
+  return {long(nv) - long(e.size()) + long(t.size()), border};
+}
+
+template <int D>
+int run_fit_dimension(const Fit_options& o, const CGAL::Surface_mesh<CGAL::Epick::Point_3>& input, const Eigen::MatrixXd& P,
+                      const CGAL::Manifold_splines::Mesh_validation_report& vr, nlohmann::json& timings, Stage_timer& timer,
+                      Atomic_output_dir& out)
+{
+  namespace MS = CGAL::Manifold_splines;
+  typedef CGAL::Epick K;
+  typedef CGAL::Surface_mesh<K::Point_3> Mesh;
+  MS::Manifold_spline_fitting_options fo;
+  fo.degree = o.degree;
+  fo.tolerance = o.tolerance;
+  fo.max_control_points = o.max_control_points;
+  fo.domain_faces = o.domain_faces;
+  fo.fairness = o.fairness;
+  fo.parameter_corrections = o.corrections;
+  fo.tikhonov = o.tikhonov;
+  fo.holes.fairness = o.hole_fairness;
+  fo.max_refinements = o.max_refinements;
+  fo.seed = o.seed;
+  fo.progress = [](const std::string& s) { std::cerr << "  " << s << "\n"; };
+  const auto fit = MS::fit_manifold_spline<D>(input, P, fo);
+  timer.stage("fit");
+  const MS::Complete_tessellation<D> tess = MS::tessellate_complete(*fit, o.density);
+  timer.stage("tessellate");
+  // per tessellation vertex: distance to the input surface (surfaces) or nothing (fields)
+  std::vector<double> tess_error(std::size_t(tess.values.rows()), 0.0);
+  if(D == 3) {
+    typedef CGAL::AABB_face_graph_triangle_primitive<Mesh> Primitive;
+    typedef CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>> Tree;
+    Tree tree(faces(input).first, faces(input).second, input);
+    tree.accelerate_distance_queries();
+    for(Eigen::Index i = 0; i < tess.values.rows(); ++i)
+      tess_error[std::size_t(i)] =
+        std::sqrt(tree.squared_distance(K::Point_3(tess.values(i, 0), tess.values(i, 1), tess.values(i, 2)))) / fit->scale;
+  }
+  const auto topo = soup_topology(std::size_t(tess.values.rows()), tess.lattice.triangles);
+  timer.stage("measure_tessellation");
+  double gap = 0, angle = 0, kkt = 0, constraint_residual = 0, normal_constraint = 0;
+  nlohmann::json holes = nlohmann::json::array();
+  for(const auto& p : fit->patches) {
+    const auto& r = p->report();
+    gap = (std::max)(gap, r.position_gap_max / fit->scale);
+    angle = (std::max)(angle, r.normal_deviation_max_deg);
+    kkt = (std::max)(kkt, r.kkt_residual);
+    constraint_residual = (std::max)(constraint_residual, r.constraint_residual_max / fit->scale);
+    normal_constraint = (std::max)(normal_constraint, r.normal_constraint_max);
+    holes.push_back({{"hole_faces", r.hole_faces}, {"patch_triangles", r.patch_triangles},
+                     {"control_points", r.control_points}, {"data_points", r.data_points},
+                     {"constraints", r.constraints}, {"independent_constraints", r.independent_constraints},
+                     {"constraint_residual_max_relative", r.constraint_residual_max / fit->scale},
+                     {"normal_constraint_max", r.normal_constraint_max}, {"kkt_residual", r.kkt_residual},
+                     {"position_gap_max_relative", r.position_gap_max / fit->scale},
+                     {"normal_deviation_max_deg", r.normal_deviation_max_deg},
+                     {"normal_deviation_mean_deg", r.normal_deviation_mean_deg},
+                     {"spline_normal_flips", r.spline_normal_flips}, {"patch_normal_flips", r.patch_normal_flips},
+                     {"normal_deviation_at_constraints_max_deg", r.normal_deviation_at_constraints_max_deg},
+                     {"position_gap_mean_relative", r.position_gap_mean / fit->scale},
+                     {"data_rms_relative", r.data_rms / fit->scale}, {"data_max_relative", r.data_max / fit->scale}});
+  }
+  if(out.enabled()) {
+    MS::One_form_atlas_options ao;
+    MS::IO::write_manifold_spline(out.file("spline.msp"), *fit->spline, fit->form, fit->form.clusters, ao);
+    MS::IO::Attributed_mesh s;
+    std::vector<std::int32_t> region;
+    std::vector<double> value;
+    for(Eigen::Index i = 0; i < tess.values.rows(); ++i) {
+      if(D == 3) s.points.push_back({tess.values(i, 0), tess.values(i, 1), tess.values(i, 2)});
+      else {
+        s.points.push_back({tess.domain_points(i, 0), tess.domain_points(i, 1), tess.domain_points(i, 2)});
+        value.push_back(tess.values(i, 0));
+      }
+      region.push_back(tess.region[std::size_t(i)]);
+    }
+    s.faces = tess.lattice.triangles;
+    s.vertex_attributes = {{"error", tess_error}};
+    if(D != 3) s.vertex_attributes.push_back({"value", value});
+    s.vertex_int_attributes = {{"hole_patch", region}};
+    MS::IO::write_PLY(out.file("surface.ply"), s);
+    // the hole patches alone
+    MS::IO::Attributed_mesh h;
+    std::map<std::uint32_t, std::uint32_t> renumber;
+    std::vector<std::int32_t> hid;
+    for(std::size_t t = 0; t < tess.lattice.triangles.size(); ++t) {
+      const auto f = typename Mesh::Face_index(std::uint32_t(tess.lattice.triangle_domain_face[t]));
+      if(!fit->patch_of(f)) continue;
+      std::array<std::uint32_t, 3> tri;
+      for(int k = 0; k < 3; ++k) {
+        const std::uint32_t v = tess.lattice.triangles[t][k];
+        auto it = renumber.find(v);
+        if(it == renumber.end()) {
+          it = renumber.emplace(v, std::uint32_t(h.points.size())).first;
+          h.points.push_back(s.points[v]);
+          hid.push_back(region[v]);
+        }
+        tri[k] = it->second;
+      }
+      h.faces.push_back(tri);
+    }
+    h.vertex_int_attributes = {{"hole_patch", hid}};
+    MS::IO::write_PLY(out.file("hole_patches.ply"), h);
+    MS::IO::write_PLY(out.file("control_net.ply"), MS::control_net(*fit->spline));
+    MS::IO::Attributed_mesh z;
+    std::vector<std::int32_t> mult;
+    for(std::size_t i = 0; i < fit->form.zero_positions.size(); ++i) {
+      z.points.push_back(fit->form.zero_positions[i]);
+      mult.push_back(fit->form.zero_multiplicities[i]);
+    }
+    z.vertex_int_attributes = {{"multiplicity", mult}};
+    MS::IO::write_PLY(out.file("singular_points.ply"), z);
+  }
+  timer.stage("write");
+  timer.finish();
+  nlohmann::json report;
+  report["command"] = "fit";
+  report["input"] = o.input;
+  report["field"] = o.field;
+  report["input_vertices"] = num_vertices(input);
+  report["input_faces"] = num_faces(input);
+  report["warnings"] = nlohmann::json::array();
+  for(const auto& w : vr.issues) report["warnings"].push_back(w.message);
+  report["genus"] = fit->form.genus;
+  report["one_form_route"] = fit->form.route;
+  report["degree"] = o.degree;
+  report["error_scale"] = D == 3 ? "bounding_box_diagonal" : "value_range";
+  report["scale"] = fit->scale;
+  report["rms_error"] = fit->rms_error;
+  report["max_error"] = fit->max_error;
+  report["tolerance"] = o.tolerance;
+  report["tolerance_met"] = fit->tolerance_met;
+  report["fairness"] = o.fairness;
+  report["control_points"] = fit->spline->number_of_control_points();
+  report["hole_control_points"] = fit->total_control_points() - fit->spline->number_of_control_points();
+  report["max_control_points"] = o.max_control_points;
+  report["domain_faces"] = num_faces(fit->domain);
+  report["domain_triangles"] = fit->spline->number_of_triangles();
+  report["singular_points"] = fit->form.zero_positions.size();
+  report["flip_clusters_removed"] = fit->form.flip_clusters;
+  report["hole_patches"] = fit->patches.size();
+  report["holes"] = holes;
+  report["hole_position_gap_max"] = gap;
+  report["hole_normal_deviation_max_deg"] = angle;
+  report["hole_kkt_residual_max"] = kkt;
+  report["hole_constraint_residual_max"] = constraint_residual;
+  report["hole_normal_constraint_max"] = normal_constraint;
+  report["iterations"] = fit->history.size();
+  report["error_history"] = nlohmann::json::array();
+  for(const auto& it : fit->history)
+    report["error_history"].push_back({{"domain_faces", it.domain_faces}, {"control_points", it.control_points},
+                                       {"hole_control_points", it.hole_control_points}, {"rms_error", it.rms_error},
+                                       {"max_error", it.max_error}, {"spline_max_error", it.spline_max_error},
+                                       {"hole_max_error", it.hole_max_error}, {"refined_faces", it.refined_faces},
+                                       {"hole_position_gap_max", it.hole_position_gap_max},
+                                       {"hole_normal_deviation_max_deg", it.hole_normal_deviation_max_deg},
+                                       {"seconds", it.seconds}});
+  report["tessellation_vertices"] = tess.values.rows();
+  report["tessellation_faces"] = tess.lattice.triangles.size();
+  report["tessellation_euler_characteristic"] = topo.first;
+  report["tessellation_boundary_edges"] = topo.second;
+  report["tessellation_watertight"] = topo.second == 0;
+  report["tessellation_genus"] = topo.second == 0 ? (2 - topo.first) / 2 : -1;
+  if(D == 3) report["tessellation_distance_max"] = *std::max_element(tess_error.begin(), tess_error.end());
+  nlohmann::json ft;
+  for(const auto& kv : fit->timings_s) ft[kv.first] = kv.second;
+  timings["fit_stages"] = ft;
+  report["timings_s"] = timings;
+  if(out.enabled())
+    report["outputs"] = {"spline.msp", "surface.ply", "control_net.ply", "singular_points.ply", "hole_patches.ply"};
+  out.commit();
+  if(!o.json.empty()) write_json_atomically(o.json, report);
+  std::cout << "fit: genus " << fit->form.genus << " (" << fit->form.route << " form), " << fit->patches.size()
+            << " hole patches; " << fit->spline->number_of_control_points() << " control points (+"
+            << fit->total_control_points() - fit->spline->number_of_control_points() << " in the patches), "
+            << fit->history.size() << " rounds; RMS " << fit->rms_error << ", max " << fit->max_error
+            << " of the " << (D == 3 ? "diagonal" : "value range") << " (tolerance " << o.tolerance << ": "
+            << (fit->tolerance_met ? "met" : "NOT met") << "); hole gap " << gap << ", normal deviation " << angle
+            << " deg\n";
+  if(out.enabled()) std::cout << "outputs in " << o.output << "/\n";
+  return fit->tolerance_met ? success : tolerance_not_met;
+}
+
+/// a torus of revolution (R = 2, r = 0.8) on an n x m grid: the generated default input
+inline CGAL::Surface_mesh<CGAL::Epick::Point_3> generated_torus(int n, int m)
+{
+  typedef CGAL::Surface_mesh<CGAL::Epick::Point_3> Mesh;
+  Mesh tm;
+  std::vector<Mesh::Vertex_index> v;
+  for(int j = 0; j < m; ++j)
+    for(int i = 0; i < n; ++i) {
+      const double u = 2 * CGAL_PI * i / n, w = 2 * CGAL_PI * j / m;
+      v.push_back(tm.add_vertex({(2 + 0.8 * std::cos(w)) * std::cos(u), (2 + 0.8 * std::cos(w)) * std::sin(u), 0.8 * std::sin(w)}));
+    }
+  auto id = [&](int i, int j) { return v[std::size_t(((j + m) % m) * n + (i + n) % n)]; };
+  for(int j = 0; j < m; ++j)
+    for(int i = 0; i < n; ++i) {
+      tm.add_face(id(i, j), id(i + 1, j), id(i + 1, j + 1));
+      tm.add_face(id(i, j), id(i + 1, j + 1), id(i, j + 1));
+    }
+  return tm;
+}
+
+inline int run_fit_mesh(const Fit_options& o, const CGAL::Surface_mesh<CGAL::Epick::Point_3>& input,
+                        const CGAL::Manifold_splines::Mesh_validation_report& vr, nlohmann::json& timings, Stage_timer& timer);
+
+inline int run_fit(const Fit_options& o)
+{
+  namespace MS = CGAL::Manifold_splines;
+  typedef CGAL::Surface_mesh<CGAL::Epick::Point_3> Mesh;
+  nlohmann::json timings;
+  Stage_timer timer(timings);
+  Mesh input;
+  const MS::Mesh_validation_report vr = MS::read_triangle_mesh(o.input, input);
+  return run_fit_mesh(o, input, vr, timings, timer);
+}
+
+inline int run_fit_mesh(const Fit_options& o, const CGAL::Surface_mesh<CGAL::Epick::Point_3>& input,
+                        const CGAL::Manifold_splines::Mesh_validation_report& vr, nlohmann::json& timings, Stage_timer& timer)
+{
+  namespace MS = CGAL::Manifold_splines;
+  typedef CGAL::Epick K;
+  if(!(o.tolerance > 0)) throw MS::Invalid_input("--tolerance must be > 0");
+  if(!(o.fairness >= 0)) throw MS::Invalid_input("--fairness must be >= 0");
+  if(!(o.hole_fairness >= 0)) throw MS::Invalid_input("--hole-fairness must be >= 0");
+  if(num_faces(input) > 0) {
+    const std::size_t smallest =
+      MS::internal::estimated_control_points(4, 6, 4, o.degree, MS::Control_point_layout::SHARED_CONTROL_NET);
+    if(o.max_control_points < smallest)
+      throw MS::Invalid_input("--max-control-points " + std::to_string(o.max_control_points) + " is too small");
+  }
+  if(o.domain_faces > 0) {
+    // the initial domain alone must fit the budget
+    const std::size_t F = std::min<std::size_t>(o.domain_faces, num_faces(input));
+    const std::size_t need = MS::internal::estimated_control_points(F / 2 + 2, 3 * F / 2, F, o.degree,
+                                                                    MS::Control_point_layout::SHARED_CONTROL_NET);
+    if(need > o.max_control_points)
+      throw MS::Invalid_input("--max-control-points " + std::to_string(o.max_control_points) + " is below the about " +
+                              std::to_string(need) + " control points of the initial domain of " + std::to_string(F) +
+                              " faces; lower --domain-faces or raise the budget");
+  }
+  Eigen::MatrixXd P;
+  if(o.field.empty()) {
+    P.resize(Eigen::Index(num_vertices(input)), 3);
+    Eigen::Index i = 0;
+    for(auto v : vertices(input)) {
+      const K::Point_3& p = input.point(v);
+      P.row(i++) << p.x(), p.y(), p.z();
+    }
+  } else
+    P = read_field(o.field, num_vertices(input));
+  timer.stage("read_validate");
+  Atomic_output_dir out(o.output);
+  if(o.field.empty()) return run_fit_dimension<3>(o, input, P, vr, timings, timer, out);
+  return run_fit_dimension<1>(o, input, P, vr, timings, timer, out);
+}
+
+inline void add_fit_options(CLI::App* c, Fit_options& o)
+{
+  c->add_option("--degree", o.degree, "spline degree (default 3)")->check(CLI::Range(2, 5));
+  c->add_option("--tolerance", o.tolerance,
+                "target max error relative to the bounding-box diagonal (fields: to the value range); default 5e-3");
+  c->add_option("--max-control-points", o.max_control_points,
+                "budget of spline control points for the refinement (default 12000)");
+  c->add_option("--domain-faces", o.domain_faces, "faces of the initial spline domain (default 1000)");
+  c->add_option("--fairness", o.fairness,
+                "thin-plate weight lambda of (1/N) sum |F(u_i)-p_i|^2 + lambda * A * int |Hess F|^2 dA, "
+                "dimensionless: independent of the model's size and sampling (default 1e-9)");
+  c->add_option("--hole-fairness", o.hole_fairness, "thin-plate weight of the hole patches, same meaning over the unit disk of the patch (default 1e-6)");
+  c->add_option("--tikhonov", o.tikhonov,
+                "pull towards the previous control points, relative to the mean diagonal of the normal equations "
+                "(keeps control points with few data determined; default 1e-10)");
+  c->add_option("--corrections", o.corrections, "parameter-correction rounds per fit (default 3)")->check(CLI::Range(0, 20));
+  c->add_option("--max-refinements", o.max_refinements, "adaptive refinement rounds at most (default 8)")->check(CLI::Range(0, 50));
+  c->add_option("--density", o.density, "tessellation subdivisions per domain edge (default 4)")->check(CLI::Range(1, 64));
+  c->add_option("--seed", o.seed, "seed of the knot clouds");
+  c->add_option("--field", o.field,
+                "fit this per-vertex scalar field instead of the geometry: a PLY of the input with a scalar vertex "
+                "property, or one value per line in vertex order");
+  c->add_option("--output", o.output, "output folder (written all or nothing)");
+  c->add_option("--json", o.json, "write a JSON report to this file");
+}
+
+/// `demo`: `fit` on CGAL's genus-1 example mesh knot1.off (Debian libcgal-demo), or on a generated
+/// torus when that file is absent
+inline int run_fit_demo(Fit_options o)
+{
+  namespace MS = CGAL::Manifold_splines;
+  const std::string knot = std::string(MANIFOLD_SPLINES_CGAL_DATA_DIR) + "/knot1.off";
+  nlohmann::json timings;
+  Stage_timer timer(timings);
+  CGAL::Surface_mesh<CGAL::Epick::Point_3> input;
+  MS::Mesh_validation_report vr;
+  if(std::ifstream(knot).good()) {
+    o.input = knot;
+    vr = MS::read_triangle_mesh(knot, input);
+  } else {
+    o.input = "generated torus 160 x 60";
+    std::cerr << "demo: " << knot << " not found (install libcgal-demo); fitting a generated torus\n";
+    input = generated_torus(160, 60);
+  }
+  timer.stage("input");
+  return run_fit_mesh(o, input, vr, timings, timer);
+}
+
+inline void register_fit_demo_command(CLI::App& app, std::function<int()>& action)
+{
+  auto o = std::make_shared<Fit_options>();
+  o->output = "demo_output";
+  o->domain_faces = 1500;
+  o->fairness = 1e-9;
+  CLI::App* c = app.add_subcommand("demo", "The main job on a default input: `fit` on CGAL's genus-1 knot1.off "
+                                           "(libcgal-demo; a generated torus without it), outputs in DIR (default "
+                                           "demo_output/) as for `fit`");
+  add_fit_options(c, *o);
+  c->callback([o, &action] { action = [o] { return run_fit_demo(*o); }; });
+}
+
+inline void register_fit_command(CLI::App& app, std::function<int()>& action)
+{
+  auto o = std::make_shared<Fit_options>();
+  CLI::App* c = app.add_subcommand(
+    "fit", "Fit a smooth one-piece spline surface (or a scalar field) to a dense mesh of any closed topology: least "
+           "squares with thin-plate fairness, parameter correction, adaptive refinement to a tolerance, singular holes "
+           "filled by G1 cubic patches. Writes DIR/spline.msp, DIR/surface.ply (watertight, per-vertex error), "
+           "DIR/control_net.ply, DIR/singular_points.ply, DIR/hole_patches.ply. Exit 2 (outputs written, "
+           "\"tolerance_met\": false) when the tolerance is not reached within the budget.");
+  c->add_option("input", o->input, "input mesh (OFF, OBJ, PLY, STL)")->required();
+  add_fit_options(c, *o);
+  c->callback([o, &action] { action = [o] { return run_fit(*o); }; });
+}
+
+} // namespace ms_tool
+
+#endif
