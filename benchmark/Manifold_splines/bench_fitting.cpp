@@ -1,6 +1,6 @@
 // Error against control points and time per stage of the fitting pipeline (issue 5), on real meshes:
 // for each model, fits with initial domains of increasing size (no refinement: one point of the
-// curve each), then one adaptive run to the default tolerance. Plain timed driver, JSON output.
+// curve each), then one adaptive run to the default tolerance from 2000 faces. Plain timed driver, JSON output.
 //
 // Run: bench_fitting [--data DIR] [--json FILE] [--models a,b,...]
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -99,7 +99,7 @@ int main(int argc, char** argv)
       model["curve"].push_back(j);
     }
     MS::Manifold_spline_fitting_options o; // defaults: adaptive to 5e-3 within 12000 control points
-    o.domain_faces = 1500;
+    o.domain_faces = 2000;
     nlohmann::json j = run(input, P, o);
     std::cerr << m << " adaptive: " << j.dump() << "\n";
     model["adaptive"] = j;

@@ -50,6 +50,7 @@ struct Hole_filling_options
 struct Hole_patch_report
 {
   std::size_t hole_faces = 0, patch_triangles = 0, control_points = 0;
+  int rings = 0;                        ///< rings of faces around the hole in the patch's domain
   std::size_t data_points = 0;          ///< data points inside the hole fitted by the patch
   std::size_t constraints = 0;          ///< constraint rows given
   std::size_t independent_constraints = 0; ///< rows kept after the rank-revealing QR
@@ -71,16 +72,19 @@ struct Hole_patch_report
 /// (`Triangular_bspline_3` over a `CGAL::Surface_mesh` domain).
 ///
 /// The hole \f$H\f$ is a set of faces of the domain mesh (a disk). The patch is a planar DMS spline
-/// (`Triangular_bspline_2`) over a convex-combination (mean value, Floater) embedding in the unit disk of \f$H\f$ plus one ring of faces
-/// around it (so the basis is complete on \f$H\f$, which does not touch the embedding's boundary). Its
+/// (`Triangular_bspline_2`) over a convex-combination (mean value, Floater) embedding in the unit
+/// disk of \f$H\f$ plus `options.rings` rings of faces around it (fewer when that is not a disk), so
+/// that the basis is complete on \f$H\f$ (which does not touch the embedding's boundary). Its
 /// control points minimize
-/// \f[ \|A_H g - P_H\|^2 + \hat\lambda\, N A \int \|\mathrm{Hess}\, G\|^2 \f]
-/// (data inside the hole; thin-plate energy with per-face factor |w-area|/|3D area| as in
-/// `thin_plate_matrix()`) subject to \f$G(w_m) = F(u_m)\f$ and, for surfaces, \f$n_m\cdot G_s(w_m) =
+/// \f[ \|A g - P\|^2 + \lambda_H\, N_P \int_{\mathrm{disk}} \|\mathrm{Hess}\, G\|^2 \f]
+/// over the data points of the hole and its first ring (\f$N_P\f$ of them; \f$\lambda_H\f$ =
+/// `options.fairness`; the plain thin-plate energy of the disk coordinates, which are not conformal)
+/// subject to \f$G(w_m) = F(u_m)\f$ and, for surfaces, \f$n_m\cdot G_s(w_m) =
 /// n_m\cdot G_t(w_m) = 0\f$ with \f$n_m\f$ the unit normal of \f$F\f$, at samples \f$q_m\f$ on the
 /// hole boundary edges. Dependent constraint rows are dropped by a rank-revealing sparse QR of
-/// \f$C^T\f$; the KKT system is solved by sparse LU. For values of dimension other than 3 only the
-/// position constraints are imposed.
+/// \f$C^T\f$; the KKT system is solved by sparse LU with two steps of iterative refinement. For
+/// values of dimension other than 3 only the position constraints are imposed. G1 holds at the
+/// samples only; the report measures the gap and the normal angle densely in between.
 template <class Spline>
 class Hole_patch
 {
@@ -96,14 +100,11 @@ public:
   /// Builds and solves the patch of the hole `hole_faces` of `spline` (whose control points are
   /// already fitted), with `data` the parameters of the data points (those on the faces of the
   /// patch are used) and `values` their values (one row each). `complete` flags the domain triangles where `spline` is used.
-  /// The objective is that of `fit_spline_least_squares()` restricted to the patch and multiplied
-  /// by \f$N\f$: \f$\|A_H g - P_H\|^2 + \hat\lambda\, s \int\|\mathrm{Hess}\,G\|^2\f$ with
-  /// `fairness_scale` \f$s = N A\f$ (all data points, surface area); without data inside the hole
-  /// the thin-plate energy alone is minimized.
+  /// Without data on the patch the thin-plate energy alone is minimized.
   /// \throws Numerical_failure if the hole plus its ring is not a disk or the KKT system fails,
   ///         Invalid_knot_configuration if no valid knot clouds are found for the patch
   Hole_patch(const Spline& spline, const std::vector<Face_index>& hole_faces, const std::vector<char>& complete,
-             const std::vector<Surface_parameter<Face_index>>& data, const Eigen::MatrixXd& values, double fairness_scale,
+             const std::vector<Surface_parameter<Face_index>>& data, const Eigen::MatrixXd& values,
              const Hole_filling_options& options = Hole_filling_options())
     : spline_(spline)
   {
@@ -118,56 +119,68 @@ public:
     // 1. the patch faces: the hole and `options.rings` rings of faces around it; the basis of the
     // patch is complete on the faces that do not touch the boundary of that disk, which include
     // the hole and its first ring when rings >= 2 (the data of both are fitted)
-    std::set<Face_index> patch(hole_faces.begin(), hole_faces.end());
-    std::vector<char> fitted(num_faces(tm), 0);
-    for(int ring = 0; ring < (std::max)(1, options.rings); ++ring) {
-      if(ring <= 1)
-        for(Face_index f : patch) fitted[std::size_t(f)] = 1;
-      const std::vector<Face_index> current(patch.begin(), patch.end());
-      for(Face_index f : current)
-        for(Vertex_index v : internal::face_corners(f, tm))
-          for(Face_index g : faces_around_target(halfedge(v, tm), tm))
-            if(g != Mesh::null_face()) patch.insert(g);
-    }
-    if(options.rings <= 1)
-      for(Face_index f : patch) fitted[std::size_t(f)] = 1;
-    std::vector<Face_index> pf(patch.begin(), patch.end());
+    // (fewer rings when that disk is not a disk: holes close to each other or to a handle)
+    std::vector<char> fitted, in_patch;
+    std::vector<Face_index> pf;
     std::map<Vertex_index, std::size_t> local;
-    for(Face_index f : pf)
-      for(Vertex_index v : internal::face_corners(f, tm)) local.emplace(v, 0);
     std::size_t nv = 0;
-    for(auto& p : local) p.second = nv++;
-    // 2. disk check and the boundary loop in order
-    std::vector<char> in_patch(num_faces(tm), 0);
-    for(Face_index f : pf) in_patch[std::size_t(f)] = 1;
-    auto inside = [&](Halfedge_index h) {
-      const Face_index f = face(h, tm);
-      return f != Mesh::null_face() && in_patch[std::size_t(f)];
-    };
-    std::set<std::size_t> edges_seen;
-    std::vector<Halfedge_index> border;
-    for(Face_index f : pf)
-      for(Halfedge_index h : halfedges_around_face(halfedge(f, tm), tm)) {
-        edges_seen.insert(std::size_t(edge(h, tm)));
-        if(!inside(opposite(h, tm))) border.push_back(h);
-      }
-    const long chi = long(nv) - long(edges_seen.size()) + long(pf.size());
     std::vector<Vertex_index> loop;
-    if(!border.empty()) {
-      Halfedge_index h = border.front();
-      do {
-        loop.push_back(source(h, tm));
-        Halfedge_index g = next(h, tm);
-        while(inside(opposite(g, tm))) g = next(opposite(g, tm), tm);
-        h = g;
-      } while(h != border.front() && loop.size() <= border.size());
+    for(int rings = (std::max)(1, options.rings);; --rings) {
+      std::set<Face_index> patch(hole_faces.begin(), hole_faces.end());
+      fitted.assign(num_faces(tm), 0);
+      for(int ring = 0; ring < rings; ++ring) {
+        if(ring <= 1)
+          for(Face_index f : patch) fitted[std::size_t(f)] = 1;
+        const std::vector<Face_index> current(patch.begin(), patch.end());
+        for(Face_index f : current)
+          for(Vertex_index v : internal::face_corners(f, tm))
+            for(Face_index g : faces_around_target(halfedge(v, tm), tm))
+              if(g != Mesh::null_face()) patch.insert(g);
+      }
+      if(rings <= 1)
+        for(Face_index f : patch) fitted[std::size_t(f)] = 1;
+      pf.assign(patch.begin(), patch.end());
+      local.clear();
+      for(Face_index f : pf)
+        for(Vertex_index v : internal::face_corners(f, tm)) local.emplace(v, 0);
+      nv = 0;
+      for(auto& p : local) p.second = nv++;
+      // 2. disk check and the boundary loop in order
+      in_patch.assign(num_faces(tm), 0);
+      for(Face_index f : pf) in_patch[std::size_t(f)] = 1;
+      auto inside = [&](Halfedge_index h) {
+        const Face_index f = face(h, tm);
+        return f != Mesh::null_face() && in_patch[std::size_t(f)];
+      };
+      std::set<std::size_t> edges_seen;
+      std::vector<Halfedge_index> border;
+      for(Face_index f : pf)
+        for(Halfedge_index h : halfedges_around_face(halfedge(f, tm), tm)) {
+          edges_seen.insert(std::size_t(edge(h, tm)));
+          if(!inside(opposite(h, tm))) border.push_back(h);
+        }
+      const long chi = long(nv) - long(edges_seen.size()) + long(pf.size());
+      loop.clear();
+      if(!border.empty()) {
+        Halfedge_index h = border.front();
+        do {
+          loop.push_back(source(h, tm));
+          Halfedge_index g = next(h, tm);
+          while(inside(opposite(g, tm))) g = next(opposite(g, tm), tm);
+          h = g;
+        } while(h != border.front() && loop.size() <= border.size());
+      }
+      if(chi == 1 && loop.size() == border.size()) {
+        report_.rings = rings;
+        break;
+      }
+      if(rings == 1)
+        throw Numerical_failure("Hole_patch: the hole of " + std::to_string(hole_faces.size()) + " faces (first face " +
+                                std::to_string(std::size_t(hole_faces.front())) +
+                                ") with its ring of faces is not a topological disk (Euler characteristic " +
+                                std::to_string(chi) + ", " + std::to_string(border.size()) + " boundary edges, loop of " +
+                                std::to_string(loop.size()) + ")");
     }
-    if(chi != 1 || loop.size() != border.size())
-      throw Numerical_failure("Hole_patch: the hole of " + std::to_string(hole_faces.size()) + " faces (first face " +
-                              std::to_string(std::size_t(hole_faces.front())) +
-                              ") with its ring of faces is not a topological disk (Euler characteristic " +
-                              std::to_string(chi) + ", " + std::to_string(border.size()) + " boundary edges, loop of " +
-                              std::to_string(loop.size()) + ")");
     // 3. disk embedding: the loop on the unit circle by arc length, mean value weights inside
     std::vector<double> arc(loop.size() + 1, 0);
     for(std::size_t i = 0; i < loop.size(); ++i)
@@ -254,7 +267,6 @@ public:
 
     // 5. objective: data on the patch faces (the hole and its ring, so that the patch is also
     // determined along the hole boundary between the constraint samples) and thin-plate energy
-    // (per-face factor as thin_plate_matrix)
     std::vector<Eigen::Triplet<double>> hq;
     Eigen::VectorXd b = Eigen::VectorXd::Zero(N);
     std::vector<typename Patch_spline::Basis_value> row;
@@ -272,7 +284,6 @@ public:
         for(int j = 0; j < d; ++j) b(Eigen::Index(x.index) * d + j) += data_weight * x.value * values(Eigen::Index(i), j);
       }
     }
-    (void)fairness_scale;
     static const double q[3][3] = {{2.0 / 3, 1.0 / 6, 1.0 / 6}, {1.0 / 6, 2.0 / 3, 1.0 / 6}, {1.0 / 6, 1.0 / 6, 2.0 / 3}};
     // without data, the energy alone decides: scale does not matter then
     // E = |A g - P|^2 + fairness * N_used * ||Hess G||^2 over the unit disk: both terms scale like

@@ -258,7 +258,7 @@ void fit_round(Manifold_spline_fit<D>& fit, const Eigen::MatrixXd& P, const Mani
   ho.seed = o.seed;
   for(int c = 0; c < ncomp; ++c) {
     fit.patches.push_back(std::make_unique<typename Fit::Patch>(*fit.spline, hole_faces[std::size_t(c)], fit.complete,
-                                                                fit.parameters, P, surface_area * double(P.rows()), ho));
+                                                                fit.parameters, P, ho));
   }
   stage("hole_filling");
   // errors at all data points against the complete surface
