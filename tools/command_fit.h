@@ -34,7 +34,7 @@ struct Fit_options
   std::size_t domain_faces = 1000;
   double fairness = 1e-9;
   double tikhonov = 1e-10;
-  double hole_fairness = 1e-6;
+  double hole_fairness = 1e-7;
   int corrections = 3;
   int max_refinements = 8;
   int density = 4;
@@ -242,6 +242,7 @@ int run_fit_dimension(const Fit_options& o, const CGAL::Surface_mesh<CGAL::Epick
   report["domain_triangles"] = fit->spline->number_of_triangles();
   report["singular_points"] = fit->form.zero_positions.size();
   report["flip_clusters_removed"] = fit->form.flip_clusters;
+  report["domain_refinement_rounds_for_zeros"] = fit->domain_refinement_rounds;
   report["hole_patches"] = fit->patches.size();
   report["holes"] = holes;
   report["hole_position_gap_max"] = gap;
@@ -370,7 +371,7 @@ inline void add_fit_options(CLI::App* c, Fit_options& o)
   c->add_option("--fairness", o.fairness,
                 "thin-plate weight lambda of (1/N) sum |F(u_i)-p_i|^2 + lambda * A * int |Hess F|^2 dA, "
                 "dimensionless: independent of the model's size and sampling (default 1e-9)");
-  c->add_option("--hole-fairness", o.hole_fairness, "thin-plate weight of the hole patches, same meaning over the unit disk of the patch (default 1e-6)");
+  c->add_option("--hole-fairness", o.hole_fairness, "thin-plate weight of the hole patches, same meaning over the unit disk of the patch (default 1e-7)");
   c->add_option("--tikhonov", o.tikhonov,
                 "pull towards the previous control points, relative to the mean diagonal of the normal equations "
                 "(keeps control points with few data determined; default 1e-10)");

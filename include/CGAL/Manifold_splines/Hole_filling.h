@@ -41,7 +41,7 @@ struct Hole_filling_options
   int constraint_samples_per_edge = 2; ///< constraint points on every hole boundary edge
   int check_samples_per_edge = 16;     ///< points per boundary edge where gap and normal angle are measured
   int rings = 2;                  ///< rings of faces around the hole in the patch's domain (>= 1)
-  double fairness = 1e-6;         ///< thin-plate weight over the unit disk of the patch (see the class)
+  double fairness = 1e-7;         ///< thin-plate weight over the unit disk of the patch (see the class)
   std::uint64_t seed = 1;         ///< seed of the patch's knot clouds
 };
 

@@ -98,6 +98,9 @@ public:
   std::vector<Surface_parameter<Face_index>> parameters; ///< of every data point
   std::vector<double> errors;            ///< absolute error of every data point
   double scale = 1;                      ///< the diagonal (surfaces) or value range (fields)
+  /// rounds of the local refinement repair of the initial domain (`refine_until_zeros_are_valid()`;
+  /// 0 when the simplified domain already had valid zeros)
+  int domain_refinement_rounds = 0;
   double rms_error = 0, max_error = 0;   ///< relative
   bool tolerance_met = false;
   std::vector<Fitting_iteration> history;
@@ -321,9 +324,11 @@ inline std::size_t estimated_control_points(std::size_t V, std::size_t E, std::s
 /// Fits a manifold spline to the values `P` (one row per vertex of `input`, in `vertices(input)`
 /// order; the vertex positions for a surface) over a domain made from `input`:
 /// 1. the spline domain: `input` simplified to `options.domain_faces` faces (`make_spline_domain()`);
-/// 2. every vertex gets a parameter `(domain face, barycentric)` by closest-point projection
-///    onto the domain (AABB tree);
-/// 3. the 1-form of the atlas (`compute_atlas_form()`) on the domain, and per round:
+/// 2. the 1-form of the atlas (`compute_atlas_form()`) on the domain; on a closed domain of genus
+///    >= 1 whose zeros fail the checks, the domain is refined locally around the spurious clusters
+///    (`refine_until_zeros_are_valid()`);
+/// 3. every vertex gets a parameter `(domain face, barycentric)` by closest-point projection
+///    onto the domain (AABB tree), and per round:
 ///    the atlas, the spline space, the least-squares fit with fairness and parameter correction
 ///    (`fit_spline_least_squares()`) on the data where the basis is complete, a `Hole_patch` for every
 ///    other region (singular neighbourhoods with their incomplete rim), and the error at every data
@@ -388,6 +393,31 @@ std::unique_ptr<Manifold_spline_fit<D>> fit_manifold_spline(const FaceGraph& inp
   say("domain: simplifying " + std::to_string(num_faces(dense)) + " faces to " + std::to_string(o.domain_faces));
   make_spline_domain(dense, o.domain_faces, fit->domain);
   stage("domain");
+  say("one-form: " + std::to_string(num_faces(fit->domain)) + " domain faces");
+  try {
+    fit->form = compute_atlas_form(fit->domain);
+  } catch(const Numerical_failure& e) {
+    // spurious zero clusters on a coarse closed domain: the local refinement repair refines the
+    // domain around them (the refined mesh is a finer spline domain of the same surface)
+    const Homology_basis<Mesh> hb(fit->domain);
+    if(hb.number_of_boundary_loops() != 0 || hb.genus() < 1) throw;
+    say(std::string("one-form: ") + e.what() + "; refining the domain locally");
+    auto r = refine_until_zeros_are_valid(fit->domain);
+    fit->domain = *r.mesh;
+    Atlas_form<Mesh> af;
+    af.route = "holomorphic";
+    af.genus = hb.genus();
+    internal::store_form(fit->domain, r.form->form(), af);
+    af.clusters = zero_clusters_of(r.form->zeros());
+    for(const Zero_cluster& z : r.form->zeros().clusters()) {
+      af.zero_positions.push_back(z.position);
+      af.zero_multiplicities.push_back(z.multiplicity);
+    }
+    fit->form = std::move(af);
+    fit->domain_refinement_rounds = r.report.refinement_rounds();
+    say("one-form: " + r.report.summary());
+  }
+  stage("one_form");
   {
     typedef CGAL::AABB_face_graph_triangle_primitive<Mesh> Primitive;
     typedef CGAL::AABB_tree<CGAL::AABB_traits<CGAL::Epick, Primitive>> Tree;
@@ -413,9 +443,6 @@ std::unique_ptr<Manifold_spline_fit<D>> fit_manifold_spline(const FaceGraph& inp
     }
   }
   stage("parameterization");
-  say("one-form: " + std::to_string(num_faces(fit->domain)) + " domain faces");
-  fit->form = compute_atlas_form(fit->domain);
-  stage("one_form");
   std::unique_ptr<Fit> best;
   for(int round = 0;; ++round) {
     Fitting_iteration it;
@@ -442,6 +469,7 @@ std::unique_ptr<Manifold_spline_fit<D>> fit_manifold_spline(const FaceGraph& inp
       next->form = fit->form;
       next->parameters = fit->parameters;
       next->scale = fit->scale;
+      next->domain_refinement_rounds = fit->domain_refinement_rounds;
       next->history = fit->history;
       best = std::move(fit);
       fit = std::move(next);
