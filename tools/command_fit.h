@@ -94,17 +94,6 @@ inline Eigen::MatrixXd read_field(const std::string& file, std::size_t vertices)
   return P;
 }
 
-/// Euler characteristic and boundary edge count of a triangle soup with shared vertices
-inline std::pair<long, std::size_t> soup_topology(std::size_t nv, const std::vector<std::array<std::uint32_t, 3>>& t)
-{
-  std::map<std::pair<std::uint32_t, std::uint32_t>, int> e;
-  for(const auto& f : t)
-    for(int k = 0; k < 3; ++k) ++e[std::minmax(f[k], f[(k + 1) % 3])];
-  std::size_t border = 0;
-  for(const auto& x : e) border += x.second == 1;
-  return {long(nv) - long(e.size()) + long(t.size()), border};
-}
-
 template <int D>
 int run_fit_dimension(const Fit_options& o, const CGAL::Surface_mesh<CGAL::Epick::Point_3>& input, const Eigen::MatrixXd& P,
                       const CGAL::Manifold_splines::Mesh_validation_report& vr, nlohmann::json& timings, Stage_timer& timer,
@@ -140,7 +129,7 @@ int run_fit_dimension(const Fit_options& o, const CGAL::Surface_mesh<CGAL::Epick
       tess_error[std::size_t(i)] =
         std::sqrt(tree.squared_distance(K::Point_3(tess.values(i, 0), tess.values(i, 1), tess.values(i, 2)))) / fit->scale;
   }
-  const auto topo = soup_topology(std::size_t(tess.values.rows()), tess.lattice.triangles);
+  const auto topo = MS::triangle_soup_topology(std::size_t(tess.values.rows()), tess.lattice.triangles);
   timer.stage("measure_tessellation");
   double gap = 0, angle = 0, kkt = 0, constraint_residual = 0, normal_constraint = 0;
   nlohmann::json holes = nlohmann::json::array();

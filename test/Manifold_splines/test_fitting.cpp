@@ -191,14 +191,9 @@ TEST(Generated, PipelineTorusMeetsTolerance)
   EXPECT_NEAR(mx / fit->scale, fit->max_error, 1e-15);
   EXPECT_TRUE(fit->patches.empty()); // genus 1: no singular points
   const MS::Complete_tessellation<3> tess = MS::tessellate_complete(*fit, 3);
-  std::map<std::pair<std::uint32_t, std::uint32_t>, int> e;
-  for(const auto& tr : tess.lattice.triangles)
-    for(int k = 0; k < 3; ++k) ++e[std::minmax(tr[k], tr[(k + 1) % 3])];
-  std::size_t border = 0;
-  for(const auto& x : e) border += x.second != 2;
-  EXPECT_EQ(border, 0u);
-  const long chi = long(tess.values.rows()) - long(e.size()) + long(tess.lattice.triangles.size());
-  EXPECT_EQ(chi, 0); // genus 1
+  const auto topo = MS::triangle_soup_topology(std::size_t(tess.values.rows()), tess.lattice.triangles);
+  EXPECT_EQ(topo.second, 0u);
+  EXPECT_EQ(topo.first, 0); // genus 1
 }
 
 // A smooth scalar field on the torus is fitted within the tolerance (relative to its range).
@@ -290,14 +285,9 @@ TEST_P(RealMeshFit, FitWithHoles)
   }
   EXPECT_LE(fit->rms_error, 2e-3);
   const MS::Complete_tessellation<3> tess = MS::tessellate_complete(*fit, 2);
-  std::map<std::pair<std::uint32_t, std::uint32_t>, int> e;
-  for(const auto& tr : tess.lattice.triangles)
-    for(int k = 0; k < 3; ++k) ++e[std::minmax(tr[k], tr[(k + 1) % 3])];
-  std::size_t border = 0;
-  for(const auto& x : e) border += x.second != 2;
-  EXPECT_EQ(border, 0u);
-  const long chi = long(tess.values.rows()) - long(e.size()) + long(tess.lattice.triangles.size());
-  EXPECT_EQ(chi, 2 - 2 * fit->form.genus);
+  const auto topo = MS::triangle_soup_topology(std::size_t(tess.values.rows()), tess.lattice.triangles);
+  EXPECT_EQ(topo.second, 0u);
+  EXPECT_EQ(topo.first, 2 - 2 * fit->form.genus);
 }
 
 INSTANTIATE_TEST_SUITE_P(Meshes, RealMeshFit,

@@ -190,9 +190,25 @@ Domain_refinement_map refine_domain(const CGAL::Surface_mesh<Point_3>& domain,
   std::vector<char> set(num_halfedges(refined), 0);
   for(F g : faces(refined)) {
     H h = halfedge(g, refined);
+    const F f(static_cast<typename F::size_type>(map.parent[std::size_t(g)]));
+    const H f0 = halfedge(f, domain);
+    const std::array<H, 3> fh{{f0, next(f0, domain), next(next(f0, domain), domain)}};
     for(int m = 0; m < 3; ++m, h = next(h, refined)) {
       if(set[std::size_t(h)]) continue;
-      const cplx w = dev[std::size_t(g)][(m + 1) % 3] - dev[std::size_t(g)][m];
+      const auto& bp = map.corners[std::size_t(g)][std::size_t(m)];
+      const auto& bq = map.corners[std::size_t(g)][std::size_t((m + 1) % 3)];
+      // a piece of an old edge takes its share of the old value (exact also where the old face is
+      // not closed, i.e. inside singular clusters, so that its neighbours stay closed); an edge
+      // inside an old face takes the difference of the developed end points
+      cplx w = dev[std::size_t(g)][(m + 1) % 3] - dev[std::size_t(g)][m];
+      for(int k = 0; k < 3; ++k) {
+        const int o = (k + 2) % 3;
+        if(bp[std::size_t(o)] == 0 && bq[std::size_t(o)] == 0) {
+          const std::size_t t = std::size_t((k + 1) % 3);
+          w = (bq[t] - bp[t]) * form.values[std::size_t(fh[std::size_t(k)])];
+          break;
+        }
+      }
       refined_form.values[std::size_t(h)] = w;
       set[std::size_t(h)] = 1;
       const H o = opposite(h, refined);

@@ -551,6 +551,21 @@ Complete_tessellation<D> tessellate_complete(const Manifold_spline_fit<D>& fit, 
   return out;
 }
 
+/// \ingroup PkgManifoldSplinesRef
+/// Euler characteristic and number of boundary edges (edges of one triangle) of `triangles` over
+/// `vertices` shared points: a watertight tessellation has no boundary edge, and a closed one of
+/// genus \f$g\f$ has Euler characteristic \f$2 - 2g\f$.
+inline std::pair<long, std::size_t> triangle_soup_topology(std::size_t vertices,
+                                                           const std::vector<std::array<std::uint32_t, 3>>& triangles)
+{
+  std::map<std::pair<std::uint32_t, std::uint32_t>, int> e;
+  for(const auto& f : triangles)
+    for(int k = 0; k < 3; ++k) ++e[std::minmax(f[k], f[(k + 1) % 3])];
+  std::size_t border = 0;
+  for(const auto& x : e) border += x.second == 1;
+  return {long(vertices) - long(e.size()) + long(triangles.size()), border};
+}
+
 } // namespace Manifold_splines
 } // namespace CGAL
 
