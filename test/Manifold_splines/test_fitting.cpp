@@ -17,6 +17,7 @@
 #include <cmath>
 #include <map>
 #include <random>
+#include <set>
 
 namespace {
 
@@ -159,6 +160,46 @@ TEST(Generated, RefinementTransfersTheFormExactly)
   for(auto f : faces(refined)) ci = std::max(ci, s.chart_independence(f, {{0.2, 0.3, 0.5}}));
   measure("refined atlas: chart independence", ci);
   EXPECT_LE(ci, 1e-10);
+}
+
+// Inside a singular cluster the form need not be closed (the two-pole form vanishes on the edges of
+// its removed disks): the refined form must stay closed on every face outside the cluster.
+TEST(Generated, RefinementNextToNonClosedClusterFaces)
+{
+  Flat_torus<Mesh> t(8, 6);
+  MS::Atlas_form<Mesh> form;
+  for(auto h : halfedges(t.tm)) {
+    form.halfedge_position.emplace(h, form.values.size());
+    form.values.push_back(t(h));
+  }
+  // zero the edges at one vertex: the faces around it are no longer closed and form the cluster
+  const auto v0 = *vertices(t.tm).begin();
+  MS::Singular_cluster<Mesh> c;
+  for(auto h : CGAL::halfedges_around_target(halfedge(v0, t.tm), t.tm)) {
+    form.values[std::size_t(h)] = form.values[std::size_t(opposite(h, t.tm))] = 0;
+    c.faces.push_back(face(h, t.tm));
+  }
+  form.clusters.push_back(c);
+  std::vector<char> marked(num_faces(t.tm), 0);
+  for(auto f : c.faces)
+    for(auto h : CGAL::halfedges_around_face(halfedge(f, t.tm), t.tm)) {
+      marked[std::size_t(f)] = 1;
+      marked[std::size_t(face(opposite(h, t.tm), t.tm))] = 1; // the closed neighbours too
+    }
+  Mesh refined;
+  MS::Atlas_form<Mesh> rform;
+  MS::refine_domain(t.tm, form, marked, refined, rform);
+  std::set<Face_index> in_cluster(rform.clusters[0].faces.begin(), rform.clusters[0].faces.end());
+  double closed = 0;
+  for(auto f : faces(refined)) {
+    if(in_cluster.count(f)) continue;
+    std::complex<double> sum = 0;
+    for(auto h : CGAL::halfedges_around_face(halfedge(f, refined), refined)) sum += rform(h);
+    closed = std::max(closed, std::abs(sum));
+  }
+  measure("refined form outside a non-closed cluster: max |sum over a face|", closed);
+  EXPECT_LE(closed, 1e-13);
+  EXPECT_NO_THROW(MS::make_one_form_atlas(refined, rform, rform.clusters));
 }
 
 Mesh dense_torus(int n, int m)
