@@ -401,7 +401,7 @@ inline void register_fit_demo_command(CLI::App& app, std::function<int()>& actio
 {
   auto o = std::make_shared<Fit_options>();
   o->output = "demo_output";
-  o->domain_faces = 1500;
+  o->domain_faces = 600; // knot1.off has 3200 vertices: fewer control points than data points
   o->fairness = 1e-9;
   CLI::App* c = app.add_subcommand("demo", "The main job on a default input: `fit` on CGAL's genus-1 knot1.off "
                                            "(libcgal-demo; a generated torus without it), outputs in DIR (default "
