@@ -35,6 +35,7 @@ struct Fit_options
   double fairness = 1e-9;
   double tikhonov = 1e-10;
   double hole_fairness = 1e-7;
+  int hole_constraint_samples = 2;
   int corrections = 3;
   int max_refinements = 8;
   int density = 4;
@@ -111,6 +112,7 @@ int run_fit_dimension(const Fit_options& o, const CGAL::Surface_mesh<CGAL::Epick
   fo.parameter_corrections = o.corrections;
   fo.tikhonov = o.tikhonov;
   fo.holes.fairness = o.hole_fairness;
+  fo.holes.constraint_samples_per_edge = o.hole_constraint_samples;
   fo.max_refinements = o.max_refinements;
   fo.seed = o.seed;
   fo.progress = [](const std::string& s) { std::cerr << "  " << s << "\n"; };
@@ -361,6 +363,9 @@ inline void add_fit_options(CLI::App* c, Fit_options& o)
                 "thin-plate weight lambda of (1/N) sum |F(u_i)-p_i|^2 + lambda * A * int |Hess F|^2 dA, "
                 "dimensionless: independent of the model's size and sampling (default 1e-9)");
   c->add_option("--hole-fairness", o.hole_fairness, "thin-plate weight of the hole patches, same meaning over the unit disk of the patch (default 1e-7)");
+  c->add_option("--hole-constraint-samples", o.hole_constraint_samples,
+                "position and tangency constraint points per hole boundary edge (default 2)")
+    ->check(CLI::Range(0, 16));
   c->add_option("--tikhonov", o.tikhonov,
                 "pull towards the previous control points, relative to the mean diagonal of the normal equations "
                 "(keeps control points with few data determined; default 1e-10)");

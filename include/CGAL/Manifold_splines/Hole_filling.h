@@ -361,7 +361,7 @@ public:
     C.setFromTriplets(ct.begin(), ct.end());
     // rank-revealing QR of C^T picks independent rows
     std::vector<Eigen::Index> keep;
-    {
+    if(m > 0) {
       Eigen::SparseMatrix<double> Ct = C.transpose();
       Ct.makeCompressed();
       Eigen::SparseQR<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> qr;
