@@ -59,6 +59,11 @@ if(TARGET manifold_splines)
     -DMESH=${MANIFOLD_SPLINES_CGAL_DATA_DIR}/eight.off -DOUT=${CMAKE_CURRENT_BINARY_DIR}/tool_build
     -P ${CMAKE_CURRENT_SOURCE_DIR}/run_tool_build.cmake)
   set_tests_properties(tool.build PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
+  # fit of a field that misses its tolerance (exit 2, outputs written) and of a bad field file (exit 1)
+  add_test(NAME tool.fit_field COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:manifold_splines>
+    -DMESH=${MANIFOLD_SPLINES_CGAL_DATA_DIR}/knot1.off -DOUT=${CMAKE_CURRENT_BINARY_DIR}/tool_fit_field
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/run_tool_fit.cmake)
+  set_tests_properties(tool.fit_field PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
   # one-form on a real mesh (exit 0, outputs), on a bad mesh (exit 1, no outputs); skipped without data
   add_test(NAME tool.one_form COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:manifold_splines>
     -DDATA=${MANIFOLD_SPLINES_DATA_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/tool_one_form
