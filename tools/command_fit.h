@@ -34,7 +34,7 @@ struct Fit_options
   std::size_t domain_faces = 1000;
   double fairness = 1e-9;
   double tikhonov = 1e-10;
-  double hole_fairness = 1e-7;
+  double hole_fairness = 1e-9;
   int hole_constraint_samples = 2;
   int corrections = 3;
   int max_refinements = 8;
@@ -362,7 +362,7 @@ inline void add_fit_options(CLI::App* c, Fit_options& o)
   c->add_option("--fairness", o.fairness,
                 "thin-plate weight lambda of (1/N) sum |F(u_i)-p_i|^2 + lambda * A * int |Hess F|^2 dA, "
                 "dimensionless: independent of the model's size and sampling (default 1e-9)");
-  c->add_option("--hole-fairness", o.hole_fairness, "thin-plate weight of the hole patches, same meaning over the unit disk of the patch (default 1e-7)");
+  c->add_option("--hole-fairness", o.hole_fairness, "thin-plate weight of the hole patches, same meaning over the unit disk of the patch (default 1e-9)");
   c->add_option("--hole-constraint-samples", o.hole_constraint_samples,
                 "position and tangency constraint points per hole boundary edge (default 2)")
     ->check(CLI::Range(0, 16));

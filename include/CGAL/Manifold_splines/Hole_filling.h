@@ -41,7 +41,7 @@ struct Hole_filling_options
   int constraint_samples_per_edge = 2; ///< constraint points on every hole boundary edge
   int check_samples_per_edge = 16;     ///< points per boundary edge where gap and normal angle are measured
   int rings = 2;                  ///< rings of faces around the hole in the patch's domain (>= 1)
-  double fairness = 1e-7;         ///< thin-plate weight over the unit disk of the patch (see the class)
+  double fairness = 1e-9;         ///< thin-plate weight over the unit disk of the patch (see the class)
   std::uint64_t seed = 1;         ///< seed of the patch's knot clouds
 };
 
@@ -262,8 +262,29 @@ public:
     patch_ = std::make_unique<Patch_spline>(pts, tris, options.degree, ko);
     report_.patch_triangles = tris.size();
     const std::size_t ng = patch_->number_of_basis_functions();
-    report_.control_points = ng;
-    const Eigen::Index N = Eigen::Index(ng) * d;
+    // The control net of the manifold-spline paper, as for the spline (SHARED_CONTROL_NET): basis
+    // functions whose blossom arguments are the same knots share their control point. With one
+    // control point per triangle and multi-index the pieces of adjacent triangles are independent
+    // and only the thin bands of the knot clouds join them: the patch then wrinkles along the edges,
+    // where the boundary constraints sit.
+    std::vector<std::size_t> shared(ng);
+    std::size_t nsh = 0;
+    {
+      std::map<std::vector<std::pair<std::size_t, int>>, std::size_t> key_index;
+      const auto& betas = patch_->multi_indices();
+      for(std::size_t t = 0; t < patch_->number_of_triangles(); ++t)
+        for(std::size_t bi = 0; bi < betas.size(); ++bi) {
+          std::vector<std::pair<std::size_t, int>> key;
+          for(int m = 0; m < 3; ++m)
+            for(int r = 0; r < betas[bi][std::size_t(m)]; ++r) key.push_back({patch_->triangles()[t][std::size_t(m)], r});
+          std::sort(key.begin(), key.end());
+          const auto it = key_index.emplace(key, key_index.size()).first;
+          shared[patch_->basis_index(t, betas[bi])] = it->second;
+        }
+      nsh = key_index.size();
+    }
+    report_.control_points = nsh;
+    const Eigen::Index N = Eigen::Index(nsh) * d;
 
     // 5. objective: data on the patch faces (the hole and its ring, so that the patch is also
     // determined along the hole boundary between the constraint samples) and thin-plate energy
@@ -280,8 +301,8 @@ public:
       for(const auto& x : row) {
         for(const auto& y : row)
           for(int j = 0; j < d; ++j)
-            hq.emplace_back(Eigen::Index(x.index) * d + j, Eigen::Index(y.index) * d + j, data_weight * x.value * y.value);
-        for(int j = 0; j < d; ++j) b(Eigen::Index(x.index) * d + j) += data_weight * x.value * values(Eigen::Index(i), j);
+            hq.emplace_back(Eigen::Index(shared[x.index]) * d + j, Eigen::Index(shared[y.index]) * d + j, data_weight * x.value * y.value);
+        for(int j = 0; j < d; ++j) b(Eigen::Index(shared[x.index]) * d + j) += data_weight * x.value * values(Eigen::Index(i), j);
       }
     }
     static const double q[3][3] = {{2.0 / 3, 1.0 / 6, 1.0 / 6}, {1.0 / 6, 2.0 / 3, 1.0 / 6}, {1.0 / 6, 1.0 / 6, 2.0 / 3}};
@@ -304,7 +325,7 @@ public:
         for(const auto& u : row)
           for(const auto& v : row) {
             const double k = wgt * (u.dxx * v.dxx + 2 * u.dxy * v.dxy + u.dyy * v.dyy);
-            for(int j = 0; j < d; ++j) hq.emplace_back(Eigen::Index(u.index) * d + j, Eigen::Index(v.index) * d + j, k);
+            for(int j = 0; j < d; ++j) hq.emplace_back(Eigen::Index(shared[u.index]) * d + j, Eigen::Index(shared[v.index]) * d + j, k);
           }
       }
     }
@@ -336,7 +357,7 @@ public:
           patch_->basis_functions(bp.w, row, 1);
           for(int j = 0; j < d; ++j) {
             const Eigen::Index r = Eigen::Index(rhs_c.size());
-            for(const auto& x : row) ct.emplace_back(r, Eigen::Index(x.index) * d + j, x.value);
+            for(const auto& x : row) ct.emplace_back(r, Eigen::Index(shared[x.index]) * d + j, x.value);
             rhs_c.push_back(Fj.value(j));
             kind.push_back(0);
           }
@@ -345,7 +366,7 @@ public:
             for(int dir = 0; dir < 2; ++dir) {
               const Eigen::Index r = Eigen::Index(rhs_c.size());
               for(const auto& x : row)
-                for(int j = 0; j < 3; ++j) ct.emplace_back(r, Eigen::Index(x.index) * 3 + j, n(j) * (dir == 0 ? x.dx : x.dy));
+                for(int j = 0; j < 3; ++j) ct.emplace_back(r, Eigen::Index(shared[x.index]) * 3 + j, n(j) * (dir == 0 ? x.dx : x.dy));
               rhs_c.push_back(0);
               kind.push_back(1);
             }
@@ -406,7 +427,7 @@ public:
     const Eigen::VectorXd g = x.head(N);
     std::vector<Value> cps(ng);
     for(std::size_t i = 0; i < ng; ++i)
-      for(int j = 0; j < d; ++j) cps[i](j) = g(Eigen::Index(i) * d + j);
+      for(int j = 0; j < d; ++j) cps[i](j) = g(Eigen::Index(shared[i]) * d + j);
     patch_->set_control_points(cps);
     const Eigen::VectorXd res = C * g - Eigen::Map<const Eigen::VectorXd>(rhs_c.data(), m);
     for(Eigen::Index i : keep) {
