@@ -317,10 +317,12 @@ TEST_P(RealMeshFit, FitWithHoles)
                 "gap %.3e, angle %.2f deg\n",
                 r.hole_faces, r.control_points, r.kkt_residual, r.constraint_residual_max / fit->scale,
                 r.normal_constraint_max, r.position_gap_max / fit->scale, r.normal_deviation_max_deg);
-    // the constraints hold to round-off; the optimality rows of the indefinite KKT system (data,
-    // energy and constraint rows of very different scales) are solved to a relative residual
-    // measured 1e-14 .. 2.4e-8 on the horse after two steps of iterative refinement
-    EXPECT_LE(r.kkt_residual, 1e-6);
+    // measured on the horse with the shared control net: KKT 3e-16 .. 2.2e-11
+    EXPECT_LE(r.kkt_residual, 1e-10);
+    // dense checks between the samples: the patch normal agrees with the surface's (measured: 0-1
+    // opposed samples per patch, mean angle 3-5 degrees on the horse)
+    EXPECT_LE(r.patch_normal_flips, 3u);
+    EXPECT_LE(r.normal_deviation_mean_deg, 10.0);
     EXPECT_LE(r.constraint_residual_max / fit->scale, 1e-10);
     EXPECT_LE(r.normal_constraint_max, 1e-10);
   }
