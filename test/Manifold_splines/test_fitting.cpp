@@ -41,6 +41,17 @@ std::vector<MS::Surface_parameter<Face_index>> random_parameters(const Mesh& tm,
   return out;
 }
 
+// the flat form dz of a generated torus as an atlas form
+MS::Atlas_form<Mesh> flat_form(const Flat_torus<Mesh>& t)
+{
+  MS::Atlas_form<Mesh> form;
+  for(auto h : halfedges(t.tm)) {
+    form.halfedge_position.emplace(h, form.values.size());
+    form.values.push_back(t(h));
+  }
+  return form;
+}
+
 void measure(const std::string& what, double v) { std::printf("[ measure ] %-60s %.3e\n", what.c_str(), v); }
 
 // Data sampled from a spline of the space are recovered exactly with lambda = 0.
@@ -111,11 +122,7 @@ TEST(Generated, ThinPlateAffineNullSpaceAndReproduction)
 TEST(Generated, RefinementTransfersTheFormExactly)
 {
   Flat_torus<Mesh> t(8, 6);
-  MS::Atlas_form<Mesh> form;
-  for(auto h : halfedges(t.tm)) {
-    form.halfedge_position.emplace(h, form.values.size());
-    form.values.push_back(t(h));
-  }
+  MS::Atlas_form<Mesh> form = flat_form(t);
   std::vector<char> marked(num_faces(t.tm), 0);
   marked[3] = marked[17] = marked[40] = 1;
   Mesh refined;
@@ -167,11 +174,7 @@ TEST(Generated, RefinementTransfersTheFormExactly)
 TEST(Generated, RefinementNextToNonClosedClusterFaces)
 {
   Flat_torus<Mesh> t(8, 6);
-  MS::Atlas_form<Mesh> form;
-  for(auto h : halfedges(t.tm)) {
-    form.halfedge_position.emplace(h, form.values.size());
-    form.values.push_back(t(h));
-  }
+  MS::Atlas_form<Mesh> form = flat_form(t);
   // zero the edges at one vertex: the faces around it are no longer closed and form the cluster
   const auto v0 = *vertices(t.tm).begin();
   MS::Singular_cluster<Mesh> c;

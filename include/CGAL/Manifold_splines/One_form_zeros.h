@@ -276,18 +276,7 @@ struct Zero_analysis
           for(int v : front)
             if(owner[v] >= 0) { target = owner[v]; break; }
           if(target >= 0 || ring == opt.merge_rings) break;
-          std::vector<int> next;
-          for(int v : front)
-          {
-            int g = m.vertex_out[v];
-            if(g < 0) continue;
-            do {
-              const int u = m.target(g);
-              if(!visited[u]) { visited[u] = 1; next.push_back(u); }
-              g = m.rotate_cw(g);
-            } while(g != m.vertex_out[v]);
-          }
-          front.swap(next);
+          grow_vertex_front(m, front, visited);
         }
         if(target >= 0)
         {

@@ -71,6 +71,24 @@ struct Indexed_mesh
 
 /// Builds the structure from a triangle list; throws `Invalid_input` on a non-manifold or
 /// inconsistently oriented configuration (input validation should have caught it before).
+/// One breadth-first ring: replaces `front` by the neighbours of its vertices not yet `visited`
+/// (marked on the way). Isolated vertices (no outgoing halfedge) have no neighbours.
+inline void grow_vertex_front(const Indexed_mesh& m, std::vector<int>& front, std::vector<char>& visited)
+{
+  std::vector<int> next;
+  for(int v : front)
+  {
+    int g = m.vertex_out[v];
+    if(g < 0) continue;
+    do {
+      const int u = m.target(g);
+      if(!visited[u]) { visited[u] = 1; next.push_back(u); }
+      g = m.rotate_cw(g);
+    } while(g != m.vertex_out[v]);
+  }
+  front.swap(next);
+}
+
 inline void build_indexed_mesh(Indexed_mesh& m, int nv, const std::vector<std::array<int, 3>>& tris)
 {
   m.nv = nv;

@@ -151,21 +151,7 @@ inline std::vector<char> neighbourhood_faces(const Indexed_mesh& m, const std::v
         const int v = m.face_vertex(f, k);
         if(!vin[v]) { vin[v] = 1; front.push_back(v); }
       }
-  for(int r = 0; r < rings; ++r)
-  {
-    std::vector<int> next;
-    for(int v : front)
-    {
-      int g = m.vertex_out[v];
-      if(g < 0) continue;
-      do {
-        const int u = m.target(g);
-        if(!vin[u]) { vin[u] = 1; next.push_back(u); }
-        g = m.rotate_cw(g);
-      } while(g != m.vertex_out[v]);
-    }
-    front.swap(next);
-  }
+  for(int r = 0; r < rings; ++r) grow_vertex_front(m, front, vin);
   std::vector<char> marked(m.nf, 0);
   for(int f = 0; f < m.nf; ++f)
     for(int k = 0; k < 3; ++k)
