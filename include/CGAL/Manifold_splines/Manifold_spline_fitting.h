@@ -230,7 +230,7 @@ void fit_round(Manifold_spline_fit<D>& fit, const Eigen::MatrixXd& P, const Mani
   lo.tikhonov = o.tikhonov;
   say("fit: " + std::to_string(fit.spline->number_of_control_points()) + " control points, " +
       std::to_string(main_ids.size()) + " data points on the spline");
-  fit_spline_least_squares(*fit.spline, ps, Pm, K, all_triangles, lo);
+  const Least_squares_report lsr = fit_spline_least_squares(*fit.spline, ps, Pm, K, all_triangles, lo);
   for(std::size_t k = 0; k < main_ids.size(); ++k) fit.parameters[main_ids[k]] = ps[k];
   stage("least_squares");
   // holes: vertex-connected components of the faces where the spline is not used
@@ -267,19 +267,11 @@ void fit_round(Manifold_spline_fit<D>& fit, const Eigen::MatrixXd& P, const Mani
   // errors at all data points against the complete surface
   fit.errors.assign(fit.parameters.size(), 0);
   double sq = 0, mx = 0, mxs = 0, mxh = 0;
-  {
-    const Evaluation_stencils st(*fit.spline, ps, false);
-    const Eigen::MatrixXd V = st.values() * [&] {
-      Eigen::MatrixXd C(Eigen::Index(fit.spline->number_of_control_points()), D);
-      for(std::size_t i = 0; i < fit.spline->control_points().size(); ++i) C.row(Eigen::Index(i)) = fit.spline->control_points()[i].transpose();
-      return C;
-    }();
-    for(std::size_t k = 0; k < main_ids.size(); ++k) {
-      if(!in_spline[std::size_t(ps[k].first)]) continue; // measured on the patch below
-      const double e = (V.row(Eigen::Index(k)) - P.row(Eigen::Index(main_ids[k]))).norm();
-      fit.errors[main_ids[k]] = e;
-      mxs = (std::max)(mxs, e);
-    }
+  // the least squares measured the spline at its samples already (final parameters and control points)
+  for(std::size_t k = 0; k < main_ids.size(); ++k) {
+    if(!in_spline[std::size_t(ps[k].first)]) continue; // measured on the patch below
+    fit.errors[main_ids[k]] = lsr.errors[k];
+    mxs = (std::max)(mxs, lsr.errors[k]);
   }
   for(int c = 0; c < ncomp; ++c)
     for(std::size_t i : hole_ids[std::size_t(c)]) {

@@ -155,6 +155,7 @@ struct Least_squares_report
   double rms_error = 0, max_error = 0;
   int parameter_corrections = 0;        ///< corrections done
   std::vector<double> rms_history;      ///< RMS error after each solve
+  std::vector<double> errors;           ///< distance at every sample, final parameters and control points
   double weights_per_sample = 0;
   double mean_parameter_shift = 0;      ///< mean chart distance moved by the corrections
 };
@@ -297,8 +298,10 @@ Least_squares_report fit_spline_least_squares(Spline& spline,
     spline.set_control_points(cps);
     const Eigen::MatrixXd E = B * C - P;
     double sq = 0, mx = 0;
+    r.errors.resize(std::size_t(E.rows()));
     for(Eigen::Index i = 0; i < E.rows(); ++i) {
       const double e = E.row(i).squaredNorm();
+      r.errors[std::size_t(i)] = std::sqrt(e);
       sq += e;
       mx = (std::max)(mx, e);
     }
