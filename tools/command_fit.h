@@ -179,7 +179,8 @@ int run_fit_dimension(const Fit_options& o, const CGAL::Surface_mesh<CGAL::Epick
     std::map<std::uint32_t, std::uint32_t> renumber;
     std::vector<std::int32_t> hid;
     for(std::size_t t = 0; t < tess.lattice.triangles.size(); ++t) {
-      const auto f = typename Mesh::Face_index(std::uint32_t(tess.lattice.triangle_domain_face[t]));
+      const auto f = typename Mesh::Face_index(
+        std::uint32_t(tess.surface_faces[std::size_t(tess.lattice.triangle_domain_face[t])]));
       if(!fit->patch_of(f)) continue;
       std::array<std::uint32_t, 3> tri;
       for(int k = 0; k < 3; ++k) {
@@ -255,8 +256,12 @@ int run_fit_dimension(const Fit_options& o, const CGAL::Surface_mesh<CGAL::Epick
   report["tessellation_faces"] = tess.lattice.triangles.size();
   report["tessellation_euler_characteristic"] = topo.first;
   report["tessellation_boundary_edges"] = topo.second;
-  report["tessellation_watertight"] = topo.second == 0;
-  report["tessellation_genus"] = topo.second == 0 ? (2 - topo.first) / 2 : -1;
+  // watertight: no crack, so the only boundary edges are those along the surface's own boundary
+  const bool watertight = topo.second == std::size_t(o.density) * tess.surface_boundary_edges;
+  report["tessellation_watertight"] = watertight;
+  report["tessellation_genus"] = watertight ? (2 - topo.first - long(fit->form.boundary_loops)) / 2 : -1;
+  report["boundary_loops"] = fit->form.boundary_loops;
+  report["collar_ghost_faces"] = fit->collar.ghost_faces;
   if(D == 3) report["tessellation_distance_max"] = *std::max_element(tess_error.begin(), tess_error.end());
   nlohmann::json ft;
   for(const auto& kv : fit->timings_s) ft[kv.first] = kv.second;

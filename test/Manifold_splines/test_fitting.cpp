@@ -260,6 +260,78 @@ TEST(Generated, ScalarFieldFit)
   EXPECT_TRUE(fit->tolerance_met);
 }
 
+// A tilted planar grid (a topological disk, jittered inside) over [-1, 1]^2.
+Mesh planar_disk(int n)
+{
+  Mesh tm;
+  std::mt19937 gen(7);
+  std::uniform_real_distribution<double> u(-0.25, 0.25);
+  std::vector<Mesh::Vertex_index> vs;
+  for(int j = 0; j <= n; ++j)
+    for(int i = 0; i <= n; ++i) {
+      double x = -1 + 2.0 * i / n, y = -1 + 2.0 * j / n;
+      if(i > 0 && i < n && j > 0 && j < n) {
+        x += u(gen) * 2.0 / n;
+        y += u(gen) * 2.0 / n;
+      }
+      vs.push_back(tm.add_vertex(K::Point_3(x, y, 0.3 * x - 0.2 * y + 1)));
+    }
+  for(int j = 0; j < n; ++j)
+    for(int i = 0; i < n; ++i) {
+      const auto a = vs[std::size_t(j * (n + 1) + i)], b = vs[std::size_t(j * (n + 1) + i + 1)];
+      const auto c = vs[std::size_t((j + 1) * (n + 1) + i + 1)], d = vs[std::size_t((j + 1) * (n + 1) + i)];
+      tm.add_face(a, b, c);
+      tm.add_face(a, c, d);
+    }
+  return tm;
+}
+
+// An open surface (one chart: the disk route, with the boundary collar): the collar makes the
+// basis complete on every surface triangle, a tilted plane and an affine field are fitted to
+// round-off accuracy at the default fairness, and the tessellation is crack-free with the disk's
+// topology. NOT exact for every fairness weight: the collar's control points are seen only by a
+// thin band of the surface, the normal equations are badly conditioned, and the solve misses the
+// affine minimizer (measured below; see the manual's limitations).
+TEST(Generated, PlanarDiskWithCollar)
+{
+  const Mesh input = planar_disk(30);
+  Eigen::MatrixXd P(Eigen::Index(num_vertices(input)), 3), F(Eigen::Index(num_vertices(input)), 1);
+  Eigen::Index i = 0;
+  for(auto v : vertices(input)) {
+    const auto& p = input.point(v);
+    P.row(i) << p.x(), p.y(), p.z();
+    F(i++, 0) = 2 * p.x() - p.y() + 3;
+  }
+  for(double lambda : {0.0, 1e-9, 1e-6, 1e-2, 1.0}) {
+    MS::Manifold_spline_fitting_options o;
+    o.domain_faces = 400;
+    o.max_refinements = 0;
+    o.fairness = lambda;
+    const auto fit = MS::fit_manifold_spline<3>(input, P, o);
+    const auto ffit = MS::fit_manifold_spline<1>(input, F, o);
+    std::printf("[ measure ] planar disk, lambda %g: plane max error %.2e of the diagonal, affine field %.2e of the range\n",
+                lambda, fit->max_error, ffit->max_error);
+    if(lambda > 1e-9) continue; // measured only (see above)
+    EXPECT_EQ(fit->form.route, "disk");
+    EXPECT_GT(fit->collar.ghost_faces, 0u);
+    EXPECT_TRUE(fit->patches.empty());
+    std::size_t incomplete = 0;
+    for(auto f : faces(fit->domain)) {
+      if(fit->is_ghost(f)) continue;
+      const long t = fit->spline->domain_triangle(f);
+      incomplete += t < 0 || !fit->complete[std::size_t(t)];
+    }
+    EXPECT_EQ(incomplete, 0u) << "surface faces without a complete basis";
+    // measured: 7e-9 (plane) and 4e-7 (field) at lambda 0
+    EXPECT_LE(fit->max_error, 1e-6);
+    EXPECT_LE(ffit->max_error, 1e-6);
+    const MS::Complete_tessellation<3> tess = MS::tessellate_complete(*fit, 3);
+    const auto topo = MS::triangle_soup_topology(std::size_t(tess.values.rows()), tess.lattice.triangles);
+    EXPECT_EQ(topo.second, 3 * tess.surface_boundary_edges); // no crack: only the disk's own boundary
+    EXPECT_EQ(topo.first, 1);                                 // a disk
+  }
+}
+
 TEST(Generated, BadParameters)
 {
   const Mesh input = dense_torus(20, 10);
@@ -332,11 +404,13 @@ TEST_P(RealMeshFit, FitWithHoles)
   EXPECT_LE(fit->rms_error, 2e-3);
   const MS::Complete_tessellation<3> tess = MS::tessellate_complete(*fit, 2);
   const auto topo = MS::triangle_soup_topology(std::size_t(tess.values.rows()), tess.lattice.triangles);
-  EXPECT_EQ(topo.second, 0u);
-  EXPECT_EQ(topo.first, 2 - 2 * fit->form.genus);
+  // crack-free: the only boundary edges are those of the surface's own boundary loops
+  EXPECT_EQ(topo.second, 2 * tess.surface_boundary_edges);
+  EXPECT_EQ(topo.first, 2 - 2 * fit->form.genus - long(fit->form.boundary_loops));
 }
 
 INSTANTIATE_TEST_SUITE_P(Meshes, RealMeshFit,
-                         ::testing::Values("closed_g1/c3d_rocker-arm.off", "closed_g0/c3d_horse.off"));
+                         ::testing::Values("closed_g1/c3d_rocker-arm.off", "closed_g0/c3d_horse.off",
+                                           "open/igl_camelhead.off", "open/hoppe_club.off"));
 
 } // namespace

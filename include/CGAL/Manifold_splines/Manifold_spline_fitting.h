@@ -10,6 +10,7 @@
 /// the tolerance or the control-point budget is spent.
 
 #include <CGAL/Manifold_splines/Affine_atlas.h>
+#include <CGAL/Manifold_splines/Boundary_collar.h>
 #include <CGAL/Manifold_splines/Domain_refinement.h>
 #include <CGAL/Manifold_splines/Exceptions.h>
 #include <CGAL/Manifold_splines/Hole_filling.h>
@@ -54,6 +55,9 @@ struct Manifold_spline_fitting_options
   /// options of the hole patches; their fairness weight is separate: a patch has more control points
   /// per data point than the spline (one per triangle and multi-index) and needs more of it
   Hole_filling_options holes;
+  /// rings of ghost faces glued along the boundary of an open surface (`add_boundary_collar()`),
+  /// so that the spline basis is complete up to the boundary
+  int collar_rings = 1;
   /// called with a one-line message at every stage (e.g. to print progress)
   std::function<void(const std::string&)> progress;
 };
@@ -95,6 +99,9 @@ public:
   std::unique_ptr<Spline> spline;
   std::vector<std::unique_ptr<Patch>> patches; ///< one per hole
   std::vector<char> complete;            ///< per domain triangle: the spline is used there
+  /// per domain face: a ghost face of the boundary collar (open surfaces), not part of the surface
+  std::vector<char> ghost;
+  Boundary_collar_report collar;         ///< the collar of an open surface (0 rings when closed)
   std::vector<Surface_parameter<Face_index>> parameters; ///< of every data point
   std::vector<double> errors;            ///< absolute error of every data point
   double scale = 1;                      ///< the diagonal (surfaces) or value range (fields)
@@ -107,9 +114,13 @@ public:
   std::map<std::string, double> timings_s; ///< seconds per stage, summed over the rounds
   /// @}
 
+  /// whether `f` is a ghost face of the boundary collar
+  bool is_ghost(Face_index f) const { return std::size_t(f) < ghost.size() && ghost[std::size_t(f)] != 0; }
   /// the patch covering face `f`, or null for a face where the spline is used
   const Patch* patch_of(Face_index f) const
   {
+    if(is_ghost(f)) throw Invalid_input("Manifold_spline_fit: face " + std::to_string(std::size_t(f)) +
+                                        " is a ghost face of the boundary collar, not a face of the surface");
     const long t = spline->domain_triangle(f);
     if(t >= 0 && complete[std::size_t(t)]) return nullptr;
     for(const auto& p : patches)
@@ -133,7 +144,7 @@ public:
       for(auto v : internal::face_corners(f, tm)) vs[m++] = v;
     }
     auto try_face = [&](Face_index g) -> bool {
-      if(g == Mesh::null_face() || patch_of(g)) return false;
+      if(g == Mesh::null_face() || is_ghost(g) || patch_of(g)) return false;
       return true;
     };
     auto in_face = [&](Face_index g) {
@@ -199,6 +210,9 @@ void fit_round(Manifold_spline_fit<D>& fit, const Eigen::MatrixXd& P, const Mani
   ko.seed = o.seed;
   fit.spline = std::make_unique<typename Fit::Spline>(fit.domain, *fit.atlas, o.degree, o.layout, ko);
   fit.complete = complete_basis_triangles(*fit.spline);
+  const std::vector<char> basis_complete = fit.complete;
+  for(std::size_t t = 0; t < fit.complete.size(); ++t)
+    if(fit.is_ghost(fit.spline->triangle_face(t))) fit.complete[t] = 0; // never evaluated
   stage("spline_space");
   const std::size_t nf = num_faces(fit.domain);
   std::vector<char> in_spline(nf, 0);
@@ -220,8 +234,15 @@ void fit_round(Manifold_spline_fit<D>& fit, const Eigen::MatrixXd& P, const Mani
     ps.push_back(fit.parameters[main_ids[k]]);
     Pm.row(Eigen::Index(k)) = P.row(Eigen::Index(main_ids[k]));
   }
-  const std::vector<char> all_triangles(fit.spline->number_of_triangles(), 1);
-  const Eigen::SparseMatrix<double> K = thin_plate_matrix(*fit.spline, all_triangles);
+  // the thin-plate energy and the parameter corrections cover the surface's triangles, not the
+  // collar: its pieces are never evaluated, and its basis is incomplete (an affine function would
+  // have bending energy there, and the fairness would pull the surface away from it)
+  std::vector<char> surface_triangles(fit.spline->number_of_triangles(), 1), bending(surface_triangles);
+  for(std::size_t t = 0; t < surface_triangles.size(); ++t) {
+    surface_triangles[t] = !fit.is_ghost(fit.spline->triangle_face(t));
+    bending[t] = surface_triangles[t] || basis_complete[t];
+  }
+  const Eigen::SparseMatrix<double> K = thin_plate_matrix(*fit.spline, bending);
   stage("thin_plate");
   Least_squares_options lo;
   lo.fairness = o.fairness;
@@ -230,20 +251,20 @@ void fit_round(Manifold_spline_fit<D>& fit, const Eigen::MatrixXd& P, const Mani
   lo.tikhonov = o.tikhonov;
   say("fit: " + std::to_string(fit.spline->number_of_control_points()) + " control points, " +
       std::to_string(main_ids.size()) + " data points on the spline");
-  const Least_squares_report lsr = fit_spline_least_squares(*fit.spline, ps, Pm, K, all_triangles, lo);
+  const Least_squares_report lsr = fit_spline_least_squares(*fit.spline, ps, Pm, K, surface_triangles, lo);
   for(std::size_t k = 0; k < main_ids.size(); ++k) fit.parameters[main_ids[k]] = ps[k];
   stage("least_squares");
   // holes: vertex-connected components of the faces where the spline is not used
   std::vector<int> comp(nf, -1);
   int ncomp = 0;
   for(Face_index f0 : faces(fit.domain)) {
-    if(in_spline[std::size_t(f0)] || comp[std::size_t(f0)] >= 0) continue;
+    if(in_spline[std::size_t(f0)] || fit.is_ghost(f0) || comp[std::size_t(f0)] >= 0) continue;
     std::vector<Face_index> q{f0};
     comp[std::size_t(f0)] = ncomp;
     for(std::size_t i = 0; i < q.size(); ++i)
       for(auto v : internal::face_corners(q[i], fit.domain))
         for(Face_index g : faces_around_target(halfedge(v, fit.domain), fit.domain))
-          if(g != Mesh::null_face() && !in_spline[std::size_t(g)] && comp[std::size_t(g)] < 0) {
+          if(g != Mesh::null_face() && !in_spline[std::size_t(g)] && !fit.is_ghost(g) && comp[std::size_t(g)] < 0) {
             comp[std::size_t(g)] = ncomp;
             q.push_back(g);
           }
@@ -409,11 +430,20 @@ std::unique_ptr<Manifold_spline_fit<D>> fit_manifold_spline(const FaceGraph& inp
     fit->domain_refinement_rounds = r.report.refinement_rounds();
     say("one-form: " + r.report.summary());
   }
+  if(fit->form.boundary_loops > 0 && o.collar_rings > 0) {
+    fit->collar = add_boundary_collar(fit->domain, fit->form, o.collar_rings, fit->ghost);
+    say("collar: " + std::to_string(fit->collar.ghost_faces) + " ghost faces along the boundary (" +
+        std::to_string(fit->collar.ghost_faces_in_clusters) + " of them in singular clusters)");
+  }
+  fit->ghost.resize(num_faces(fit->domain), 0);
   stage("one_form");
   {
     typedef CGAL::AABB_face_graph_triangle_primitive<Mesh> Primitive;
     typedef CGAL::AABB_tree<CGAL::AABB_traits<CGAL::Epick, Primitive>> Tree;
-    Tree tree(faces(fit->domain).first, faces(fit->domain).second, fit->domain);
+    std::vector<Face_index> surface_faces; // the data project onto the surface, not onto the collar
+    for(Face_index f : faces(fit->domain))
+      if(!fit->is_ghost(f)) surface_faces.push_back(f);
+    Tree tree(surface_faces.begin(), surface_faces.end(), fit->domain);
     tree.accelerate_distance_queries();
     for(const auto& p : points) {
       const auto cp = tree.closest_point_and_primitive(p);
@@ -462,6 +492,8 @@ std::unique_ptr<Manifold_spline_fit<D>> fit_manifold_spline(const FaceGraph& inp
       next->parameters = fit->parameters;
       next->scale = fit->scale;
       next->domain_refinement_rounds = fit->domain_refinement_rounds;
+      next->ghost = fit->ghost;
+      next->collar = fit->collar;
       next->history = fit->history;
       best = std::move(fit);
       fit = std::move(next);
@@ -483,6 +515,9 @@ std::unique_ptr<Manifold_spline_fit<D>> fit_manifold_spline(const FaceGraph& inp
       const auto np = map.map_point(std::size_t(s.first), s.second);
       s = {Face_index(np.first), np.second};
     }
+    std::vector<char> ghost(map.parent.size(), 0);
+    for(std::size_t f = 0; f < map.parent.size(); ++f) ghost[f] = fit->ghost[map.parent[f]];
+    fit->ghost = std::move(ghost);
     fit->domain = std::move(refined);
     fit->form = std::move(refined_form);
     stage("refinement");
@@ -500,10 +535,15 @@ std::unique_ptr<Manifold_spline_fit<D>> fit_manifold_spline(const FaceGraph& inp
 template <int D>
 struct Complete_tessellation
 {
-  Tessellation_samples lattice;          ///< `first` of each sample: face index in `faces(domain)`
+  Tessellation_samples lattice;          ///< `first` of each sample: index of the face among the surface faces (`faces(domain)` minus the ghost faces)
   Eigen::MatrixXd values;                ///< one row per lattice point
   Eigen::MatrixXd domain_points;         ///< the lattice points on the piecewise-linear domain
   std::vector<std::int32_t> region;
+  /// index in `faces(domain)` of every tessellated face (the lattice's triangle index runs over these)
+  std::vector<std::size_t> surface_faces;
+  /// boundary edges of the surface (domain edges between a surface face and a ghost face or none):
+  /// a crack-free tessellation has `density` times as many boundary edges
+  std::size_t surface_boundary_edges = 0;
 };
 
 /// \ingroup PkgManifoldSplinesRef
@@ -514,20 +554,30 @@ Complete_tessellation<D> tessellate_complete(const Manifold_spline_fit<D>& fit, 
   typedef typename Manifold_spline_fit<D>::Face_index Face_index;
   Complete_tessellation<D> out;
   std::vector<std::array<std::size_t, 3>> tris;
+  std::vector<Face_index> surface_faces;
   for(auto f : faces(fit.domain)) {
+    if(fit.is_ghost(f)) continue;
+    surface_faces.push_back(f);
     std::array<std::size_t, 3> t;
     int m = 0;
     for(auto v : internal::face_corners(f, fit.domain)) t[m++] = std::size_t(v);
     tris.push_back(t);
   }
   out.lattice = uniform_tessellation_samples(tris, density);
+  for(Face_index f : surface_faces) {
+    out.surface_faces.push_back(std::size_t(f));
+    for(auto h : halfedges_around_face(halfedge(f, fit.domain), fit.domain)) {
+      const Face_index g = face(opposite(h, fit.domain), fit.domain);
+      if(g == Manifold_spline_fit<D>::Mesh::null_face() || fit.is_ghost(g)) ++out.surface_boundary_edges;
+    }
+  }
   const Eigen::Index n = Eigen::Index(out.lattice.samples.size());
   out.values.resize(n, D);
   out.domain_points.resize(n, 3);
   out.region.assign(std::size_t(n), -1);
   for(Eigen::Index i = 0; i < n; ++i) {
     const auto& s = out.lattice.samples[std::size_t(i)];
-    const Face_index f(static_cast<typename Face_index::size_type>(s.first));
+    const Face_index f = surface_faces[s.first];
     out.values.row(i) = fit.evaluate(f, s.second).transpose();
     const auto* p = fit.patch_of(f);
     for(std::size_t k = 0; p && k < fit.patches.size(); ++k)

@@ -17,13 +17,18 @@
 #include <CGAL/Manifold_splines/Tessellation.h>
 
 #include <CGAL/Surface_mesh.h>
+#include <CGAL/Surface_mesh_parameterization/Mean_value_coordinates_parameterizer_3.h>
+#include <CGAL/Surface_mesh_parameterization/parameterize.h>
+#include <boost/property_map/property_map.hpp>
 #include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Count_stop_predicate.h>
 #include <CGAL/Surface_mesh_simplification/edge_collapse.h>
 
 #include <Eigen/SparseCholesky>
 
 #include <array>
+#include <cmath>
 #include <complex>
+#include <map>
 #include <set>
 #include <string>
 #include <vector>
@@ -37,7 +42,7 @@ template <class TriangleMesh>
 struct Atlas_form
 {
   typedef typename boost::graph_traits<TriangleMesh>::halfedge_descriptor halfedge_descriptor;
-  /// which construction gave the form: "holomorphic", "double_cover", "two_pole" or "annulus"
+  /// which construction gave the form: "holomorphic", "double_cover", "two_pole", "annulus" or "disk"
   std::string route;
   long genus = 0;
   std::size_t boundary_loops = 0;
@@ -66,6 +71,149 @@ void store_form(const TriangleMesh& tm, const Form& form, Atlas_form<TriangleMes
     out.values.push_back(read_one_form(form, h, 0));
   }
 }
+
+// Least-squares conformal map (Lévy et al. 2002) of a topological disk, solved directly (sparse
+// LDLT of the normal equations, two boundary vertices pinned): the residual of a face is
+// sum_k W_k z_k with W_k the opposite edge of its flattened triangle over sqrt(2 area), zero exactly
+// for holomorphic maps, so a planar disk is mapped by an exact similarity. (CGAL's
+// LSCM_parameterizer_3 solves the same system iteratively, which leaves a residual of ~1e-7.)
+template <class TriangleMesh>
+std::map<typename boost::graph_traits<TriangleMesh>::vertex_descriptor, std::complex<double>>
+least_squares_conformal_map(const TriangleMesh& tm)
+{
+  typedef boost::graph_traits<TriangleMesh> GT;
+  typedef typename GT::vertex_descriptor vertex_descriptor;
+  const auto vpm = get(CGAL::vertex_point, tm);
+  std::map<vertex_descriptor, int> id;
+  std::vector<Eigen::Vector3d> pos;
+  for(vertex_descriptor v : vertices(tm)) {
+    const auto& p = get(vpm, v);
+    id.emplace(v, int(pos.size()));
+    pos.emplace_back(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z()));
+  }
+  // pins: a boundary vertex and the boundary vertex farthest from it
+  int p0 = -1, p1 = -1;
+  std::vector<int> border;
+  for(auto h : halfedges(tm))
+    if(is_border(h, tm)) border.push_back(id.at(target(h, tm)));
+  if(border.size() < 2) throw Invalid_input("least_squares_conformal_map: the mesh has no boundary");
+  p0 = border.front();
+  double far = -1;
+  for(int v : border)
+    if((pos[std::size_t(v)] - pos[std::size_t(p0)]).norm() > far) {
+      far = (pos[std::size_t(v)] - pos[std::size_t(p0)]).norm();
+      p1 = v;
+    }
+  const int n = int(pos.size());
+  std::vector<int> unknown(std::size_t(n), -1);
+  int nu = 0;
+  for(int v = 0; v < n; ++v)
+    if(v != p0 && v != p1) unknown[std::size_t(v)] = nu++;
+  const std::complex<double> z0(0, 0), z1(far, 0);
+  std::vector<Eigen::Triplet<double>> trip;
+  std::vector<double> rhs;
+  int row = 0;
+  for(auto f : faces(tm)) {
+    std::array<int, 3> c;
+    int m = 0;
+    for(auto v : CGAL::vertices_around_face(halfedge(f, tm), tm)) c[std::size_t(m++)] = id.at(v);
+    const Eigen::Vector3d a = pos[std::size_t(c[1])] - pos[std::size_t(c[0])], b = pos[std::size_t(c[2])] - pos[std::size_t(c[0])];
+    const double la = a.norm(), area2 = a.cross(b).norm();
+    if(!(la > 0) || !(area2 > 0)) continue; // validated input has no degenerate face
+    const Eigen::Vector3d e1 = a / la, e2 = (a.cross(b)).cross(a).normalized();
+    const std::array<std::complex<double>, 3> zeta{{{0, 0}, {la, 0}, {b.dot(e1), b.dot(e2)}}};
+    const double s = 1 / std::sqrt(area2);
+    std::array<std::complex<double>, 3> W;
+    for(int k = 0; k < 3; ++k) W[std::size_t(k)] = s * (zeta[std::size_t((k + 2) % 3)] - zeta[std::size_t((k + 1) % 3)]);
+    // real and imaginary rows of sum_k W_k (u_k + i v_k)
+    double r_re = 0, r_im = 0;
+    for(int k = 0; k < 3; ++k) {
+      const int v = c[std::size_t(k)];
+      const double wr = W[std::size_t(k)].real(), wi = W[std::size_t(k)].imag();
+      if(unknown[std::size_t(v)] >= 0) {
+        const int j = unknown[std::size_t(v)];
+        trip.emplace_back(row, 2 * j, wr);
+        trip.emplace_back(row, 2 * j + 1, -wi);
+        trip.emplace_back(row + 1, 2 * j, wi);
+        trip.emplace_back(row + 1, 2 * j + 1, wr);
+      } else {
+        const std::complex<double> z = v == p0 ? z0 : z1;
+        const std::complex<double> wz = W[std::size_t(k)] * z;
+        r_re -= wz.real();
+        r_im -= wz.imag();
+      }
+    }
+    rhs.push_back(r_re);
+    rhs.push_back(r_im);
+    row += 2;
+  }
+  Eigen::SparseMatrix<double> A(row, 2 * nu);
+  A.setFromTriplets(trip.begin(), trip.end());
+  const Eigen::SparseMatrix<double> N = Eigen::SparseMatrix<double>(A.transpose()) * A;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(N);
+  if(ldlt.info() != Eigen::Success) throw Numerical_failure("least_squares_conformal_map: the normal equations could not be factored");
+  const Eigen::VectorXd x = ldlt.solve(Eigen::SparseMatrix<double>(A.transpose()) * Eigen::Map<const Eigen::VectorXd>(rhs.data(), row));
+  if(!x.allFinite()) throw Numerical_failure("least_squares_conformal_map: the solve produced non-finite coordinates");
+  std::map<vertex_descriptor, std::complex<double>> out;
+  for(const auto& kv : id) {
+    const int v = kv.second;
+    out[kv.first] = v == p0 ? z0 : v == p1 ? z1 : std::complex<double>(x(2 * unknown[std::size_t(v)]), x(2 * unknown[std::size_t(v)] + 1));
+  }
+  return out;
+}
+
+// the differential of the least-squares conformal map of a topological disk (exact: its atlas
+// is one flat structure without singular points), or of Floater's mean value map onto a circle
+// (CGAL's Surface_mesh_parameterization, one-to-one) when the conformal map flips a face
+template <class TriangleMesh>
+void store_disk_conformal_form(const TriangleMesh& tm, Atlas_form<TriangleMesh>& out)
+{
+  typedef boost::graph_traits<TriangleMesh> GT;
+  typedef typename boost::property_map<TriangleMesh, CGAL::vertex_point_t>::const_type VPM;
+  typedef typename CGAL::Kernel_traits<typename boost::property_traits<VPM>::value_type>::Kernel K;
+  typedef typename K::Point_2 Point_2;
+  std::map<typename GT::vertex_descriptor, std::complex<double>> z = least_squares_conformal_map(tm);
+  auto flipped_faces = [&]() {
+    std::size_t flipped = 0;
+    for(auto f : faces(tm)) {
+      const auto h = halfedge(f, tm);
+      const std::complex<double> a = z.at(source(h, tm)), b = z.at(target(h, tm)), c = z.at(target(next(h, tm), tm));
+      const std::complex<double> e1 = b - a, e2 = c - a;
+      if(!(e1.real() * e2.imag() - e1.imag() * e2.real() > 0)) ++flipped;
+    }
+    return flipped;
+  };
+  std::size_t flipped = flipped_faces();
+  if(flipped > 0) {
+    namespace SMP = CGAL::Surface_mesh_parameterization;
+    std::map<typename GT::vertex_descriptor, Point_2> uv;
+    boost::associative_property_map<std::map<typename GT::vertex_descriptor, Point_2>> uvmap(uv);
+    typename GT::halfedge_descriptor bh = GT::null_halfedge();
+    for(auto h : halfedges(tm))
+      if(is_border(h, tm)) {
+        bh = h;
+        break;
+      }
+    // `parameterize()` takes the mesh by reference for historical reasons; it only reads it
+    const SMP::Error_code err =
+      SMP::parameterize(const_cast<TriangleMesh&>(tm), SMP::Mean_value_coordinates_parameterizer_3<TriangleMesh>(), bh, uvmap);
+    if(err != SMP::OK)
+      throw Numerical_failure(std::string("compute_atlas_form: the map of the disk failed: ") + SMP::get_error_message(err));
+    for(const auto& kv : uv) z[kv.first] = {CGAL::to_double(kv.second.x()), CGAL::to_double(kv.second.y())};
+    flipped = flipped_faces();
+    if(flipped > num_faces(tm) / 2) { // the circle traversed the other way: mirror
+      for(auto& kv : z) kv.second = std::conj(kv.second);
+      flipped = flipped_faces();
+    }
+  }
+  if(flipped > 0)
+    throw Numerical_failure("compute_atlas_form: the maps of the disk flip " + std::to_string(flipped) + " of " +
+                            std::to_string(num_faces(tm)) + " faces");
+  for(auto h : halfedges(tm)) {
+    out.halfedge_position.emplace(h, out.values.size());
+    out.values.push_back(z.at(target(h, tm)) - z.at(source(h, tm)));
+  }
+}
 } // namespace internal
 
 /// \ingroup PkgManifoldSplinesRef
@@ -76,8 +224,11 @@ void store_form(const TriangleMesh& tm, const Form& form, Atlas_form<TriangleMes
 /// poles (`flip_clusters`; the atlas removes them, hole filling covers them); an
 /// annulus: the two-pole form without poles; other surfaces with boundary: the double cover
 /// (`CGAL::Double_cover_one_form`).
-/// \throws No_holomorphic_one_form for a disk (a single chart suffices; not handled by this
-///         pipeline) or several components, and whatever the form classes throw
+/// A topological disk gets the differential of its least-squares conformal map (Lévy et al.
+/// 2002, solved directly), or of Floater's mean value map onto a circle (CGAL's
+/// `Surface_mesh_parameterization`) when that flips a face: route "disk", with no cluster.
+/// \throws No_holomorphic_one_form for several components, Numerical_failure if the conformal map
+///         of a disk flips a face, and whatever the form classes throw
 template <class TriangleMesh>
 Atlas_form<TriangleMesh> compute_atlas_form(const TriangleMesh& tm)
 {
@@ -102,11 +253,13 @@ Atlas_form<TriangleMesh> compute_atlas_form(const TriangleMesh& tm)
     }
     return out;
   }
-  if(out.boundary_loops == 1 && out.genus == 0)
-    throw No_holomorphic_one_form("compute_atlas_form: the mesh is a topological disk: it needs no 1-form, a single "
-                                  "chart from a planar conformal map (e.g. CGAL::Surface_mesh_parameterization) and "
-                                  "a planar CGAL::Triangular_bspline_2 suffice",
-                                  0, 1);
+  if(out.boundary_loops == 1 && out.genus == 0) {
+    // a disk has no holomorphic form without zeros on its double cover (a sphere); its
+    // conformal map is one chart, and its differential an exact form with no zeros
+    out.route = "disk";
+    internal::store_disk_conformal_form(tm, out);
+    return out;
+  }
   if((out.boundary_loops == 0 && out.genus == 0) || (out.boundary_loops == 2 && out.genus == 0)) {
     // Coarse or strongly non-convex shapes (limbs far from both poles) can give regions where the
     // conformal factor is so small that image triangles flip. Those regions are removed like the
