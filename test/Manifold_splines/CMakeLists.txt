@@ -64,6 +64,11 @@ if(TARGET manifold_splines)
     -DMESH=${MANIFOLD_SPLINES_CGAL_DATA_DIR}/knot1.off -DOUT=${CMAKE_CURRENT_BINARY_DIR}/tool_fit_field
     -P ${CMAKE_CURRENT_SOURCE_DIR}/run_tool_fit.cmake)
   set_tests_properties(tool.fit_field PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
+  # fit of a field given as a per-vertex property of a PLY (generated torus, exit 0) and of a PLY field
+  # with another vertex count (exit 1, no outputs); needs no data
+  add_test(NAME tool.fit_field_ply COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:manifold_splines>
+    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/tool_fit_field_ply
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/run_tool_fit_field_ply.cmake)
   # one-form on a real mesh (exit 0, outputs), on a bad mesh (exit 1, no outputs); skipped without data
   add_test(NAME tool.one_form COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:manifold_splines>
     -DDATA=${MANIFOLD_SPLINES_DATA_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/tool_one_form
