@@ -235,6 +235,8 @@ int run_fit_dimension(const Fit_options& o, const CGAL::Surface_mesh<CGAL::Epick
   report["singular_points"] = fit->form.zero_positions.size();
   report["flip_clusters_removed"] = fit->form.flip_clusters;
   report["domain_refinement_rounds_for_zeros"] = fit->domain_refinement_rounds;
+  report["spurious_clusters_as_holes"] = fit->spurious_clusters_as_holes;
+  report["domain_attempts"] = fit->domain_attempts;
   report["hole_patches"] = fit->patches.size();
   report["holes"] = holes;
   report["hole_position_gap_max"] = gap;

@@ -58,6 +58,9 @@ struct Manifold_spline_fitting_options
   /// rings of ghost faces glued along the boundary of an open surface (`add_boundary_collar()`),
   /// so that the spline basis is complete up to the boundary
   int collar_rings = 1;
+  /// when the atlas or a hole patch of the initial domain fails (`Numerical_failure`), the whole fit
+  /// is retried this many times with 1.3 times as many domain faces, within `max_control_points`
+  int domain_retries = 4;
   /// called with a one-line message at every stage (e.g. to print progress)
   std::function<void(const std::string&)> progress;
 };
@@ -108,6 +111,11 @@ public:
   /// rounds of the local refinement repair of the initial domain (`refine_until_zeros_are_valid()`;
   /// 0 when the simplified domain already had valid zeros)
   int domain_refinement_rounds = 0;
+  /// spurious zero clusters (multiplicity <= 0) the local refinement left: removed from the atlas
+  /// and filled by patches like the singular neighbourhoods
+  std::size_t spurious_clusters_as_holes = 0;
+  /// fits of the whole pipeline made (1 + retries with finer initial domains, see `domain_retries`)
+  int domain_attempts = 1;
   double rms_error = 0, max_error = 0;   ///< relative
   bool tolerance_met = false;
   std::vector<Fitting_iteration> history;
@@ -353,14 +361,24 @@ inline std::size_t estimated_control_points(std::size_t V, std::size_t E, std::s
 ///    `options.max_control_points` or `options.max_refinements` rounds are done.
 ///
 /// The round with the smallest max error is returned (refined DMS spaces are not nested, so the
-/// error is not promised to decrease); `tolerance_met` says whether it meets the tolerance.
+/// error is not promised to decrease); `tolerance_met` says whether it meets the tolerance. A later
+/// round that fails (`Numerical_failure`) ends the refinement with the best round so far; when the
+/// first round fails, the whole fit is retried on a domain of 1.3 times as many faces, at most
+/// `options.domain_retries` times and within the control-point budget. A surface with boundary gets
+/// a collar of ghost faces (`add_boundary_collar()`).
 ///
 /// \tparam FaceGraph a model of `FaceListGraph` with a vertex point map (e.g. `CGAL::Surface_mesh`,
 ///         `CGAL::Polyhedron_3`), closed of genus >= 0 (see `compute_atlas_form()`)
 /// \throws Invalid_input for bad options or sizes, and whatever the steps throw
 template <int D, class FaceGraph>
 std::unique_ptr<Manifold_spline_fit<D>> fit_manifold_spline(const FaceGraph& input, const Eigen::MatrixXd& P,
-                                                            const Manifold_spline_fitting_options& options)
+                                                            const Manifold_spline_fitting_options& options);
+
+namespace internal {
+template <int D, class FaceGraph>
+std::unique_ptr<Manifold_spline_fit<D>> fit_manifold_spline_attempt(const FaceGraph& input, const Eigen::MatrixXd& P,
+                                                                    const Manifold_spline_fitting_options& options,
+                                                                    std::size_t domain_faces)
 {
   typedef Manifold_spline_fit<D> Fit;
   typedef typename Fit::Mesh Mesh;
@@ -403,8 +421,8 @@ std::unique_ptr<Manifold_spline_fit<D>> fit_manifold_spline(const FaceGraph& inp
     fit->scale = (P.colwise().maxCoeff() - P.colwise().minCoeff()).norm();
   }
   if(!(fit->scale > 0)) throw Invalid_input("fit_manifold_spline: the data have zero extent; nothing to fit");
-  say("domain: simplifying " + std::to_string(num_faces(dense)) + " faces to " + std::to_string(o.domain_faces));
-  make_spline_domain(dense, o.domain_faces, fit->domain);
+  say("domain: simplifying " + std::to_string(num_faces(dense)) + " faces to " + std::to_string(domain_faces));
+  make_spline_domain(dense, domain_faces, fit->domain);
   stage("domain");
   say("one-form: " + std::to_string(num_faces(fit->domain)) + " domain faces");
   try {
@@ -415,7 +433,12 @@ std::unique_ptr<Manifold_spline_fit<D>> fit_manifold_spline(const FaceGraph& inp
     const Homology_basis<Mesh> hb(fit->domain);
     if(hb.number_of_boundary_loops() != 0 || hb.genus() < 1) throw;
     say(std::string("one-form: ") + e.what() + "; refining the domain locally");
-    auto r = refine_until_zeros_are_valid(fit->domain);
+    // when spurious clusters remain, they are removed from the atlas like the zeros: the
+    // developing map is not injective there, and the hole patches cover them
+    Holomorphic_one_form_options ho;
+    ho.throw_on_failed_zero_check = false;
+    auto r = refine_until_zeros_are_valid(fit->domain, ho);
+    fit->spurious_clusters_as_holes = std::size_t(r.report.spurious_clusters_left());
     fit->domain = *r.mesh;
     Atlas_form<Mesh> af;
     af.route = "holomorphic";
@@ -469,7 +492,15 @@ std::unique_ptr<Manifold_spline_fit<D>> fit_manifold_spline(const FaceGraph& inp
   for(int round = 0;; ++round) {
     Fitting_iteration it;
     const auto tr = std::chrono::steady_clock::now();
-    internal::fit_round<D>(*fit, P, o, area, it, timings);
+    try {
+      internal::fit_round<D>(*fit, P, o, area, it, timings);
+    } catch(const Numerical_failure& e) {
+      // a refined domain whose holes or atlas fail: keep the best complete round so far
+      if(!best) throw;
+      say(std::string("round ") + std::to_string(round) + " failed (" + e.what() + "); keeping round " +
+          std::to_string(best->history.size() - 1));
+      break;
+    }
     t0 = std::chrono::steady_clock::now();
     it.seconds = internal::seconds_between(tr, std::chrono::steady_clock::now());
     fit->tolerance_met = fit->max_error <= o.tolerance;
@@ -492,6 +523,7 @@ std::unique_ptr<Manifold_spline_fit<D>> fit_manifold_spline(const FaceGraph& inp
       next->parameters = fit->parameters;
       next->scale = fit->scale;
       next->domain_refinement_rounds = fit->domain_refinement_rounds;
+      next->spurious_clusters_as_holes = fit->spurious_clusters_as_holes;
       next->ghost = fit->ghost;
       next->collar = fit->collar;
       next->history = fit->history;
@@ -524,6 +556,35 @@ std::unique_ptr<Manifold_spline_fit<D>> fit_manifold_spline(const FaceGraph& inp
   }
   best->timings_s = timings;
   return best;
+}
+} // namespace internal
+
+template <int D, class FaceGraph>
+std::unique_ptr<Manifold_spline_fit<D>> fit_manifold_spline(const FaceGraph& input, const Eigen::MatrixXd& P,
+                                                            const Manifold_spline_fitting_options& options)
+{
+  std::size_t faces = options.domain_faces;
+  for(int attempt = 0;; ++attempt) {
+    try {
+      auto fit = internal::fit_manifold_spline_attempt<D>(input, P, options, faces);
+      fit->domain_attempts = attempt + 1;
+      return fit;
+    } catch(const Numerical_failure& e) {
+      // Coarse domains of high genus put zeros on handles that are thin at their resolution (no
+      // disk-shaped neighbourhood): a finer domain, within the control-point budget, resolves them
+      std::size_t next = faces * 13 / 10;
+      const std::size_t estimate =
+        internal::estimated_control_points(next / 2, next * 3 / 2, next, options.degree, options.layout);
+      if(estimate > options.max_control_points) // the largest domain within the budget
+        next = std::size_t(double(next) * double(options.max_control_points) / double(estimate) * 0.98);
+      if(attempt >= options.domain_retries || faces == 0 || next >= num_faces(input) || next <= faces + faces / 20)
+        throw;
+      if(options.progress)
+        options.progress("domain of " + std::to_string(faces) + " faces failed (" + e.what() + "); retrying with " +
+                         std::to_string(next) + " faces");
+      faces = next;
+    }
+  }
 }
 
 /// \ingroup PkgManifoldSplinesRef
