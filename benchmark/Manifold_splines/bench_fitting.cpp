@@ -1,6 +1,7 @@
 // Error against control points and time per stage of the fitting pipeline (issue 5), on real meshes:
 // for each model, fits with initial domains of increasing size (no refinement: one point of the
-// curve each), then one adaptive run to the default tolerance from 2000 faces. Plain timed driver, JSON output.
+// curve each, no retry on finer domains), then one adaptive run to the default tolerance from 2000
+// faces (with the retries). The last model is open (a disk: boundary collar). Plain timed driver, JSON output.
 //
 // Run: bench_fitting [--data DIR] [--json FILE] [--models a,b,...]
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -40,6 +41,7 @@ nlohmann::json run(const Mesh& input, const Eigen::MatrixXd& P, MS::Manifold_spl
     j["max_error"] = fit->max_error;
     j["tolerance_met"] = fit->tolerance_met;
     j["rounds"] = fit->history.size();
+    j["domain_attempts"] = fit->domain_attempts;
     j["hole_patches"] = fit->patches.size();
     double gap = 0, angle = 0;
     for(const auto& p : fit->patches) {
@@ -61,7 +63,8 @@ int main(int argc, char** argv)
 {
   std::string data = MS_BENCH_DATA_DIR_DEFAULT, json;
   std::vector<std::string> models = {"closed_g0/c3d_horse.off", "closed_g1/c3d_rocker-arm.off", "closed_g2/cgal_femur.off",
-                                     "closed_g3plus/cgal_refined_elephant.off", "closed_g0/c3d_igea.off"};
+                                     "closed_g3plus/cgal_refined_elephant.off", "closed_g0/c3d_igea.off",
+                                     "open/igl_camelhead.off"};
   for(int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
     if(a == "--data") data = argv[i + 1];
@@ -93,6 +96,7 @@ int main(int argc, char** argv)
       o.domain_faces = faces;
       o.max_refinements = 0;
       o.max_control_points = 1000000;
+      o.domain_retries = 0; // one point of the curve per domain size
       nlohmann::json j = run(input, P, o);
       j["initial_domain_faces"] = faces;
       std::cerr << m << " @" << faces << ": " << j.dump() << "\n";
