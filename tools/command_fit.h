@@ -426,9 +426,10 @@ inline void register_fit_command(CLI::App& app, std::function<int()>& action)
 {
   auto o = std::make_shared<Fit_options>();
   CLI::App* c = app.add_subcommand(
-    "fit", "Fit a smooth one-piece spline surface (or a scalar field) to a dense mesh of any closed topology: least "
-           "squares with thin-plate fairness, parameter correction, adaptive refinement to a tolerance, singular holes "
-           "filled by G1 cubic patches. Writes DIR/spline.msp, DIR/surface.ply (watertight, per-vertex error), "
+    "fit", "Fit a smooth one-piece spline surface (or a scalar field) to a dense mesh of any genus, closed or with "
+           "boundary (a collar of ghost faces completes the basis along the boundary): least squares with thin-plate "
+           "fairness, parameter correction, adaptive refinement to a tolerance, singular holes filled by G1 cubic "
+           "patches. Writes DIR/spline.msp, DIR/surface.ply (watertight, per-vertex error), "
            "DIR/control_net.ply, DIR/singular_points.ply, DIR/hole_patches.ply. Exit 2 (outputs written, "
            "\"tolerance_met\": false) when the tolerance is not reached within the budget.");
   c->add_option("input", o->input, "input mesh (OFF, OBJ, PLY, STL)")->required();
