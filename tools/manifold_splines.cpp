@@ -37,6 +37,11 @@ int main(int argc, char** argv)
   } catch(const CGAL::Manifold_splines::Numerical_failure& e) {
     std::cerr << "manifold_splines: internal failure: " << e.what() << "\n";
     return ms_tool::internal_failure;
+  } catch(const CGAL::Manifold_splines::Invalid_knot_configuration& e) {
+    // the input was validated before: no valid knot clouds on the domain built from it is a
+    // numerical failure of the pipeline, not bad input
+    std::cerr << "manifold_splines: internal failure: " << e.what() << "\n";
+    return ms_tool::internal_failure;
   } catch(const CGAL::Manifold_splines::Error& e) {
     std::cerr << "manifold_splines: error: " << e.what() << "\n";
     return ms_tool::invalid_input;

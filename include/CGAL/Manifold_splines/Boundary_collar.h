@@ -35,8 +35,8 @@ struct Boundary_collar_report
 {
   int rings = 0;                  ///< rings of ghost faces added
   std::size_t ghost_faces = 0, ghost_vertices = 0;
-  /// ghost faces whose developed image is not counter-clockwise (next to boundary zeros, where
-  /// the boundary turns by more than a full half-turn): they are added to the singular clusters
+  /// ghost faces whose developed image is not counter-clockwise or nearly flat (next to boundary
+  /// zeros, where the boundary turns by about a full turn): they are added to the singular clusters
   std::size_t ghost_faces_in_clusters = 0;
 };
 
@@ -49,7 +49,7 @@ struct Boundary_collar_report
 /// \f$\mathbb{R}^3\f$ of the boundary face at \f$v\f$ (so that the conformal factor of a ghost face
 /// is about that of its neighbours). Every boundary edge \f$(a,b)\f$ gets the two faces
 /// \f$(a,b,g_b)\f$ and \f$(a,g_b,g_a)\f$. Ghost faces whose development is not positively oriented
-/// (around boundary zeros, where the boundary angle is close to \f$2\pi\f$) join the singular
+/// or nearly flat (around boundary zeros, where the boundary angle is close to \f$2\pi\f$) join the singular
 /// cluster they touch, or form a new one. The faces and halfedges of `domain` keep their indices;
 /// `ghost` gets one flag per face of the result.
 /// \throws Invalid_input if `domain` has no boundary or `form` does not match it
@@ -179,7 +179,9 @@ Boundary_collar_report add_boundary_collar(CGAL::Surface_mesh<Point_3>& domain,
     for(const auto& nf : new_faces) {
       const auto& z = nf.second;
       const C e1 = z[1] - z[0], e2 = z[2] - z[0];
-      if(!(e1.real() * e2.imag() - e1.imag() * e2.real() > 0)) bad_ghosts.push_back(nf.first); // not counter-clockwise
+      // not counter-clockwise, or so flat (sine of the angle at the boundary vertex below 0.05) that
+      // the knot clouds of its vertices would be nearly collinear
+      if(!(e1.real() * e2.imag() - e1.imag() * e2.real() > 0.05 * std::abs(e1) * std::abs(e2))) bad_ghosts.push_back(nf.first);
       ++report.ghost_faces;
     }
     ++report.rings;

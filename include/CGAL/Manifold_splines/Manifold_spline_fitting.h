@@ -431,27 +431,41 @@ std::unique_ptr<Manifold_spline_fit<D>> fit_manifold_spline_attempt(const FaceGr
     // spurious zero clusters on a coarse closed domain: the local refinement repair refines the
     // domain around them (the refined mesh is a finer spline domain of the same surface)
     const Homology_basis<Mesh> hb(fit->domain);
-    if(hb.number_of_boundary_loops() != 0 || hb.genus() < 1) throw;
+    const bool double_cover = hb.number_of_boundary_loops() != 0 && !(hb.genus() == 0 && hb.number_of_boundary_loops() <= 2);
+    if(!double_cover && (hb.number_of_boundary_loops() != 0 || hb.genus() < 1)) throw;
     say(std::string("one-form: ") + e.what() + "; refining the domain locally");
-    // when spurious clusters remain, they are removed from the atlas like the zeros: the
-    // developing map is not injective there, and the hole patches cover them
     Holomorphic_one_form_options ho;
     ho.throw_on_failed_zero_check = false;
-    auto r = refine_until_zeros_are_valid(fit->domain, ho);
-    fit->spurious_clusters_as_holes = std::size_t(r.report.spurious_clusters_left());
-    fit->domain = *r.mesh;
-    Atlas_form<Mesh> af;
-    af.route = "holomorphic";
-    af.genus = hb.genus();
-    internal::store_form(fit->domain, r.form->form(), af);
-    af.clusters = zero_clusters_of(r.form->zeros());
-    for(const Zero_cluster& z : r.form->zeros().clusters()) {
-      af.zero_positions.push_back(z.position);
-      af.zero_multiplicities.push_back(z.multiplicity);
+    if(double_cover) {
+      auto r = refine_double_cover_until_zeros_are_valid(fit->domain, ho);
+      fit->spurious_clusters_as_holes = std::size_t(r.report.spurious_clusters_left());
+      fit->domain = *r.mesh;
+      Atlas_form<Mesh> af;
+      af.genus = hb.genus();
+      af.boundary_loops = hb.number_of_boundary_loops();
+      internal::store_double_cover_form(fit->domain, *r.form, af);
+      fit->form = std::move(af);
+      fit->domain_refinement_rounds = r.report.refinement_rounds();
+      say("one-form: " + r.report.summary());
+    } else {
+      // when spurious clusters remain, they are removed from the atlas like the zeros: the
+      // developing map is not injective there, and the hole patches cover them
+      auto r = refine_until_zeros_are_valid(fit->domain, ho);
+      fit->spurious_clusters_as_holes = std::size_t(r.report.spurious_clusters_left());
+      fit->domain = *r.mesh;
+      Atlas_form<Mesh> af;
+      af.route = "holomorphic";
+      af.genus = hb.genus();
+      internal::store_form(fit->domain, r.form->form(), af);
+      af.clusters = zero_clusters_of(r.form->zeros());
+      for(const Zero_cluster& z : r.form->zeros().clusters()) {
+        af.zero_positions.push_back(z.position);
+        af.zero_multiplicities.push_back(z.multiplicity);
+      }
+      fit->form = std::move(af);
+      fit->domain_refinement_rounds = r.report.refinement_rounds();
+      say("one-form: " + r.report.summary());
     }
-    fit->form = std::move(af);
-    fit->domain_refinement_rounds = r.report.refinement_rounds();
-    say("one-form: " + r.report.summary());
   }
   if(fit->form.boundary_loops > 0 && o.collar_rings > 0) {
     fit->collar = add_boundary_collar(fit->domain, fit->form, o.collar_rings, fit->ghost);

@@ -214,6 +214,27 @@ void store_disk_conformal_form(const TriangleMesh& tm, Atlas_form<TriangleMesh>&
     out.values.push_back(z.at(target(h, tm)) - z.at(source(h, tm)));
   }
 }
+
+// the form and zero clusters of a double cover on `tm` (numbered by positions in vertices(tm) /
+// faces(tm)), the spurious ones included when the zero check was not enforced
+template <class TriangleMesh, class DoubleCover>
+void store_double_cover_form(const TriangleMesh& tm, const DoubleCover& dc, Atlas_form<TriangleMesh>& out)
+{
+  typedef typename boost::graph_traits<TriangleMesh>::vertex_descriptor vertex_descriptor;
+  typedef typename boost::graph_traits<TriangleMesh>::face_descriptor face_descriptor;
+  out.route = "double_cover";
+  store_form(tm, dc.form(), out);
+  const std::vector<vertex_descriptor> vs(vertices(tm).begin(), vertices(tm).end());
+  const std::vector<face_descriptor> fs(faces(tm).begin(), faces(tm).end());
+  for(const Zero_cluster& z : dc.zeros()) {
+    Singular_cluster<TriangleMesh> s;
+    for(int v : z.vertices) s.vertices.push_back(vs[std::size_t(v)]);
+    for(int f : z.faces) s.faces.push_back(fs[std::size_t(f)]);
+    out.clusters.push_back(s);
+    out.zero_positions.push_back(z.position);
+    out.zero_multiplicities.push_back(z.multiplicity);
+  }
+}
 } // namespace internal
 
 /// \ingroup PkgManifoldSplinesRef
@@ -291,19 +312,7 @@ Atlas_form<TriangleMesh> compute_atlas_form(const TriangleMesh& tm)
     return out;
   }
   const CGAL::Double_cover_one_form<TriangleMesh> dc(tm);
-  out.route = "double_cover";
-  internal::store_form(tm, dc.form(), out);
-  // the double cover numbers clusters by positions in vertices(tm) / faces(tm)
-  const std::vector<vertex_descriptor> vs(vertices(tm).begin(), vertices(tm).end());
-  const std::vector<face_descriptor> fs(faces(tm).begin(), faces(tm).end());
-  for(const Zero_cluster& z : dc.zeros()) {
-    Singular_cluster<TriangleMesh> s;
-    for(int v : z.vertices) s.vertices.push_back(vs[std::size_t(v)]);
-    for(int f : z.faces) s.faces.push_back(fs[std::size_t(f)]);
-    out.clusters.push_back(s);
-    out.zero_positions.push_back(z.position);
-    out.zero_multiplicities.push_back(z.multiplicity);
-  }
+  internal::store_double_cover_form(tm, dc, out);
   return out;
 }
 
