@@ -253,7 +253,6 @@ void store_double_cover_form(const TriangleMesh& tm, const DoubleCover& dc, Atla
 template <class TriangleMesh>
 Atlas_form<TriangleMesh> compute_atlas_form(const TriangleMesh& tm)
 {
-  typedef typename boost::graph_traits<TriangleMesh>::vertex_descriptor vertex_descriptor;
   typedef typename boost::graph_traits<TriangleMesh>::face_descriptor face_descriptor;
   Atlas_form<TriangleMesh> out;
   const CGAL::Homology_basis<TriangleMesh> hb(tm);
