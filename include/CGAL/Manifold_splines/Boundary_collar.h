@@ -72,9 +72,6 @@ Boundary_collar_report add_boundary_collar(CGAL::Surface_mesh<Point_3>& domain,
   // the form by halfedge index (the domain has no garbage: halfedges(tm) order is index order)
   std::vector<C> w(form.values);
   auto value = [&](Halfedge_index h) { return w[std::size_t(h)]; };
-  std::vector<char> in_cluster(num_faces(domain), 0);
-  for(const auto& c : form.clusters)
-    for(Face_index f : c.faces) in_cluster[std::size_t(f)] = 1;
   std::vector<Face_index> bad_ghosts;
   for(int ring = 0; ring < rings; ++ring) {
     std::vector<Halfedge_index> border;
@@ -175,7 +172,6 @@ Boundary_collar_report add_boundary_collar(CGAL::Surface_mesh<Point_3>& domain,
       if(std::size_t(h) >= old_halfedges) w[std::size_t(h)] = developed.at({source(h, domain), target(h, domain)});
     form.values = w;
     ghost.resize(num_faces(domain), 1);
-    in_cluster.resize(num_faces(domain), 0);
     for(const auto& nf : new_faces) {
       const auto& z = nf.second;
       const C e1 = z[1] - z[0], e2 = z[2] - z[0];
