@@ -287,11 +287,10 @@ Mesh planar_disk(int n)
 }
 
 // An open surface (one chart: the disk route, with the boundary collar): the collar makes the
-// basis complete on every surface triangle, a tilted plane and an affine field are fitted to
-// round-off accuracy at the default fairness, and the tessellation is crack-free with the disk's
-// topology. NOT exact for every fairness weight: the collar's control points are seen only by a
-// thin band of the surface, the normal equations are badly conditioned, and the solve misses the
-// affine minimizer (measured below; see the manual's limitations).
+// basis complete on every surface triangle, so a tilted plane and an affine field (no bending
+// energy) are reproduced for every fairness weight, up to the conditioning of the normal equations
+// (at fairness 1 the bending term outweighs the data term by about 1e8), and the tessellation is
+// crack-free with the disk's topology.
 TEST(Generated, PlanarDiskWithCollar)
 {
   const Mesh input = planar_disk(30);
@@ -311,7 +310,13 @@ TEST(Generated, PlanarDiskWithCollar)
     const auto ffit = MS::fit_manifold_spline<1>(input, F, o);
     std::printf("[ measure ] planar disk, lambda %g: plane max error %.2e of the diagonal, affine field %.2e of the range\n",
                 lambda, fit->max_error, ffit->max_error);
-    if(lambda > 1e-9) continue; // measured only (see above)
+    // measured: plane 6.7e-9, 8.7e-8, 1.1e-7, 2.1e-6 and field 4.0e-7, 4.7e-7, 4.9e-7, 3.0e-6 of the
+    // range at lambda 0, 1e-6, 1e-2, 1 (one solve with the Tikhonov pull scaled by the whole matrix,
+    // before: 3.4e-2 and 1.2e-1 at lambda 1)
+    const double bound = lambda <= 1e-2 ? 1e-6 : 1e-5;
+    EXPECT_LE(fit->max_error, bound) << "lambda " << lambda;
+    EXPECT_LE(ffit->max_error, bound) << "lambda " << lambda;
+    if(lambda > 1e-9) continue;
     EXPECT_EQ(fit->form.route, "disk");
     EXPECT_GT(fit->collar.ghost_faces, 0u);
     EXPECT_TRUE(fit->patches.empty());
@@ -322,9 +327,6 @@ TEST(Generated, PlanarDiskWithCollar)
       incomplete += t < 0 || !fit->complete[std::size_t(t)];
     }
     EXPECT_EQ(incomplete, 0u) << "surface faces without a complete basis";
-    // measured: 7e-9 (plane) and 4e-7 (field) at lambda 0
-    EXPECT_LE(fit->max_error, 1e-6);
-    EXPECT_LE(ffit->max_error, 1e-6);
     const MS::Complete_tessellation<3> tess = MS::tessellate_complete(*fit, 3);
     const auto topo = MS::triangle_soup_topology(std::size_t(tess.values.rows()), tess.lattice.triangles);
     EXPECT_EQ(topo.second, 3 * tess.surface_boundary_edges); // no crack: only the disk's own boundary

@@ -143,9 +143,11 @@ struct Least_squares_options
   int parameter_corrections = 3;
   /// stop correcting when the RMS error decreases by less than this fraction
   double minimum_rms_decrease = 0.01;
-  /// weight, relative to the mean diagonal of the normal matrix, of the pull towards the current
+  /// weight, relative to the mean diagonal of the data term \f$B^TB\f$, of the pull towards the current
   /// control points that keeps control points seen by few data points determined
   double tikhonov = 1e-10;
+  /// steps of iterative refinement of each solve (residual of the normal equations, same factorization)
+  int refinement_steps = 3;
 };
 
 /// \ingroup PkgManifoldSplinesRef
@@ -236,7 +238,7 @@ double correct_parameter(const Spline& spline, const std::vector<char>& allowed,
 /// with `K` from `thin_plate_matrix()`, \f$A\f$ = `options.surface_area` and \f$\hat\lambda\f$ =
 /// `options.fairness`. Both terms scale like a squared length, so \f$\hat\lambda\f$ is independent of
 /// the size of the model and of the number of samples. A small Tikhonov term (`options.tikhonov` of the
-/// mean diagonal) towards the current control points keeps control points that neither data nor
+/// mean diagonal of \f$B^TB\f$) towards the current control points keeps control points that neither data nor
 /// fairness see determined. One sparse Cholesky factorization per solve, all columns at once.
 ///
 /// For surfaces (\f$d = 3\f$) the parameters are then corrected by Gauss-Newton
@@ -278,20 +280,35 @@ Least_squares_report fit_spline_least_squares(Spline& spline,
     const Evaluation_stencils::Matrix& B = st.values();
     r.weights_per_sample = st.weights_per_sample();
     Eigen::SparseMatrix<double> M = Eigen::SparseMatrix<double>(B.transpose()) * B;
-    const double lambda = options.fairness * double(samples.size()) * options.surface_area;
-    if(lambda > 0) M += lambda * K;
+    // the Tikhonov weight is relative to the data term only: relative to the whole matrix, a large
+    // fairness weight would make it large enough to bias the data fit (an affine function, which
+    // has no bending energy, would no longer be reproduced)
     double mean_diag = 0;
     for(Eigen::Index i = 0; i < n; ++i) mean_diag += M.coeff(i, i);
     mean_diag /= double((std::max)(Eigen::Index(1), n));
+    const double lambda = options.fairness * double(samples.size()) * options.surface_area;
+    if(lambda > 0) M += lambda * K;
     const double mu = options.tikhonov * (mean_diag > 0 ? mean_diag : 1.0);
     Eigen::SparseMatrix<double> I(n, n);
     I.setIdentity();
     M += mu * I;
-    Eigen::MatrixXd rhs = Eigen::SparseMatrix<double>(B.transpose()) * P + mu * C;
+    const Eigen::MatrixXd rhs = Eigen::SparseMatrix<double>(B.transpose()) * P + mu * C;
     Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(M);
     if(solver.info() != Eigen::Success)
       throw Numerical_failure("fit_spline_least_squares: the normal equations could not be factored");
     C = solver.solve(rhs);
+    // Iterative refinement with the same factorization: with a large fairness weight the data term
+    // is a tiny perturbation of a matrix whose null space (the affine functions) it alone fixes, and
+    // one solve loses most of the digits there (measured on a planar disk at fairness 1: max error
+    // 3.4e-2 of the diagonal with one solve and the pull scaled by the whole matrix, 2.1e-6 now).
+    for(int refine = 0; refine < options.refinement_steps && C.allFinite(); ++refine) {
+      const Eigen::MatrixXd res = rhs - M * C;
+      const double before = res.norm();
+      if(!(before > 1e-15 * rhs.norm())) break;
+      const Eigen::MatrixXd dC = solver.solve(res);
+      if(!dC.allFinite() || !((rhs - M * (C + dC)).norm() < before)) break;
+      C += dC;
+    }
     if(!C.allFinite()) throw Numerical_failure("fit_spline_least_squares: the solve produced non-finite control points");
     std::vector<typename Spline::Value> cps(static_cast<std::size_t>(n));
     for(Eigen::Index i = 0; i < n; ++i) cps[std::size_t(i)] = C.row(i).transpose();
