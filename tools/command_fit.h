@@ -34,7 +34,8 @@ struct Fit_options
   std::size_t domain_faces = 1000;
   double fairness = 1e-9;
   double tikhonov = 1e-10;
-  double hole_fairness = 1e-9;
+  double hole_fairness = -1; // < 0: chosen per hole among the library's choices
+  bool hole_fairness_given = false;
   int hole_constraint_samples = 2;
   int corrections = 3;
   int max_refinements = 8;
@@ -111,7 +112,7 @@ int run_fit_dimension(const Fit_options& o, const CGAL::Surface_mesh<CGAL::Epick
   fo.fairness = o.fairness;
   fo.parameter_corrections = o.corrections;
   fo.tikhonov = o.tikhonov;
-  fo.holes.fairness = o.hole_fairness;
+  if(o.hole_fairness_given) fo.hole_fairness_choices = {o.hole_fairness};
   fo.holes.constraint_samples_per_edge = o.hole_constraint_samples;
   fo.max_refinements = o.max_refinements;
   fo.seed = o.seed;
@@ -142,7 +143,7 @@ int run_fit_dimension(const Fit_options& o, const CGAL::Surface_mesh<CGAL::Epick
     kkt = (std::max)(kkt, r.kkt_residual);
     constraint_residual = (std::max)(constraint_residual, r.constraint_residual_max / fit->scale);
     normal_constraint = (std::max)(normal_constraint, r.normal_constraint_max);
-    holes.push_back({{"hole_faces", r.hole_faces}, {"patch_triangles", r.patch_triangles},
+    holes.push_back({{"hole_faces", r.hole_faces}, {"patch_triangles", r.patch_triangles}, {"fairness", p->fairness()},
                      {"control_points", r.control_points}, {"data_points", r.data_points},
                      {"constraints", r.constraints}, {"independent_constraints", r.independent_constraints},
                      {"constraint_residual_max_relative", r.constraint_residual_max / fit->scale},
@@ -157,7 +158,7 @@ int run_fit_dimension(const Fit_options& o, const CGAL::Surface_mesh<CGAL::Epick
   }
   if(out.enabled()) {
     MS::One_form_atlas_options ao;
-    MS::IO::write_manifold_spline(out.file("spline.msp"), *fit->spline, fit->form, fit->form.clusters, ao);
+    MS::IO::write_manifold_spline(out.file("spline.msp"), *fit->spline, fit->form, fit->form.clusters, ao, fit->ghost);
     MS::IO::Attributed_mesh s;
     std::vector<std::int32_t> region;
     std::vector<double> value;
@@ -325,7 +326,7 @@ inline int run_fit_mesh(const Fit_options& o, const CGAL::Surface_mesh<CGAL::Epi
   typedef CGAL::Epick K;
   if(!(o.tolerance > 0)) throw MS::Invalid_input("--tolerance must be > 0");
   if(!(o.fairness >= 0)) throw MS::Invalid_input("--fairness must be >= 0");
-  if(!(o.hole_fairness >= 0)) throw MS::Invalid_input("--hole-fairness must be >= 0");
+  if(o.hole_fairness_given && !(o.hole_fairness >= 0)) throw MS::Invalid_input("--hole-fairness must be >= 0");
   if(num_faces(input) > 0) {
     const std::size_t smallest =
       MS::internal::estimated_control_points(4, 6, 4, o.degree, MS::Control_point_layout::SHARED_CONTROL_NET);
@@ -369,7 +370,11 @@ inline void add_fit_options(CLI::App* c, Fit_options& o)
   c->add_option("--fairness", o.fairness,
                 "thin-plate weight lambda of (1/N) sum |F(u_i)-p_i|^2 + lambda * A * int |Hess F|^2 dA, "
                 "dimensionless: independent of the model's size and sampling (default 1e-9)");
-  c->add_option("--hole-fairness", o.hole_fairness, "thin-plate weight of the hole patches, same meaning over the unit disk of the patch (default 1e-9)");
+  c->add_option_function<double>(
+    "--hole-fairness", [&o](const double& v) { o.hole_fairness = v; o.hole_fairness_given = true; },
+    "thin-plate weight of the hole patches, same meaning over the unit disk of the patch (default: per hole, "
+    "the one of 1e-9, 1e-8, 1e-7, 1e-6, 1e-5 whose patch meets the tolerance at its data with the smallest mean "
+    "normal deviation along the hole boundary)");
   c->add_option("--hole-constraint-samples", o.hole_constraint_samples,
                 "position and tangency constraint points per hole boundary edge (default 2)")
     ->check(CLI::Range(0, 16));

@@ -7,6 +7,7 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Manifold_splines/Affine_atlas.h>
 #include <CGAL/Manifold_splines/Domain_refinement.h>
+#include <CGAL/Manifold_splines/IO/Manifold_spline_file.h>
 #include <CGAL/Manifold_splines/Manifold_spline_fitting.h>
 #include <CGAL/Manifold_splines/Mesh_validation.h>
 #include <CGAL/Manifold_splines/Spline_fitting.h>
@@ -331,6 +332,26 @@ TEST(Generated, PlanarDiskWithCollar)
     const auto topo = MS::triangle_soup_topology(std::size_t(tess.values.rows()), tess.lattice.triangles);
     EXPECT_EQ(topo.second, 3 * tess.surface_boundary_edges); // no crack: only the disk's own boundary
     EXPECT_EQ(topo.first, 1);                                 // a disk
+    if(lambda > 0) continue;
+    // the file keeps the collar's ghost flags: the same faces (by centroid) come back flagged
+    const std::string file = ::testing::TempDir() + "/collar.msp";
+    MS::IO::write_manifold_spline(file, *fit->spline, fit->form, fit->form.clusters, MS::One_form_atlas_options(), fit->ghost);
+    MS::IO::Manifold_spline_bundle<K::Point_3, 3> b;
+    MS::IO::read_manifold_spline(file, b);
+    auto centroids = [](const Mesh& tm, const std::vector<char>& flags) {
+      std::set<std::array<double, 3>> out;
+      for(auto f : faces(tm)) {
+        if(std::size_t(f) >= flags.size() || !flags[std::size_t(f)]) continue;
+        std::array<double, 3> c{{0, 0, 0}};
+        for(auto v : vertices_around_face(halfedge(f, tm), tm))
+          for(int k = 0; k < 3; ++k) c[std::size_t(k)] += tm.point(v)[k] / 3;
+        for(double& x : c) x = std::round(x * 1e9); // the summation order may differ after reading
+        out.insert(c);
+      }
+      return out;
+    };
+    EXPECT_EQ(centroids(b.mesh, b.ghost).size(), fit->collar.ghost_faces);
+    EXPECT_EQ(centroids(b.mesh, b.ghost), centroids(fit->domain, fit->ghost));
   }
 }
 

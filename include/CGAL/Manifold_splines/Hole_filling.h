@@ -106,7 +106,7 @@ public:
   Hole_patch(const Spline& spline, const std::vector<Face_index>& hole_faces, const std::vector<char>& complete,
              const std::vector<Surface_parameter<Face_index>>& data, const Eigen::MatrixXd& values,
              const Hole_filling_options& options = Hole_filling_options())
-    : spline_(spline)
+    : spline_(spline), fairness_(options.fairness)
   {
     const Mesh& tm = spline.mesh();
     auto is_complete = [&](Face_index f) {
@@ -490,6 +490,8 @@ public:
     report_.data_rms = report_.data_points == 0 ? 0.0 : std::sqrt(sq / double(report_.data_points));
   }
 
+  /// the fairness weight the patch was solved with (`Hole_filling_options::fairness`)
+  double fairness() const { return fairness_; }
   /// whether `f` is a face of the hole
   bool covers(Face_index f) const { return in_hole_[std::size_t(f)] != 0; }
   /// the patch at the surface point `(f, b)` of a face of the hole (derivatives are with respect to
@@ -575,6 +577,7 @@ private:
   std::vector<Halfedge_index> boundary_;
   std::unique_ptr<Patch_spline> patch_;
   Hole_patch_report report_;
+  double fairness_ = 0;
 };
 
 } // namespace Manifold_splines

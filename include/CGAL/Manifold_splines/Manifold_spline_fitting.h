@@ -55,6 +55,10 @@ struct Manifold_spline_fitting_options
   /// options of the hole patches; their fairness weight is separate: a patch has more control points
   /// per data point than the spline (one per triangle and multi-index) and needs more of it
   Hole_filling_options holes;
+  /// fairness weights tried for every hole patch (`holes.fairness` is ignored unless this is empty):
+  /// the patch whose data inside meet the tolerance with the smallest mean normal deviation along the hole
+  /// boundary is kept, else the one with the smallest data error
+  std::vector<double> hole_fairness_choices{1e-9, 1e-8, 1e-7, 1e-6, 1e-5};
   /// rings of ghost faces glued along the boundary of an open surface (`add_boundary_collar()`),
   /// so that the spline basis is complete up to the boundary
   int collar_rings = 1;
@@ -74,6 +78,7 @@ struct Fitting_iteration
   double rms_error = 0, max_error = 0;   ///< relative (to the diagonal or the value range), all data points
   double spline_max_error = 0, hole_max_error = 0; ///< relative, split by where the point is evaluated
   double hole_position_gap_max = 0, hole_normal_deviation_max_deg = 0; ///< relative gap, degrees
+  std::vector<double> hole_fairness;     ///< the fairness weight chosen for every hole patch
   std::size_t refined_faces = 0;         ///< faces marked for refinement after this round
   double seconds = 0;
 };
@@ -288,9 +293,37 @@ void fit_round(Manifold_spline_fit<D>& fit, const Eigen::MatrixXd& P, const Mani
   }
   Hole_filling_options ho = o.holes;
   ho.seed = o.seed;
+  // per hole, the fairness weight among `hole_fairness_choices` whose patch meets the tolerance at
+  // the data inside with the smallest mean normal deviation along the boundary (else the one with the
+  // smallest data error): the weight that keeps the patch from folding depends on how many data
+  // points the hole holds and how well the spline around it fits them
+  std::vector<double> weights = o.hole_fairness_choices;
+  if(weights.empty()) weights.push_back(o.holes.fairness);
   for(int c = 0; c < ncomp; ++c) {
-    fit.patches.push_back(std::make_unique<typename Fit::Patch>(*fit.spline, hole_faces[std::size_t(c)], fit.complete,
-                                                                fit.parameters, P, ho));
+    std::unique_ptr<typename Fit::Patch> chosen;
+    bool chosen_meets = false;
+    for(std::size_t k = 0; k < weights.size(); ++k) {
+      ho.fairness = weights[k];
+      std::unique_ptr<typename Fit::Patch> p;
+      try {
+        p = std::make_unique<typename Fit::Patch>(*fit.spline, hole_faces[std::size_t(c)], fit.complete, fit.parameters, P, ho);
+      } catch(const Numerical_failure&) {
+        if(k + 1 == weights.size() && !chosen) throw;
+        continue;
+      }
+      const auto& r = p->report();
+      const bool meets = r.data_max <= o.tolerance * fit.scale;
+      const bool better =
+        !chosen || (meets && !chosen_meets) ||
+        (meets == chosen_meets && (meets ? r.normal_deviation_mean_deg < chosen->report().normal_deviation_mean_deg
+                                         : r.data_max < chosen->report().data_max));
+      if(better) {
+        chosen = std::move(p);
+        chosen_meets = meets;
+      }
+    }
+    it.hole_fairness.push_back(chosen->fairness());
+    fit.patches.push_back(std::move(chosen));
   }
   stage("hole_filling");
   // errors at all data points against the complete surface

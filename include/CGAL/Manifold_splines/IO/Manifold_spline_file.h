@@ -24,10 +24,13 @@
 /// atlas_options <chart_rings> <hole_rings> <max_hole_rings> <hole_separation> <closedness_tol> <integration_tol> <transition_tol>
 /// knots <V>                         then V lines: n+1 pairs  dx dy  (offsets t_{v,r} - v, r = 0..n)
 /// control_points <N>                then N lines: d coordinates
+/// ghost_faces <G>                   optional; then G lines: a face index (collar faces, see below)
 /// end
 /// \endcode
 /// Vertex and face indices follow `vertices(tm)` / `faces(tm)` of a `Surface_mesh` built from the
-/// file's polygon soup, which is also the order in which they are written.
+/// file's polygon soup, which is also the order in which they are written. The ghost faces are those
+/// of the boundary collar of a surface with boundary (`add_boundary_collar()`): part of the spline's
+/// domain, with control points, but not of the surface, so a reader must not evaluate them.
 
 #include <CGAL/Manifold_splines/Affine_atlas.h>
 #include <CGAL/Manifold_splines/Exceptions.h>
@@ -70,6 +73,7 @@ struct Manifold_spline_bundle
   Mesh mesh;
   std::vector<std::complex<double>> omega; // by halfedge index
   std::vector<Singular_cluster<Mesh>> clusters;
+  std::vector<char> ghost;                 // by face index: a ghost face of the boundary collar
   One_form_atlas_options atlas_options;
   std::unique_ptr<Atlas> atlas;
   std::unique_ptr<Spline> spline;
@@ -127,10 +131,12 @@ private:
 /// Writes `spline` (a `Triangular_bspline_3` over a mesh whose vertex points have `x()`, `y()`,
 /// `z()`), the 1-form `omega` (callable `halfedge -> std::complex<double>`), the zero clusters and
 /// the atlas options it was built with, to `filename` (format: see the file documentation).
+/// `ghost`, when not empty, flags (by face index) the ghost faces of the boundary collar.
 /// \throws Error if the file cannot be written
 template <class Spline, class OneForm, class Clusters>
 void write_manifold_spline(const std::string& filename, const Spline& spline, const OneForm& omega,
-                           const Clusters& clusters, const One_form_atlas_options& options)
+                           const Clusters& clusters, const One_form_atlas_options& options,
+                           const std::vector<char>& ghost = std::vector<char>())
 {
   const auto& tm = spline.mesh();
   std::ofstream os(filename);
@@ -190,6 +196,13 @@ void write_manifold_spline(const std::string& filename, const Spline& spline, co
       internal::write_number(os, c(k));
     }
     os << '\n';
+  }
+  std::vector<std::size_t> ghosts;
+  for(auto f : faces(tm))
+    if(std::size_t(f) < ghost.size() && ghost[std::size_t(f)]) ghosts.push_back(fid.at(f));
+  if(!ghosts.empty()) {
+    os << "ghost_faces " << ghosts.size() << "\n";
+    for(std::size_t f : ghosts) os << f << '\n';
   }
   os << "end\n";
   os.flush();
@@ -318,11 +331,24 @@ void read_manifold_spline(const std::string& filename, Manifold_spline_bundle<Po
     std::istringstream s = in.next("a control point");
     for(int k = 0; k < Dimension; ++k) cps[i](k) = in.number<double>(s, "control point coordinate");
   }
+  out.ghost.assign(F, 0);
   {
     std::istringstream s = in.next("end");
     std::string k;
     s >> k;
-    if(k != "end") in.fail("expected 'end'");
+    if(k == "ghost_faces") {
+      const long G = in.number<long>(s, "count");
+      if(G < 0 || std::size_t(G) > F) in.fail("implausible ghost face count " + std::to_string(G));
+      for(long i = 0; i < G; ++i) {
+        std::istringstream t = in.next("a ghost face");
+        const long f = in.number<long>(t, "ghost face");
+        if(f < 0 || std::size_t(f) >= F) in.fail("ghost face " + std::to_string(f) + " out of range");
+        out.ghost[std::size_t(fs[std::size_t(f)])] = 1;
+      }
+      s = in.next("end");
+      s >> k;
+    }
+    if(k != "end") in.fail("expected 'end', found '" + k + "'");
   }
   typename Bundle::Form form{&out};
   out.atlas = make_one_form_atlas(out.mesh, form, out.clusters, out.atlas_options);
