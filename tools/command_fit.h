@@ -379,7 +379,7 @@ inline void add_fit_options(CLI::App* c, Fit_options& o)
                 "position and tangency constraint points per hole boundary edge (default 2)")
     ->check(CLI::Range(0, 16));
   c->add_option("--tikhonov", o.tikhonov,
-                "pull towards the previous control points, relative to the mean diagonal of the normal equations "
+                "pull towards the previous control points, relative to the mean diagonal of the data term B^T B "
                 "(keeps control points with few data determined; default 1e-10)");
   c->add_option("--corrections", o.corrections, "parameter-correction rounds per fit (default 3)")->check(CLI::Range(0, 20));
   c->add_option("--max-refinements", o.max_refinements, "adaptive refinement rounds at most (default 8)")->check(CLI::Range(0, 50));

@@ -390,8 +390,9 @@ inline std::size_t estimated_control_points(std::size_t V, std::size_t E, std::s
 /// 4. while the max error exceeds `options.tolerance` times the scale (diagonal of the bounding box
 ///    of the vertices for surfaces, range of the values for fields), the faces holding data points
 ///    above the tolerance are refined (`refine_domain()`: red-green, the form transferred exactly)
-///    and the round is redone, unless the refined domain would exceed
-///    `options.max_control_points` or `options.max_refinements` rounds are done.
+///    and the round is redone, until `options.max_refinements` rounds are done; when refining all
+///    of them would exceed `options.max_control_points`, only the faces with the largest errors are
+///    refined (as many as the budget allows), and the refinement stops when not even one fits.
 ///
 /// The round with the smallest max error is returned (refined DMS spaces are not nested, so the
 /// error is not promised to decrease); `tolerance_met` says whether it meets the tolerance. A later
@@ -582,13 +583,52 @@ std::unique_ptr<Manifold_spline_fit<D>> fit_manifold_spline_attempt(const FaceGr
     // refine; stop when the budget would be exceeded
     Mesh refined;
     Atlas_form<Mesh> refined_form;
-    const Domain_refinement_map map = refine_domain(fit->domain, fit->form, marked, refined, refined_form);
-    const std::size_t estimate =
-      internal::estimated_control_points(num_vertices(refined), num_edges(refined), num_faces(refined), o.degree, o.layout);
-    if(estimate > o.max_control_points) {
-      say("refinement stopped: " + std::to_string(estimate) + " control points would exceed the budget of " +
-          std::to_string(o.max_control_points));
-      break;
+    Domain_refinement_map map = refine_domain(fit->domain, fit->form, marked, refined, refined_form);
+    auto estimate_of = [&](const Mesh& m) {
+      return internal::estimated_control_points(num_vertices(m), num_edges(m), num_faces(m), o.degree, o.layout);
+    };
+    if(estimate_of(refined) > o.max_control_points) {
+      // what is left of the budget goes to the faces with the largest errors: the largest number of
+      // them (bisection) whose refinement stays within the budget
+      std::vector<double> worst(num_faces(fit->domain), 0);
+      for(std::size_t i = 0; i < fit->errors.size(); ++i) {
+        double& w = worst[std::size_t(fit->parameters[i].first)];
+        w = (std::max)(w, fit->errors[i]);
+      }
+      std::vector<std::size_t> order;
+      for(std::size_t f = 0; f < marked.size(); ++f)
+        if(marked[f]) order.push_back(f);
+      std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return worst[a] > worst[b]; });
+      std::size_t lo = 0, hi = order.size(); // refining the lo first fits, the hi first does not
+      Mesh best_refined;
+      Atlas_form<Mesh> best_form;
+      Domain_refinement_map best_map;
+      while(hi - lo > 1) {
+        const std::size_t mid = (lo + hi) / 2;
+        std::vector<char> some(marked.size(), 0);
+        for(std::size_t k = 0; k < mid; ++k) some[order[k]] = 1;
+        Mesh r;
+        Atlas_form<Mesh> rf;
+        Domain_refinement_map rm = refine_domain(fit->domain, fit->form, some, r, rf);
+        if(estimate_of(r) <= o.max_control_points) {
+          lo = mid;
+          best_refined = std::move(r);
+          best_form = std::move(rf);
+          best_map = std::move(rm);
+        } else {
+          hi = mid;
+        }
+      }
+      if(lo == 0) {
+        say("refinement stopped: refining even the worst face would exceed the budget of " +
+            std::to_string(o.max_control_points) + " control points");
+        break;
+      }
+      say("refinement: the budget of " + std::to_string(o.max_control_points) + " control points allows " +
+          std::to_string(lo) + " of the " + std::to_string(order.size()) + " faces above the tolerance (the worst)");
+      refined = std::move(best_refined);
+      refined_form = std::move(best_form);
+      map = std::move(best_map);
     }
     for(auto& s : fit->parameters) {
       const auto np = map.map_point(std::size_t(s.first), s.second);
