@@ -241,6 +241,33 @@ TEST(Generated, PipelineTorusMeetsTolerance)
   EXPECT_EQ(topo.first, 0); // genus 1
 }
 
+// An unreachable tolerance with a budget that refining every marked face would exceed: the worst
+// faces are refined within the budget (before, the refinement stopped after the first round).
+TEST(Generated, RefinementWithinTheBudget)
+{
+  const Mesh input = dense_torus(90, 40);
+  Eigen::MatrixXd P(Eigen::Index(num_vertices(input)), 3);
+  Eigen::Index i = 0;
+  for(auto v : vertices(input)) P.row(i++) << input.point(v).x(), input.point(v).y(), input.point(v).z();
+  MS::Manifold_spline_fitting_options o;
+  o.domain_faces = 300;
+  o.tolerance = 1e-7;
+  o.max_refinements = 3;
+  o.max_control_points = 1400; // the initial domain has 1341; refining all (marked) faces: about 4x
+  const auto fit = MS::fit_manifold_spline<3>(input, P, o);
+  ASSERT_GE(fit->history.size(), 2u);
+  EXPECT_FALSE(fit->tolerance_met);
+  for(std::size_t r = 0; r < fit->history.size(); ++r) {
+    const auto& it = fit->history[r];
+    std::printf("[ measure ] round %zu: %zu faces, %zu control points, max %.3e\n", r, it.domain_faces, it.control_points, it.max_error);
+    EXPECT_LE(it.control_points, o.max_control_points);
+    if(r > 0) {
+      EXPECT_GT(it.domain_faces, fit->history[r - 1].domain_faces);           // refined ...
+      EXPECT_LT(it.domain_faces, 4 * fit->history[r - 1].domain_faces);       // ... but not everywhere
+    }
+  }
+}
+
 // A smooth scalar field on the torus is fitted within the tolerance (relative to its range).
 TEST(Generated, ScalarFieldFit)
 {

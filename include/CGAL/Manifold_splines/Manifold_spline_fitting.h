@@ -556,9 +556,14 @@ std::unique_ptr<Manifold_spline_fit<D>> fit_manifold_spline_attempt(const FaceGr
         std::to_string(it.rms_error) + ", max " + std::to_string(it.max_error) + " (spline " +
         std::to_string(it.spline_max_error) + ", holes " + std::to_string(it.hole_max_error) + ")");
     // mark the faces that hold points above the tolerance
+    // (and the largest error on every face, which decides what to refine when the budget is short)
     std::vector<char> marked(num_faces(fit->domain), 0);
-    for(std::size_t i = 0; i < fit->errors.size(); ++i)
-      if(fit->errors[i] > o.tolerance * fit->scale) marked[std::size_t(fit->parameters[i].first)] = 1;
+    std::vector<double> worst(num_faces(fit->domain), 0);
+    for(std::size_t i = 0; i < fit->errors.size(); ++i) {
+      const std::size_t f = std::size_t(fit->parameters[i].first);
+      if(fit->errors[i] > o.tolerance * fit->scale) marked[f] = 1;
+      worst[f] = (std::max)(worst[f], fit->errors[i]);
+    }
     for(char c : marked) it.refined_faces += std::size_t(c);
     std::vector<Fitting_iteration> hist = fit->history;
     hist.push_back(it);
@@ -590,11 +595,6 @@ std::unique_ptr<Manifold_spline_fit<D>> fit_manifold_spline_attempt(const FaceGr
     if(estimate_of(refined) > o.max_control_points) {
       // what is left of the budget goes to the faces with the largest errors: the largest number of
       // them (bisection) whose refinement stays within the budget
-      std::vector<double> worst(num_faces(fit->domain), 0);
-      for(std::size_t i = 0; i < fit->errors.size(); ++i) {
-        double& w = worst[std::size_t(fit->parameters[i].first)];
-        w = (std::max)(w, fit->errors[i]);
-      }
       std::vector<std::size_t> order;
       for(std::size_t f = 0; f < marked.size(); ++f)
         if(marked[f]) order.push_back(f);
