@@ -55,6 +55,15 @@ MS::Atlas_form<Mesh> flat_form(const Flat_torus<Mesh>& t)
 
 void measure(const std::string& what, double v) { std::printf("[ measure ] %-60s %.3e\n", what.c_str(), v); }
 
+// the vertex positions of `tm`, one row each in `vertices(tm)` order (the data of a surface fit)
+Eigen::MatrixXd vertex_positions(const Mesh& tm)
+{
+  Eigen::MatrixXd P(Eigen::Index(num_vertices(tm)), 3);
+  Eigen::Index i = 0;
+  for(auto v : vertices(tm)) P.row(i++) << tm.point(v).x(), tm.point(v).y(), tm.point(v).z();
+  return P;
+}
+
 // Data sampled from a spline of the space are recovered exactly with lambda = 0.
 TEST(Generated, ExactRecoveryWithoutFairness)
 {
@@ -217,9 +226,7 @@ Mesh dense_torus(int n, int m)
 TEST(Generated, PipelineTorusMeetsTolerance)
 {
   const Mesh input = dense_torus(90, 40);
-  Eigen::MatrixXd P(Eigen::Index(num_vertices(input)), 3);
-  Eigen::Index i = 0;
-  for(auto v : vertices(input)) P.row(i++) << input.point(v).x(), input.point(v).y(), input.point(v).z();
+  const Eigen::MatrixXd P = vertex_positions(input);
   MS::Manifold_spline_fitting_options o;
   o.domain_faces = 300;
   o.tolerance = 2e-3;
@@ -246,9 +253,7 @@ TEST(Generated, PipelineTorusMeetsTolerance)
 TEST(Generated, RefinementWithinTheBudget)
 {
   const Mesh input = dense_torus(90, 40);
-  Eigen::MatrixXd P(Eigen::Index(num_vertices(input)), 3);
-  Eigen::Index i = 0;
-  for(auto v : vertices(input)) P.row(i++) << input.point(v).x(), input.point(v).y(), input.point(v).z();
+  const Eigen::MatrixXd P = vertex_positions(input);
   MS::Manifold_spline_fitting_options o;
   o.domain_faces = 300;
   o.tolerance = 1e-7;
@@ -426,9 +431,7 @@ TEST_P(RealMeshFit, FitWithHoles)
   MS_REQUIRE_DATA_FILE(path, GetParam());
   Mesh input;
   MS::read_triangle_mesh(path, input);
-  Eigen::MatrixXd P(Eigen::Index(num_vertices(input)), 3);
-  Eigen::Index i = 0;
-  for(auto v : vertices(input)) P.row(i++) << input.point(v).x(), input.point(v).y(), input.point(v).z();
+  const Eigen::MatrixXd P = vertex_positions(input);
   MS::Manifold_spline_fitting_options o;
   o.domain_faces = 2000;
   o.max_refinements = 0;
