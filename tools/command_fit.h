@@ -237,6 +237,9 @@ int run_fit_dimension(const Fit_options& o, const CGAL::Surface_mesh<CGAL::Epick
   report["flip_clusters_removed"] = fit->form.flip_clusters;
   report["domain_refinement_rounds_for_zeros"] = fit->domain_refinement_rounds;
   report["spurious_clusters_as_holes"] = fit->spurious_clusters_as_holes;
+  report["form_combinations_tried"] = fit->form.combinations_tried;
+  report["handle_refinement_rounds"] = fit->handle_refinement_rounds;
+  report["form_coefficients"] = fit->form.coefficients;
   report["domain_attempts"] = fit->domain_attempts;
   report["hole_patches"] = fit->patches.size();
   report["holes"] = holes;

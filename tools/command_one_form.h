@@ -36,6 +36,8 @@ struct One_form_options
   int refine_rounds = 3;
   int refine_rings = 1;
   bool refine_reselect = false;
+  /// the mollified-metric repair (`Holomorphic_one_form_options::mollification_repair`)
+  bool mollify = true;
 };
 
 namespace one_form_detail {
@@ -252,6 +254,7 @@ inline int run_one_form(const One_form_options& o)
     ho.homology.tree = o.trees == "bfs" ? MS::Generator_tree::BREADTH_FIRST : MS::Generator_tree::SHORTEST_PATH;
     ho.validate_input = false; // done by read_triangle_mesh
     ho.throw_on_failed_zero_check = false;
+    if(!o.mollify) ho.mollification_repair.clear();
     if(!o.coefficients.empty()) { ho.selection = MS::Form_selection::USER_COEFFICIENTS; ho.coefficients = o.coefficients; }
     static_assert(std::is_same<Mesh, CGAL::Locally_refined_mesh>::value, "the refined form has the type of the direct one");
     auto direct = std::make_unique<CGAL::Holomorphic_one_form<Mesh>>(tm, ho);
@@ -260,6 +263,9 @@ inline int run_one_form(const One_form_options& o)
     ro.max_rounds = o.refine_rounds;
     ro.rings = o.refine_rings;
     ro.keep_form = !o.refine_reselect;
+    if(direct->mollification() > 0)
+      std::cerr << "  spurious zero clusters repaired with the mollified metric l + " << direct->mollification()
+                << " mean(l) (" << direct->mollification_attempts() << " tried)\n";
     if(!direct->zeros().is_valid() && o.refine_rounds > 0)
     {
       timer.stage("holomorphic_one_form");
@@ -299,6 +305,13 @@ inline int run_one_form(const One_form_options& o)
     report["spurious_clusters_left_before_intrinsic_delaunay"] = direct->spurious_clusters_before_repair();
     report["spurious_clusters_left_before_refinement"] = direct->zeros().spurious_clusters_left();
     report["repaired_with_intrinsic_delaunay"] = hf.repaired_with_intrinsic_delaunay();
+    report["mollification"] = hf.mollification();
+    report["mollification_attempts"] = hf.mollification_attempts();
+    {
+      const auto k = hf.conformal_distortion();
+      report["conformal_distortion_mean"] = k.first;
+      report["conformal_distortion_max"] = k.second;
+    }
     report["spurious_clusters_merged"] = z.spurious_clusters_merged();
     report["spurious_clusters_left"] = z.spurious_clusters_left();
     report["refinement_rounds"] = refined ? refined->report.refinement_rounds() : 0;
@@ -358,6 +371,7 @@ inline int run_one_form(const One_form_options& o)
     ho.homology.tree = o.trees == "bfs" ? MS::Generator_tree::BREADTH_FIRST : MS::Generator_tree::SHORTEST_PATH;
     ho.validate_input = false;
     ho.throw_on_failed_zero_check = false;
+    if(!o.mollify) ho.mollification_repair.clear();
     auto direct = std::make_unique<CGAL::Double_cover_one_form<Mesh>>(tm, ho);
     std::unique_ptr<CGAL::Locally_refined_one_form<CGAL::Double_cover_one_form<Mesh>>> refined;
     MS::Local_refinement_options ro;
@@ -396,6 +410,8 @@ inline int run_one_form(const One_form_options& o)
     report["spurious_clusters_left_before_refinement"] = direct->cover_form().zeros().spurious_clusters_left();
     report["spurious_clusters_left"] = z.spurious_clusters_left();
     report["repaired_with_intrinsic_delaunay"] = hf.repaired_with_intrinsic_delaunay();
+    report["mollification"] = hf.mollification();
+    report["mollification_attempts"] = hf.mollification_attempts();
     report["refinement_rounds"] = refined ? refined->report.refinement_rounds() : 0;
     report["refined_faces"] = refined ? std::size_t(refined->mesh->number_of_faces()) : std::size_t(num_faces(tm));
     report["refined_vertices"] = refined ? std::size_t(refined->mesh->number_of_vertices()) : std::size_t(num_vertices(tm));
@@ -479,6 +495,9 @@ inline void register_one_form_command(CLI::App& app, std::function<int()>& actio
     ->check(CLI::Range(0, 8));
   c->add_option("--refine-rings", o->refine_rings, "local refinement: further vertex rings split around each spurious cluster")
     ->check(CLI::Range(0, 10));
+  c->add_flag("!--no-mollification", o->mollify,
+              "turn off the repair by a mollified metric (edge lengths + delta mean length, delta 0.05..1) when "
+              "spurious zero clusters remain after intrinsic Delaunay weights");
   c->add_flag("--refine-reselect", o->refine_reselect,
               "local refinement: choose the form again by energy on the refined mesh (default: keep the input's form)");
   c->callback([o, &action] { action = [o] { return run_one_form(*o); }; });

@@ -1,7 +1,8 @@
 # `manifold_splines one-form`: a genus-2 mesh succeeds with its outputs (one_form.ply with per-corner
 # texture coordinates); a non-manifold mesh exits 1 and leaves no output folder.
-# With -DCASE=self_check: cgal_femur.off (genus 2, spurious zero clusters left after every repair)
-# exits 3 (numerical self-check failure) and leaves no output folder.
+# With -DCASE=self_check: cgal_femur.off (genus 2) without the mollification repair (spurious zero
+# clusters left after every other repair) exits 3 (numerical self-check failure) and leaves no output
+# folder; with it (the default) it passes.
 if(NOT DATA OR NOT EXISTS "${DATA}/closed_g2/cgal_eight.off")
   message("SKIPPED: real meshes not found (MANIFOLD_SPLINES_DATA_DIR)")
   return()
@@ -13,7 +14,8 @@ if(CASE STREQUAL "self_check")
     return()
   endif()
   file(REMOVE_RECURSE "${OUT}" "${OUT}.json")
-  execute_process(COMMAND "${TOOL}" one-form "${DATA}/closed_g2/cgal_femur.off" --output "${OUT}" --json "${OUT}.json"
+  execute_process(COMMAND "${TOOL}" one-form "${DATA}/closed_g2/cgal_femur.off" --no-mollification
+                          --output "${OUT}" --json "${OUT}.json"
                   RESULT_VARIABLE rc ERROR_VARIABLE err)
   if(NOT rc EQUAL 3)
     message(FATAL_ERROR "one-form on cgal_femur.off should exit 3 (self-check failure), got ${rc}:\n${err}")
@@ -34,6 +36,20 @@ if(CASE STREQUAL "self_check")
   string(JSON _passed GET "${_json}" zero_check_passed)
   if(_passed)
     message(FATAL_ERROR "the JSON report of cgal_femur.off says zero_check_passed")
+  endif()
+  # the default repairs pass, with the mollified metric reported
+  file(REMOVE_RECURSE "${OUT}" "${OUT}.json")
+  execute_process(COMMAND "${TOOL}" one-form "${DATA}/closed_g2/cgal_femur.off" --json "${OUT}.json"
+                  RESULT_VARIABLE rc ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "one-form on cgal_femur.off should pass with the mollification repair, got ${rc}:\n${err}")
+  endif()
+  file(READ "${OUT}.json" _json)
+  string(JSON _passed GET "${_json}" zero_check_passed)
+  string(JSON _delta GET "${_json}" mollification)
+  string(JSON _left GET "${_json}" spurious_clusters_left)
+  if(NOT _passed OR NOT _delta GREATER 0 OR NOT _left EQUAL 0)
+    message(FATAL_ERROR "cgal_femur.off: zero_check_passed ${_passed}, mollification ${_delta}, spurious left ${_left}")
   endif()
   return()
 endif()

@@ -815,7 +815,7 @@ TEST_P(RealMeshOpenAtlas, Double_cover_form_atlas)
   bool half = false;
   for(std::size_t i = 0; i < atlas->number_of_singular_neighbourhoods(); ++i)
     half = half || atlas->singular_neighbourhood(i).half_disk;
-  if(on_boundary) EXPECT_TRUE(half);
+  if(on_boundary) { EXPECT_TRUE(half); }
   const auto st = check_translation_atlas(*atlas, tm, form, 2000);
   std::printf("ATLASSTAT %s zeros_on_boundary=%d half_disk=%d\n", GetParam(), int(on_boundary), int(half));
   print(GetParam(), rep, st);

@@ -8,6 +8,7 @@
 #include <CGAL/Manifold_splines/Affine_atlas.h>
 #include <CGAL/Manifold_splines/Domain_refinement.h>
 #include <CGAL/Manifold_splines/IO/Manifold_spline_file.h>
+#include <CGAL/Manifold_splines/Homology_basis.h>
 #include <CGAL/Manifold_splines/Manifold_spline_fitting.h>
 #include <CGAL/Manifold_splines/Mesh_validation.h>
 #include <CGAL/Manifold_splines/Spline_fitting.h>
@@ -18,6 +19,7 @@
 #include <cmath>
 #include <map>
 #include <random>
+#include <limits>
 #include <set>
 
 namespace {
@@ -460,6 +462,46 @@ TEST_P(RealMeshFit, FitWithHoles)
   // crack-free: the only boundary edges are those of the surface's own boundary loops
   EXPECT_EQ(topo.second, 2 * tess.surface_boundary_edges);
   EXPECT_EQ(topo.first, 2 - 2 * fit->form.genus - long(fit->form.boundary_loops));
+}
+
+// The femur: two tunnels 5 edges around on the input (3 on the simplified domain) and, for the form
+// of lowest energy, both zeros on one of them. Thin-handle refinement of the domain and another
+// combination of the holomorphic basis make the fit possible; without them it fails loudly.
+TEST(RealMeshFemur, ThinHandlesAndZerosNextToThem)
+{
+  MS_REQUIRE_DATA_FILE(path, "closed_g2/cgal_femur.off");
+  Mesh input;
+  MS::read_triangle_mesh(path, input);
+  const Eigen::MatrixXd P = vertex_positions(input);
+  MS::Manifold_spline_fitting_options o;
+  o.max_refinements = 0;
+  const auto fit = MS::fit_manifold_spline<3>(input, P, o);
+  std::printf("[ measure ] femur: %d handle refinement rounds, %zu domain faces, %zu combinations tried, %zu patches, "
+              "%zu control points, RMS %.3e, max %.3e\n", fit->handle_refinement_rounds, std::size_t(num_faces(fit->domain)),
+              fit->form.combinations_tried, fit->patches.size(), fit->spline->number_of_control_points(), fit->rms_error,
+              fit->max_error);
+  EXPECT_EQ(fit->form.genus, 2);
+  EXPECT_GE(fit->handle_refinement_rounds, 1);
+  // every generator of the refined domain is long enough, or the rounds ran out
+  const CGAL::Homology_basis<Mesh> hb(fit->domain);
+  std::size_t shortest = std::numeric_limits<std::size_t>::max();
+  for(std::size_t i = 0; i < hb.number_of_generators(); ++i) shortest = std::min(shortest, hb.primal_loop(i).size());
+  if(fit->handle_refinement_rounds < o.handle_refinement_rounds) {
+    EXPECT_GE(shortest, std::size_t(o.min_handle_loop_edges));
+  }
+  // the lowest-energy form has its zeros on a tunnel: an alternative combination was taken
+  EXPECT_GE(fit->form.combinations_tried, 1u);
+  EXPECT_EQ(fit->form.coefficients.size(), 4u);
+  for(int m : fit->form.zero_multiplicities) EXPECT_GE(m, 1);
+  EXPECT_LE(fit->rms_error, 2e-3);
+  const MS::Complete_tessellation<3> tess = MS::tessellate_complete(*fit, 2);
+  const auto topo = MS::triangle_soup_topology(std::size_t(tess.values.rows()), tess.lattice.triangles);
+  EXPECT_EQ(topo.second, 0u); // closed
+  EXPECT_EQ(topo.first, -2);  // genus 2
+  // without the thin-handle refinement no domain size works
+  o.min_handle_loop_edges = 0;
+  o.domain_retries = 1;
+  EXPECT_THROW(MS::fit_manifold_spline<3>(input, P, o), MS::Numerical_failure);
 }
 
 INSTANTIATE_TEST_SUITE_P(Meshes, RealMeshFit,

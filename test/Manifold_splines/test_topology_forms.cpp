@@ -40,7 +40,7 @@ template CGAL::Homology_basis<Epeck_mesh>::Homology_basis(const Epeck_mesh&, con
                                                           const Epeck_no_np&);
 template CGAL::Harmonic_one_form_basis<Epeck_mesh>::Harmonic_one_form_basis(
   const CGAL::Homology_basis<Epeck_mesh>&, const CGAL::Discrete_exterior_calculus<Epeck_mesh>&,
-  CGAL::Manifold_splines::Laplacian_weights, CGAL::Harmonic_one_form_basis<Epeck_mesh>::Solver);
+  CGAL::Manifold_splines::Laplacian_weights, CGAL::Harmonic_one_form_basis<Epeck_mesh>::Solver, double);
 template CGAL::Holomorphic_one_form<Epeck_mesh>::Holomorphic_one_form(
   const Epeck_mesh&, const CGAL::Manifold_splines::Holomorphic_one_form_options&, const Epeck_no_np&);
 template CGAL::Two_pole_one_form<Epeck_mesh>::Two_pole_one_form(const Epeck_mesh&, const CGAL::Manifold_splines::Two_pole_options&,
@@ -725,8 +725,13 @@ TEST_P(RealMeshClosed, Forms_and_zeros)
               std::max(hf.harmonic_basis().closedness_residual(), hf.conjugate_closedness_residual()),
               hf.harmonic_basis().coclosedness_residual(), hf.timings(), hf.spurious_clusters_found_initially(),
               z.spurious_clusters_merged(), z.spurious_clusters_left(), z.number_of_flipped_faces());
-  std::printf("MESHSTAT2 %s repaired_idt=%d left_before_idt=%d conj_defect=%.4g\n", GetParam().first,
-              int(hf.repaired_with_intrinsic_delaunay()), hf.spurious_clusters_before_repair(), hf.conjugation_defect());
+  const auto k = hf.conformal_distortion();
+  EXPECT_GE(k.first, 1.);
+  EXPECT_GE(k.second, k.first);
+  std::printf("MESHSTAT2 %s repaired_idt=%d left_before_idt=%d conj_defect=%.4g mollification=%g (%d tried) "
+              "distortion_mean=%.4g max=%.4g\n", GetParam().first, int(hf.repaired_with_intrinsic_delaunay()),
+              hf.spurious_clusters_before_repair(), hf.conjugation_defect(), hf.mollification(),
+              hf.mollification_attempts(), k.first, k.second);
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -735,7 +740,7 @@ INSTANTIATE_TEST_SUITE_P(
                     std::make_pair("closed_g1/gc_bob_small.off", 1), std::make_pair("closed_g1/cgal_knot1.off", 1),
                     std::make_pair("closed_g1/c3d_rocker-arm.off", 1), std::make_pair("closed_g2/cgal_joint.off", 2),
                     std::make_pair("closed_g2/cgal_eight.off", 2), std::make_pair("closed_g2/cgal_double-torus.off", 2),
-                    std::make_pair("closed_g3plus/cgal_3torus.off", 3),
+                    std::make_pair("closed_g2/cgal_femur.off", 2), std::make_pair("closed_g3plus/cgal_3torus.off", 3),
                     std::make_pair("closed_g3plus/hoppe_mechpart_ctrl.off", 3),
                     std::make_pair("closed_g3plus/cgal_helmet.off", 3), std::make_pair("closed_g3plus/igl_3holes.off", 3),
                     std::make_pair("closed_g3plus/igl_fertility.off", 4),
@@ -750,21 +755,50 @@ INSTANTIATE_TEST_SUITE_P(
     return s;
   });
 
-// Meshes on which spurious flip pairs survive the implemented repairs (merging into a neighbouring
-// zero, other combinations, intrinsic Delaunay weights, local refinement): the failure must be loud
-// (Numerical_failure) and fully reported.
+// Meshes on which spurious flip pairs survive merging, other combinations, intrinsic Delaunay weights
+// and local refinement (spike vertices: cone angles far from 2π are self-similar under 1→4 splits):
+// without the mollification repair the failure must be loud (Numerical_failure) and fully reported;
+// with it the zero checks pass on the input mesh.
 class RealMeshSpuriousLeft : public ::testing::TestWithParam<std::pair<const char*, int>> {};
 
-TEST_P(RealMeshSpuriousLeft, Failure_is_loud_and_reported)
+TEST_P(RealMeshSpuriousLeft, Mollification_repairs_what_refinement_cannot)
 {
   MS_REQUIRE_DATA_FILE(path, GetParam().first);
   Mesh tm;
   load(path, tm);
-  EXPECT_THROW(CGAL::Holomorphic_one_form<Mesh>{tm}, MS::Numerical_failure);
+  const long g = GetParam().second;
+  {
+    // the default repairs, mollification included
+    CGAL::Holomorphic_one_form<Mesh> hm(tm);
+    const auto& zm = hm.zeros();
+    EXPECT_TRUE(zm.is_valid());
+    EXPECT_GT(hm.mollification(), 0.);
+    EXPECT_TRUE(hm.repaired_with_intrinsic_delaunay());
+    EXPECT_EQ(zm.spurious_clusters_left(), 0);
+    EXPECT_EQ(zm.flipped_faces_outside_zeros(), 0);
+    EXPECT_LE(zm.number_of_clusters(), std::size_t(2 * g - 2));
+    for(const auto& c : zm.clusters()) EXPECT_GE(c.multiplicity, 1);
+    EXPECT_EQ(zm.multiplicity_total(), 2 * g - 2);
+    // the kept δ is the most conformal valid one among those tried: any other valid δ is not better
+    const auto k = hm.conformal_distortion();
+    MS::Holomorphic_one_form_options other;
+    other.throw_on_failed_zero_check = false;
+    for(double d : MS::Holomorphic_one_form_options().mollification_repair)
+    {
+      if(d == hm.mollification()) continue;
+      other.mollification_repair = {d};
+      CGAL::Holomorphic_one_form<Mesh> ho(tm, other);
+      if(ho.mollification() == d && ho.zeros().is_valid()) { EXPECT_GE(ho.conformal_distortion().first, k.first) << d; }
+    }
+    std::printf("femur mollified: delta %g (%d tried), %zu clusters, distortion mean %.4g max %.4g, %.3f s\n",
+                hm.mollification(), hm.mollification_attempts(), zm.number_of_clusters(), k.first, k.second,
+                hm.timings().total);
+  }
   MS::Holomorphic_one_form_options o;
+  o.mollification_repair.clear();
+  EXPECT_THROW(CGAL::Holomorphic_one_form<Mesh>(tm, o), MS::Numerical_failure);
   o.throw_on_failed_zero_check = false;
   CGAL::Holomorphic_one_form<Mesh> hf(tm, o);
-  const long g = GetParam().second;
   ASSERT_EQ(hf.genus(), g);
   expect_section1_invariants(hf);
   const auto& z = hf.zeros();
@@ -784,7 +818,9 @@ TEST_P(RealMeshSpuriousLeft, Failure_is_loud_and_reported)
   // the local refinement repair does not fix this mesh either (measured: the spurious clusters
   // crowd the region of small |ω| around the two nearby zeros, and new flip pairs appear as the old
   // ones are refined away): the failure stays loud, and every round is reported
-  EXPECT_THROW(CGAL::refine_until_zeros_are_valid(tm), MS::Numerical_failure);
+  MS::Holomorphic_one_form_options unmollified_throwing;
+  unmollified_throwing.mollification_repair.clear();
+  EXPECT_THROW(CGAL::refine_until_zeros_are_valid(tm, unmollified_throwing), MS::Numerical_failure);
   const auto r = CGAL::refine_until_zeros_are_valid(tm, o);
   const MS::Local_refinement_options ro;
   ASSERT_EQ(r.report.refinement_rounds(), ro.max_rounds);
@@ -875,23 +911,28 @@ TEST_P(RealMeshOpen, Homology_and_harmonic_basis)
               "boundary_Im/|w|=%.3g split_edges=%zu t=%.3f\n", GetParam().first, dc.cover_genus(), dc.zeros().size(),
               dc.twice_zero_multiplicity_total(), dc.cover_form().spurious_clusters_found_initially(), cz.spurious_clusters_left(),
               cz.number_of_flipped_faces(), im / ab, dc.number_of_split_edges(), dc.seconds());
-  if(std::string(GetParam().first) != "open/igl_beetle.off")
+  EXPECT_TRUE(cz.is_valid());
+  for(const auto& z : dc.zeros()) EXPECT_GE(z.multiplicity, 1);
+  if(std::string(GetParam().first) == "open/igl_beetle.off")
   {
-    EXPECT_TRUE(cz.is_valid());
-    for(const auto& z : dc.zeros()) EXPECT_GE(z.multiplicity, 1);
-  }
-  else
-  {
-    // 2 spurious clusters survive the first repairs (loud failure of the direct computation) ...
-    EXPECT_FALSE(cz.is_valid());
-    EXPECT_GT(cz.spurious_clusters_left(), 0);
-    EXPECT_THROW(CGAL::Double_cover_one_form<Mesh>{tm}, MS::Numerical_failure);
+    // the mollification repair is what makes the beetle's cover form valid (δ = 0.05 measured) ...
+    EXPECT_GT(dc.cover_form().mollification(), 0.);
+    // ... without it, 2 spurious clusters survive the other repairs (loud failure of the direct
+    // computation) ...
+    MS::Holomorphic_one_form_options unmollified = o;
+    unmollified.mollification_repair.clear();
+    CGAL::Double_cover_one_form<Mesh> du(tm, unmollified);
+    const auto& uz = du.cover_form().zeros();
+    EXPECT_FALSE(uz.is_valid());
+    EXPECT_GT(uz.spurious_clusters_left(), 0);
+    unmollified.throw_on_failed_zero_check = true;
+    EXPECT_THROW(CGAL::Double_cover_one_form<Mesh>(tm, unmollified), MS::Numerical_failure);
     // ... and the local refinement repair removes them: the §2.4b invariants on the refined surface
-    const auto r = CGAL::refine_double_cover_until_zeros_are_valid(tm);
+    const auto r = CGAL::refine_double_cover_until_zeros_are_valid(tm, unmollified);
     ASSERT_TRUE(r.report.valid());
     EXPECT_GE(r.report.refinement_rounds(), 1);
     EXPECT_EQ(r.report.chosen_round, r.report.rounds.size() - 1);
-    EXPECT_EQ(r.report.rounds[0].spurious_left, cz.spurious_clusters_left());
+    EXPECT_EQ(r.report.rounds[0].spurious_left, uz.spurious_clusters_left());
     EXPECT_EQ(r.report.spurious_clusters_left(), 0);
     const auto& rdc = *r.form;
     const auto& rz = rdc.cover_form().zeros();

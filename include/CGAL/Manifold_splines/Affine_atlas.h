@@ -903,9 +903,10 @@ build_one_form_atlas(std::shared_ptr<const typename Atlas::Index> index, const O
         const auto d = topo.disk_test(hf);
         if(d == Face_set_defect::NONE && int(hf.size()) < m.nf) { hole_faces[j] = std::move(hf); break; }
         if(seeds[j].rings >= options.max_hole_rings || int(hf.size()) >= m.nf)
-          throw Numerical_failure("make_one_form_atlas: the neighbourhood of zero cluster " + std::to_string(j) +
-                                  " is not a disk up to " + std::to_string(seeds[j].rings) + " rings (" +
-                                  face_set_defect_name(d) + ")");
+          throw Singular_neighbourhood_failure("make_one_form_atlas: the neighbourhood of zero cluster " +
+                                                 std::to_string(j) + " is not a disk up to " +
+                                                 std::to_string(seeds[j].rings) + " rings (" +
+                                                 face_set_defect_name(d) + ")", j);
         ++seeds[j].rings;
         ++rep.holes_grown;
         rep.hole_events.push_back("cluster " + std::to_string(j) + ": neighbourhood not a disk (" +

@@ -182,6 +182,8 @@ Domain_refinement_map refine_domain(const CGAL::Surface_mesh<Point_3>& domain,
   // 4. the form: set once per edge, the opposite halfedge gets the exact negative
   refined_form.route = form.route;
   refined_form.genus = form.genus;
+  refined_form.combinations_tried = form.combinations_tried;
+  refined_form.coefficients = form.coefficients;
   refined_form.boundary_loops = form.boundary_loops;
   refined_form.zero_positions = form.zero_positions;
   refined_form.zero_multiplicities = form.zero_multiplicities;

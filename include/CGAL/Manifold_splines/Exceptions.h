@@ -72,6 +72,22 @@ public:
   explicit Numerical_failure(const std::string& what) : Error(what) {}
 };
 
+/// \ingroup PkgManifoldSplinesRef
+/// The neighbourhood of a singular cluster is not a topological disk at any allowed radius (typically
+/// a zero on or next to a handle much thinner than the rings around it), so it cannot be cut out and
+/// filled. `compute_atlas_form()` reacts by choosing another holomorphic form.
+class Singular_neighbourhood_failure : public Numerical_failure
+{
+public:
+  Singular_neighbourhood_failure(const std::string& what, std::size_t cluster)
+    : Numerical_failure(what), cluster_(cluster) {}
+  /// index of the cluster (in the list given to the atlas, after merging neighbourhoods that touch)
+  std::size_t cluster() const { return cluster_; }
+
+private:
+  std::size_t cluster_;
+};
+
 } // namespace Manifold_splines
 } // namespace CGAL
 

@@ -244,13 +244,20 @@ public:
 
   /// Computes the cocycles of `homology` and their harmonic projections with the geometry of `dec`
   /// (both must share the same index, i.e. `dec` built from `homology.shared_index()`).
+  /// `mollification = δ > 0` (intrinsic Delaunay weights only) uses the intrinsic Delaunay
+  /// triangulation of the mollified metric `l_e + δ·mean(l)` instead of the mesh's own metric.
   template <class VPM>
   Harmonic_one_form_basis(const Homology_basis<TriangleMesh, VPM>& homology,
                           const Discrete_exterior_calculus<TriangleMesh>& dec,
                           Manifold_splines::Laplacian_weights weights = Manifold_splines::Laplacian_weights::COTAN,
-                          Solver solver = Solver())
-    : index_(homology.shared_index()), weights_kind_(weights)
+                          Solver solver = Solver(), double mollification = 0)
+    : index_(homology.shared_index()), weights_kind_(weights), mollification_(mollification)
   {
+    if(!(mollification >= 0) || !std::isfinite(mollification))
+      throw Manifold_splines::Invalid_input("harmonic forms: the mollification must be finite and >= 0, got " +
+                                            std::to_string(mollification));
+    if(mollification > 0 && weights != Manifold_splines::Laplacian_weights::INTRINSIC_DELAUNAY)
+      throw Manifold_splines::Invalid_input("harmonic forms: a mollified metric needs the intrinsic Delaunay weights");
     using Manifold_splines::internal::Indexed_mesh;
     const auto& m = index_->mesh;
     const auto& tc = homology.tree_cotree();
@@ -266,7 +273,7 @@ public:
     {
       Eigen::MatrixXd X(m.ne, Eigen::Index(n));
       for(std::size_t i = 0; i < n; ++i) X.col(Eigen::Index(i)) = om[i];
-      idt_.compute(m, X);
+      idt_.compute(m, X, mollification);
       weights_ = idt_.weights();
       star_mesh = &idt_.t;
       for(std::size_t i = 0; i < n; ++i) om_star.push_back(idt_.forms.col(Eigen::Index(i)));
@@ -353,6 +360,8 @@ public:
   Manifold_splines::Laplacian_weights laplacian_weights() const { return weights_kind_; }
   /// number of edges with a weight below −1e-12 (none for intrinsic Delaunay weights)
   std::size_t number_of_negative_weights() const { return negative_weights_; }
+  /// relative mollification `δ` of the metric (0: the mesh's own metric)
+  double mollification() const { return mollification_; }
   /// number of intrinsic edge flips (0 for plain cotan weights)
   std::size_t number_of_intrinsic_flips() const { return idt_.flips; }
   /// seconds spent building the intrinsic Delaunay triangulation (and the cocycles)
@@ -364,6 +373,7 @@ public:
 private:
   std::shared_ptr<const Index> index_;
   Manifold_splines::Laplacian_weights weights_kind_;
+  double mollification_ = 0;
   Manifold_splines::internal::Intrinsic_delaunay idt_;
   std::vector<double> weights_;
   std::vector<Eigen::VectorXd> harmonic_star_;

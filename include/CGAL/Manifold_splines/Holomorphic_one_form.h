@@ -95,6 +95,15 @@ struct Holomorphic_one_form_options
   /// when spurious zero clusters remain with the mesh's cotan weights, recompute with the intrinsic
   /// Delaunay weights and keep the better result
   bool intrinsic_delaunay_repair = true;
+  /// when spurious zero clusters remain after the intrinsic Delaunay repair, recompute with the
+  /// intrinsic Delaunay weights of the mollified metric `l_e + δ·mean(l)` for these `δ` in turn and
+  /// keep the first result that passes the zero checks (else the one with the fewest spurious
+  /// clusters). Spike and sliver triangles (cone angles far from 2π) are self-similar under 1→4
+  /// splits, so refinement alone does not remove the flip pairs they cause; mollification moves every
+  /// triangle towards equilateral. The form is then holomorphic for a nearby conformal structure on
+  /// the same mesh (still exactly closed, transitions still translations); its conformal distortion
+  /// against the input geometry is reported (`conformal_distortion()`). Empty: off.
+  std::vector<double> mollification_repair = {0.05, 0.1, 0.2, 0.5, 1.0};
   /// validate the input first (`require_valid_mesh`, without the optional self-intersection test)
   bool validate_input = true;
   /// throw `Numerical_failure` when the zero checks fail after repair (otherwise only report it)
@@ -413,6 +422,45 @@ public:
       }
       timings_.repair = seconds_since(tr);
     }
+    if(!zeros_->is_valid() && options.intrinsic_delaunay_repair && !options.mollification_repair.empty() &&
+       options.weights == Laplacian_weights::COTAN)
+    {
+      // repair: intrinsic Delaunay weights of a mollified metric. Among the δ that pass the zero
+      // checks keep the most conformal one for the input geometry (smallest mean distortion K: a
+      // nearly degenerate image triangle, which pinches its charts, makes it huge); K grows with δ
+      // once the flip pairs are gone, so the search stops at the first valid δ that is worse.
+      const auto tr = std::chrono::steady_clock::now();
+      const bool repaired_before = repaired_;
+      double best_delta = -1, best_k = std::numeric_limits<double>::infinity();
+      double fewest_delta = 0;
+      int fewest_left = zeros_->spurious_clusters_left();
+      for(double delta : options.mollification_repair)
+      {
+        if(!(delta > 0) || !std::isfinite(delta))
+          throw Invalid_input("mollification_repair: every delta must be finite and > 0, got " + std::to_string(delta));
+        compute_forms(Laplacian_weights::INTRINSIC_DELAUNAY, delta);
+        ++mollification_attempts_;
+        if(zeros_->is_valid())
+        {
+          const double k = conformal_distortion().first;
+          if(k < best_k) { best_k = k; best_delta = delta; }
+          else break;
+        }
+        else if(best_delta < 0 && zeros_->spurious_clusters_left() < fewest_left)
+        {
+          fewest_left = zeros_->spurious_clusters_left();
+          fewest_delta = delta;
+        }
+      }
+      const double keep = best_delta > 0 ? best_delta : fewest_delta;
+      if(harmonic_->mollification() != keep || !(keep > 0))
+      {
+        if(keep > 0) compute_forms(Laplacian_weights::INTRINSIC_DELAUNAY, keep);
+        else compute_forms(repaired_before ? Laplacian_weights::INTRINSIC_DELAUNAY : Laplacian_weights::COTAN);
+      }
+      repaired_ = harmonic_->laplacian_weights() == Laplacian_weights::INTRINSIC_DELAUNAY;
+      timings_.repair += seconds_since(tr);
+    }
     if(options.throw_on_failed_zero_check) zeros_->check();
     timings_.total = seconds_since(t_start);
   }
@@ -471,8 +519,99 @@ public:
   int spurious_clusters_found_initially() const { return spurious_found_initially_; }
   /// integer action `P` of the antiholomorphic involution on the harmonic basis (empty without one)
   const Eigen::MatrixXd& involution_action() const { return involution_action_; }
-  /// `true` if the result comes from the intrinsic Delaunay repair
+  /// `true` if the result comes from the intrinsic Delaunay repair (mollified or not)
   bool repaired_with_intrinsic_delaunay() const { return repaired_; }
+  /// Another form of the same space, `ω_c = e^{iθ} s Σ c_k φ_k` with the gauge rules of the chosen one,
+  /// its zeros (same options, same Hodge star: no repair is run for it) and its distortion energy.
+  /// Used when the chosen form is unusable for a reason the energy does not see, e.g. a zero on a
+  /// handle too thin to cut a disk around it (`compute_atlas_form()`).
+  struct Alternative
+  {
+    Eigen::VectorXd coefficients;   ///< `c`
+    Eigen::VectorXcd values;        ///< `ω_c` per edge (canonical orientation of the index)
+    std::unique_ptr<Zeros> zeros;   ///< its zeros
+    double energy = 0;              ///< its distortion energy (§1.8)
+    /// the form
+    Complex_form form(const std::shared_ptr<const Index>& index) const { return Complex_form(index, values); }
+  };
+
+  /// The alternative of coefficients `c` (see `Alternative`).
+  Alternative alternative(const Eigen::VectorXd& c) const
+  {
+    if(c.size() != Eigen::Index(phi_.size()) || !(c.norm() > 0) || !c.allFinite())
+      throw Manifold_splines::Invalid_input("Holomorphic_one_form::alternative: " + std::to_string(phi_.size()) +
+                                            " finite coefficients, not all zero, expected");
+    Alternative a;
+    a.coefficients = c;
+    const Eigen::VectorXcd w = combine(c);
+    a.values = w * gauge_of(c, w);
+    a.zeros = std::make_unique<Zeros>(index_, a.values, std::vector<int>{}, options_.zeros);
+    a.energy = energy_of(c);
+    return a;
+  }
+
+  /// Deterministic candidates for `alternative()`, in increasing distortion energy: the basis forms
+  /// `φ_k` and the sums and differences `φ_i ± φ_j` (`2g²` in all; mixing the forms of different handles
+  /// moves the zeros away from the handles where a single basis form vanishes). The chosen form's own
+  /// coefficients are not repeated.
+  std::vector<Eigen::VectorXd> alternative_coefficients() const
+  {
+    const int n = int(phi_.size());
+    std::vector<std::pair<double, Eigen::VectorXd>> r;
+    auto add = [&](Eigen::VectorXd c) {
+      c.normalize();
+      if((c - c_.normalized()).norm() < 1e-9 || (c + c_.normalized()).norm() < 1e-9) return;
+      r.push_back({energy_of(c), c});
+    };
+    for(int i = 0; i < n; ++i) add(Eigen::VectorXd::Unit(n, i));
+    for(int i = 0; i < n; ++i)
+      for(int j = i + 1; j < n; ++j)
+      {
+        add(Eigen::VectorXd::Unit(n, i) + Eigen::VectorXd::Unit(n, j));
+        add(Eigen::VectorXd::Unit(n, i) - Eigen::VectorXd::Unit(n, j));
+      }
+    std::stable_sort(r.begin(), r.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::vector<Eigen::VectorXd> out;
+    for(auto& x : r) out.push_back(std::move(x.second));
+    return out;
+  }
+
+  /// relative mollification `δ` of the metric the chosen form is holomorphic for (0: the input's own)
+  double mollification() const { return harmonic_->mollification(); }
+  /// number of mollified metrics tried by the mollification repair
+  int mollification_attempts() const { return mollification_attempts_; }
+  /// Quasi-conformal distortion of the developing map of the chosen form against the input geometry,
+  /// `K_f = σ₁/σ₂ ≥ 1` of the linear map from each 3-D triangle to its image (1: conformal), over the
+  /// faces with a positively oriented image: area-weighted mean and maximum. It measures how far the
+  /// form is from holomorphic for the input's own conformal structure (discretisation, mollification).
+  std::pair<double, double> conformal_distortion() const
+  {
+    const auto& m = index_->mesh;
+    double sum = 0, area = 0, kmax = 1;
+    for(int f = 0; f < m.nf; ++f)
+    {
+      if(zeros_->analysis().orientation[f] != 1) continue;
+      const auto& p0 = m.point[m.face_vertex(f, 0)]; const auto& p1 = m.point[m.face_vertex(f, 1)]; const auto& p2 = m.point[m.face_vertex(f, 2)];
+      double e1[3], e2[3];
+      for(int k = 0; k < 3; ++k) { e1[k] = p1[k] - p0[k]; e2[k] = p2[k] - p0[k]; }
+      const double a = std::sqrt(e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]);
+      if(!(a > 0)) continue;
+      const double x = (e1[0] * e2[0] + e1[1] * e2[1] + e1[2] * e2[2]) / a;
+      const double y = std::sqrt(std::max(0., e2[0] * e2[0] + e2[1] * e2[1] + e2[2] * e2[2] - x * x));
+      if(!(y > 0)) continue;
+      const std::complex<double> z1 = Manifold_splines::internal::value(omega_, m.face_he[f][0]);
+      const std::complex<double> z2 = -Manifold_splines::internal::value(omega_, m.face_he[f][2]);
+      // J (a,0) = z1, J (x,y) = z2: ∂u J = z1/a, ∂v J = (z2 − x ∂u J)/y; f_z = (∂u − i∂v)/2, f_z̄ = (∂u + i∂v)/2
+      const std::complex<double> du = z1 / a, dv = (z2 - x * du) / y, I(0, 1);
+      const double fz = std::abs(0.5 * (du - I * dv)), fzb = std::abs(0.5 * (du + I * dv));
+      if(!(fz > fzb)) continue;
+      const double K = (fz + fzb) / (fz - fzb), A = 0.5 * a * y;
+      sum += A * K;
+      area += A;
+      kmax = std::max(kmax, K);
+    }
+    return {area > 0 ? sum / area : 1., kmax};
+  }
   /// `2g − 2`
   long expected_zero_total() const { return 2 * g_ - 2; }
   /// time per stage
@@ -483,13 +622,13 @@ public:
   /// \endcond
 
 private:
-  void compute_forms(Manifold_splines::Laplacian_weights weights)
+  void compute_forms(Manifold_splines::Laplacian_weights weights, double mollification = 0)
   {
     using namespace Manifold_splines;
     using Manifold_splines::internal::seconds_since;
     const auto& m = index_->mesh;
     auto t = std::chrono::steady_clock::now();
-    harmonic_ = std::make_unique<Harmonic>(*homology_, *dec_, weights);
+    harmonic_ = std::make_unique<Harmonic>(*homology_, *dec_, weights, typename Harmonic::Solver(), mollification);
     conjugate_closedness_ = conjugate_coclosedness_ = 0;
     candidates_tried_ = 0;
     timings_.assembly = harmonic_->assembly_seconds() + harmonic_->intrinsic_delaunay_seconds(); // flips included
@@ -608,20 +747,7 @@ private:
   {
     using namespace Manifold_splines;
     const int n = int(phi_.size());
-    std::vector<Eigen::VectorXd> candidates;
-    Manifold_splines::internal::Distortion_energy E;
-    E.m = &m;
-    E.area = dec_->geometry().face_area;
-    E.n = n;
-    E.use_sample(0);
-    E.z1.resize(std::size_t(m.nf) * n);
-    E.z2.resize(std::size_t(m.nf) * n);
-    for(int f = 0; f < m.nf; ++f)
-      for(int k = 0; k < n; ++k)
-      {
-        E.z1[std::size_t(f) * n + k] = Manifold_splines::internal::value(phi_[k], m.face_he[f][0]);
-        E.z2[std::size_t(f) * n + k] = -Manifold_splines::internal::value(phi_[k], m.face_he[f][2]);
-      }
+    Manifold_splines::internal::Distortion_energy E = distortion_energy();
     std::vector<std::pair<double, Eigen::VectorXd>> results;
     real_gauge_ = false;
     if(options_.selection == Form_selection::REAL_PART_CLASS)
@@ -719,6 +845,29 @@ private:
     zeros_ = std::move(zs[chosen]);
   }
 
+  /// the distortion energy of §1.8 over the forms `Σ c_k φ_k`, on all faces
+  Manifold_splines::internal::Distortion_energy distortion_energy() const
+  {
+    const auto& m = index_->mesh;
+    const int n = int(phi_.size());
+    Manifold_splines::internal::Distortion_energy E;
+    E.m = &m;
+    E.area = dec_->geometry().face_area;
+    E.n = n;
+    E.use_sample(0);
+    E.z1.resize(std::size_t(m.nf) * n);
+    E.z2.resize(std::size_t(m.nf) * n);
+    for(int f = 0; f < m.nf; ++f)
+      for(int k = 0; k < n; ++k)
+      {
+        E.z1[std::size_t(f) * n + k] = Manifold_splines::internal::value(phi_[k], m.face_he[f][0]);
+        E.z2[std::size_t(f) * n + k] = -Manifold_splines::internal::value(phi_[k], m.face_he[f][2]);
+      }
+    return E;
+  }
+
+  double energy_of(const Eigen::VectorXd& c) const { return distortion_energy()(c); }
+
   /// Basis (columns, in the φ coefficients) of the σ-compatible subspace `P c = c`.
   Eigen::MatrixXd involution_subspace(const Manifold_splines::internal::Indexed_mesh& m)
   {
@@ -758,8 +907,14 @@ private:
   /// `e^{iθ} s Σ c_k φ_k` with the period on a_1 real positive and `Σ Â_f = Σ A_f`
   Eigen::VectorXcd gauged(const Eigen::VectorXd& c)
   {
-    const auto& m = index_->mesh;
     Eigen::VectorXcd w = combine(c);
+    gauge_ = gauge_of(c, w);
+    return w * gauge_;
+  }
+
+  std::complex<double> gauge_of(const Eigen::VectorXd& c, const Eigen::VectorXcd& w) const
+  {
+    const auto& m = index_->mesh;
     std::complex<double> pa(0, 0);
     for(std::size_t k = 0; k < phi_.size(); ++k) pa += Pc_(0, k) * c[k];
     std::complex<double> rot = std::abs(pa) > 0 ? std::conj(pa) / std::abs(pa) : std::complex<double>(1, 0);
@@ -773,8 +928,7 @@ private:
       area += dec_->geometry().face_area[f];
     }
     const double s = img > 0 ? std::sqrt(area / img) : 1.;
-    gauge_ = rot * s;
-    return w * gauge_;
+    return rot * s;
   }
 
   Manifold_splines::Holomorphic_one_form_options options_;
@@ -794,6 +948,7 @@ private:
   Eigen::VectorXcd omega_;
   double energy_ = 0;
   int candidates_tried_ = 0, spurious_first_ = 0, spurious_before_repair_ = 0, spurious_found_initially_ = 0;
+  int mollification_attempts_ = 0;
   bool repaired_ = false, real_gauge_ = false;
   Eigen::MatrixXd involution_action_;
   std::unique_ptr<Zeros> zeros_;

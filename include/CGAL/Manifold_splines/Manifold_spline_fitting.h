@@ -28,9 +28,12 @@
 #include <CGAL/bounding_box.h>
 
 #include <chrono>
+#include <complex>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -65,6 +68,13 @@ struct Manifold_spline_fitting_options
   /// when the atlas or a hole patch of the initial domain fails (`Numerical_failure`), the whole fit
   /// is retried this many times with 1.3 times as many domain faces, within `max_control_points`
   int domain_retries = 4;
+  /// handles thinner than the spline basis and the hole patches need (a tunnel a few edges around,
+  /// common in scans): when the atlas or a hole patch of the initial domain fails, the fit is retried
+  /// on the same domain size with them refined: while a homology generator of the domain (short generators)
+  /// has fewer edges than this, the faces within one ring of its vertices are split 1 -> 4 (red-green),
+  /// at most `handle_refinement_rounds` times; 0 turns it off
+  int min_handle_loop_edges = 16;
+  int handle_refinement_rounds = 3; ///< see `min_handle_loop_edges`
   /// called with a one-line message at every stage (e.g. to print progress)
   std::function<void(const std::string&)> progress;
 };
@@ -119,6 +129,8 @@ public:
   /// spurious zero clusters (multiplicity <= 0) the local refinement left: removed from the atlas
   /// and filled by patches like the singular neighbourhoods
   std::size_t spurious_clusters_as_holes = 0;
+  /// rounds of the thin-handle refinement of the initial domain (`min_handle_loop_edges`)
+  int handle_refinement_rounds = 0;
   /// fits of the whole pipeline made (1 + retries with finer initial domains, see `domain_retries`)
   int domain_attempts = 1;
   double rms_error = 0, max_error = 0;   ///< relative
@@ -199,6 +211,47 @@ inline double seconds_between(std::chrono::steady_clock::time_point a, std::chro
 }
 
 // one fitting round on the current domain of `fit`
+/// Splits the faces within one ring of every homology generator (short generators) with fewer
+/// than `min_edges` edges, up to `max_rounds` times: a handle a few edges around leaves no room for
+/// the disks the atlas, the spline basis and the hole patches need there.
+template <class Mesh, class Say>
+void refine_thin_handles(Mesh& domain, int min_edges, int max_rounds, int& rounds, const Say& say)
+{
+  rounds = 0;
+  if(min_edges <= 0) return;
+  for(; rounds < max_rounds; ++rounds) {
+    const Homology_basis<Mesh> hb(domain);
+    std::vector<char> marked(num_faces(domain), 0);
+    std::size_t thin = 0, shortest = std::numeric_limits<std::size_t>::max();
+    for(std::size_t i = 0; i < hb.number_of_generators(); ++i) {
+      const auto loop = hb.primal_loop(i);
+      shortest = (std::min)(shortest, loop.size());
+      if(loop.size() >= std::size_t(min_edges)) continue;
+      ++thin;
+      std::set<typename Mesh::Vertex_index> ring;
+      for(auto h : loop) ring.insert(source(h, domain));
+      for(int r = 0; r < 1; ++r) {
+        const std::vector<typename Mesh::Vertex_index> cur(ring.begin(), ring.end());
+        for(auto v : cur)
+          for(auto u : vertices_around_target(halfedge(v, domain), domain)) ring.insert(u);
+      }
+      for(auto v : ring)
+        for(auto f : faces_around_target(halfedge(v, domain), domain))
+          if(f != Mesh::null_face()) marked[std::size_t(f)] = 1;
+    }
+    if(thin == 0) break;
+    Atlas_form<Mesh> none; // geometry only: no form yet
+    none.values.assign(num_halfedges(domain), std::complex<double>(0));
+    Mesh refined;
+    Atlas_form<Mesh> unused;
+    refine_domain(domain, none, marked, refined, unused);
+    say("domain: " + std::to_string(thin) + " generator loop(s) shorter than " + std::to_string(min_edges) +
+        " edges (shortest " + std::to_string(shortest) + "): " + std::to_string(num_faces(domain)) + " -> " +
+        std::to_string(num_faces(refined)) + " faces around them");
+    domain = std::move(refined);
+  }
+}
+
 template <int D>
 void fit_round(Manifold_spline_fit<D>& fit, const Eigen::MatrixXd& P, const Manifold_spline_fitting_options& o,
                double surface_area, Fitting_iteration& it, std::map<std::string, double>& timings)
@@ -412,7 +465,7 @@ namespace internal {
 template <int D, class FaceGraph>
 std::unique_ptr<Manifold_spline_fit<D>> fit_manifold_spline_attempt(const FaceGraph& input, const Eigen::MatrixXd& P,
                                                                     const Manifold_spline_fitting_options& options,
-                                                                    std::size_t domain_faces)
+                                                                    std::size_t domain_faces, bool refine_handles)
 {
   typedef Manifold_spline_fit<D> Fit;
   typedef typename Fit::Mesh Mesh;
@@ -457,6 +510,9 @@ std::unique_ptr<Manifold_spline_fit<D>> fit_manifold_spline_attempt(const FaceGr
   if(!(fit->scale > 0)) throw Invalid_input("fit_manifold_spline: the data have zero extent; nothing to fit");
   say("domain: simplifying " + std::to_string(num_faces(dense)) + " faces to " + std::to_string(domain_faces));
   make_spline_domain(dense, domain_faces, fit->domain);
+  if(refine_handles)
+    internal::refine_thin_handles(fit->domain, o.min_handle_loop_edges, o.handle_refinement_rounds,
+                                  fit->handle_refinement_rounds, say);
   stage("domain");
   say("one-form: " + std::to_string(num_faces(fit->domain)) + " domain faces");
   try {
@@ -501,6 +557,10 @@ std::unique_ptr<Manifold_spline_fit<D>> fit_manifold_spline_attempt(const FaceGr
       say("one-form: " + r.report.summary());
     }
   }
+  if(fit->form.combinations_tried > 0)
+    say("one-form: a zero neighbourhood of the chosen form is not a disk; " +
+        std::string(fit->form.coefficients.empty() ? "no" : "the") + " alternative combination works (" +
+        std::to_string(fit->form.combinations_tried) + " tried)");
   if(fit->form.boundary_loops > 0 && o.collar_rings > 0) {
     fit->collar = add_boundary_collar(fit->domain, fit->form, o.collar_rings, fit->ghost);
     say("collar: " + std::to_string(fit->collar.ghost_faces) + " ghost faces along the boundary (" +
@@ -576,6 +636,7 @@ std::unique_ptr<Manifold_spline_fit<D>> fit_manifold_spline_attempt(const FaceGr
       next->parameters = fit->parameters;
       next->scale = fit->scale;
       next->domain_refinement_rounds = fit->domain_refinement_rounds;
+      next->handle_refinement_rounds = fit->handle_refinement_rounds;
       next->spurious_clusters_as_holes = fit->spurious_clusters_as_holes;
       next->ghost = fit->ghost;
       next->collar = fit->collar;
@@ -651,12 +712,22 @@ std::unique_ptr<Manifold_spline_fit<D>> fit_manifold_spline(const FaceGraph& inp
                                                             const Manifold_spline_fitting_options& options)
 {
   std::size_t faces = options.domain_faces;
-  for(int attempt = 0;; ++attempt) {
+  bool refine_handles = false;
+  for(int attempt = 0, retries = 0;; ++attempt) {
     try {
-      auto fit = internal::fit_manifold_spline_attempt<D>(input, P, options, faces);
+      auto fit = internal::fit_manifold_spline_attempt<D>(input, P, options, faces, refine_handles);
       fit->domain_attempts = attempt + 1;
       return fit;
     } catch(const Numerical_failure& e) {
+      // Handles only a few edges around leave no room for the disks around nearby zeros: refine
+      // them first, on the same domain size (only then, since coarse handles are fine elsewhere)
+      if(!refine_handles && options.min_handle_loop_edges > 0 && options.handle_refinement_rounds > 0) {
+        refine_handles = true;
+        if(options.progress)
+          options.progress("domain of " + std::to_string(faces) + " faces failed (" + e.what() +
+                           "); retrying with its thin handles refined");
+        continue;
+      }
       // Coarse domains of high genus put zeros on handles that are thin at their resolution (no
       // disk-shaped neighbourhood): a finer domain, within the control-point budget, resolves them
       std::size_t next = faces * 13 / 10;
@@ -664,7 +735,7 @@ std::unique_ptr<Manifold_spline_fit<D>> fit_manifold_spline(const FaceGraph& inp
         internal::estimated_control_points(next / 2, next * 3 / 2, next, options.degree, options.layout);
       if(estimate > options.max_control_points) // the largest domain within the budget
         next = std::size_t(double(next) * double(options.max_control_points) / double(estimate) * 0.98);
-      if(attempt >= options.domain_retries || faces == 0 || next >= num_faces(input) || next <= faces + faces / 20)
+      if(retries++ >= options.domain_retries || faces == 0 || next >= num_faces(input) || next <= faces + faces / 20)
         throw;
       if(options.progress)
         options.progress("domain of " + std::to_string(faces) + " faces failed (" + e.what() + "); retrying with " +

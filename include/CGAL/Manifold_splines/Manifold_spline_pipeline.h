@@ -58,11 +58,62 @@ struct Atlas_form
   /// two-pole route: clusters of flipped image faces, removed like singular neighbourhoods (see
   /// `compute_atlas_form()`); they are the last entries of `clusters`
   std::size_t flip_clusters = 0;
+  /// holomorphic route: alternative combinations tried because a zero neighbourhood of the chosen
+  /// form is not a disk (0: the chosen form was kept)
+  std::size_t combinations_tried = 0;
+  /// holomorphic route: the coefficients `c` (basis `φ_k`) of the alternative taken (empty: the chosen form)
+  std::vector<double> coefficients;
   /// the value of the form on `h`
   std::complex<double> operator()(halfedge_descriptor h) const { return values[halfedge_position.at(h)]; }
 };
 
+/// \ingroup PkgManifoldSplinesRef
+/// Options of `compute_atlas_form()`.
+struct Atlas_form_options
+{
+  /// holomorphic route: the neighbourhood the atlas cuts around every zero, grown by this many rings
+  /// of faces, must be a topological disk, else another combination of the holomorphic basis is
+  /// taken (the hole patches of `fit_manifold_spline()` cover the neighbourhood, the rim of about two
+  /// rings where the cubic basis is incomplete, and one ring more); 0 checks the neighbourhood only
+  int hole_margin_rings = 3;
+};
+
 namespace internal {
+/// `true` if the atlas of `af` can cut a disk around every cluster (the default atlas options) and
+/// that disk grown by `margin_rings` rings of faces is a disk too (the hole patches of the fitting
+/// cover the neighbourhood, the rim where the spline basis is incomplete, and one ring more)
+template <class TriangleMesh>
+bool singular_neighbourhoods_are_disks(const TriangleMesh& tm, const Atlas_form<TriangleMesh>& af, int margin_rings)
+{
+  try {
+    auto atlas = make_one_form_atlas(tm, af, af.clusters);
+    const auto& index = *atlas->shared_index();
+    const auto& m = index.mesh;
+    for(std::size_t i = 0; i < atlas->number_of_singular_neighbourhoods(); ++i) {
+      std::set<int> patch;
+      for(auto f : atlas->singular_neighbourhood(i).faces) patch.insert(index.face_index(f));
+      for(int ring = 0; ring < margin_rings; ++ring) {
+        const std::vector<int> current(patch.begin(), patch.end());
+        for(int fi : current)
+          for(int k = 0; k < 3; ++k) {
+            // the faces around every corner
+            const int h0 = m.vertex_out[m.face_vertex(fi, k)];
+            if(h0 < 0) continue;
+            int h = h0;
+            do {
+              if(m.face(h) >= 0) patch.insert(m.face(h));
+              h = m.rotate_cw(h);
+            } while(h != h0);
+          }
+      }
+      if(atlas->topology().disk_test(std::vector<int>(patch.begin(), patch.end())) != Face_set_defect::NONE) return false;
+    }
+  } catch(const Singular_neighbourhood_failure&) {
+    return false;
+  }
+  return true;
+}
+
 template <class TriangleMesh, class Form>
 void store_form(const TriangleMesh& tm, const Form& form, Atlas_form<TriangleMesh>& out)
 {
@@ -245,13 +296,18 @@ void store_double_cover_form(const TriangleMesh& tm, const DoubleCover& dc, Atla
 /// poles (`flip_clusters`; the atlas removes them, hole filling covers them); an
 /// annulus: the two-pole form without poles; other surfaces with boundary: the double cover
 /// (`CGAL::Double_cover_one_form`).
+/// On the holomorphic route, when the neighbourhood of a zero grown by `options.hole_margin_rings`
+/// rings is not a disk (a zero on a handle thinner than those rings: a basis form of one handle
+/// vanishes at the mouths of the others), the lowest-energy alternative of
+/// `Holomorphic_one_form::alternative_coefficients()` whose zeros pass the checks and whose
+/// neighbourhoods are disks is taken (`Atlas_form::combinations_tried`, `Atlas_form::coefficients`).
 /// A topological disk gets the differential of its least-squares conformal map (Lévy et al.
 /// 2002, solved directly), or of Floater's mean value map onto a circle (CGAL's
 /// `Surface_mesh_parameterization`) when that flips a face: route "disk", with no cluster.
 /// \throws No_holomorphic_one_form for several components, Numerical_failure if the conformal map
 ///         of a disk flips a face, and whatever the form classes throw
 template <class TriangleMesh>
-Atlas_form<TriangleMesh> compute_atlas_form(const TriangleMesh& tm)
+Atlas_form<TriangleMesh> compute_atlas_form(const TriangleMesh& tm, const Atlas_form_options& options = Atlas_form_options())
 {
   typedef typename boost::graph_traits<TriangleMesh>::face_descriptor face_descriptor;
   Atlas_form<TriangleMesh> out;
@@ -264,14 +320,36 @@ Atlas_form<TriangleMesh> compute_atlas_form(const TriangleMesh& tm)
   out.boundary_loops = hb.number_of_boundary_loops();
   if(out.boundary_loops == 0 && out.genus >= 1) {
     const CGAL::Holomorphic_one_form<TriangleMesh> hf(tm);
-    out.route = "holomorphic";
-    internal::store_form(tm, hf.form(), out);
-    out.clusters = zero_clusters_of(hf.zeros());
-    for(const Zero_cluster& z : hf.zeros().clusters()) {
-      out.zero_positions.push_back(z.position);
-      out.zero_multiplicities.push_back(z.multiplicity);
+    auto fill = [&](Atlas_form<TriangleMesh>& af, const auto& form, const CGAL::One_form_zeros<TriangleMesh>& zeros) {
+      af.route = "holomorphic";
+      internal::store_form(tm, form, af);
+      af.clusters = zero_clusters_of(zeros);
+      for(const Zero_cluster& z : zeros.clusters()) {
+        af.zero_positions.push_back(z.position);
+        af.zero_multiplicities.push_back(z.multiplicity);
+      }
+    };
+    fill(out, hf.form(), hf.zeros());
+    if(internal::singular_neighbourhoods_are_disks(tm, out, options.hole_margin_rings)) return out;
+    // A zero on (or next to) a handle thinner than the rings around it: no disk can be cut around it.
+    // This happens with a basis form of one handle, which vanishes at the mouths of the others;
+    // mixing the forms of several handles moves the zeros away. Take the lowest-energy alternative
+    // whose zeros pass the checks and whose neighbourhoods are disks.
+    for(const Eigen::VectorXd& c : hf.alternative_coefficients()) {
+      ++out.combinations_tried;
+      const auto a = hf.alternative(c);
+      if(!a.zeros->is_valid()) continue;
+      Atlas_form<TriangleMesh> alt;
+      alt.genus = out.genus;
+      alt.boundary_loops = out.boundary_loops;
+      fill(alt, a.form(hf.shared_index()), *a.zeros);
+      if(internal::singular_neighbourhoods_are_disks(tm, alt, options.hole_margin_rings)) {
+        alt.combinations_tried = out.combinations_tried;
+        alt.coefficients.assign(c.data(), c.data() + c.size());
+        return alt;
+      }
     }
-    return out;
+    return out; // none works: the atlas build reports the failure of the chosen form
   }
   if(out.boundary_loops == 1 && out.genus == 0) {
     // a disk has no holomorphic form without zeros on its double cover (a sphere); its

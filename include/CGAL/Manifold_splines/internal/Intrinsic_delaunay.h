@@ -96,13 +96,23 @@ struct Intrinsic_delaunay
     ++flips;
   }
 
-  /// Flips `mesh` (with forms `x`, ne × k) to the intrinsic Delaunay triangulation.
-  void compute(const Indexed_mesh& mesh, const Eigen::MatrixXd& x)
+  /// Flips `mesh` (with forms `x`, ne × k) to the intrinsic Delaunay triangulation of its metric, or,
+  /// with `mollification = δ > 0`, of the mollified metric `l_e + δ·mean(l)` (Sharp–Crane intrinsic
+  /// mollification: every triangle moves towards equilateral, so sliver and spike triangles lose
+  /// their extreme angles while the connectivity and the closed forms stay those of the mesh).
+  void compute(const Indexed_mesh& mesh, const Eigen::MatrixXd& x, double mollification = 0)
   {
     t = mesh;
     forms = x;
     len.resize(t.ne);
     for(int e = 0; e < t.ne; ++e) len[e] = mesh.edge_length(e);
+    if(mollification > 0 && t.ne > 0)
+    {
+      double mean = 0;
+      for(double l : len) mean += l;
+      mean /= double(t.ne);
+      for(double& l : len) l += mollification * mean;
+    }
     std::deque<int> q;
     std::vector<char> queued(t.ne, 1);
     for(int e = 0; e < t.ne; ++e) q.push_back(e);
