@@ -69,8 +69,9 @@ struct Manifold_spline_fitting_options
   /// is retried this many times with 1.3 times as many domain faces, within `max_control_points`
   int domain_retries = 4;
   /// handles thinner than the spline basis and the hole patches need (a tunnel a few edges around,
-  /// common in scans): when the atlas or a hole patch of the initial domain fails, the fit is retried
-  /// on the same domain size with them refined: while a homology generator of the domain (short generators)
+  /// common in scans): when the atlas or a hole patch fails at every initial domain size (see
+  /// `domain_retries`), the sizes are tried again with them refined: while a homology generator of the
+  /// domain (short generators)
   /// has fewer edges than this, the faces within one ring of its vertices are split 1 -> 4 (red-green),
   /// at most `handle_refinement_rounds` times; 0 turns it off
   int min_handle_loop_edges = 16;
@@ -214,8 +215,9 @@ inline double seconds_between(std::chrono::steady_clock::time_point a, std::chro
 /// Splits the faces within one ring of every homology generator (short generators) with fewer
 /// than `min_edges` edges, up to `max_rounds` times: a handle a few edges around leaves no room for
 /// the disks the atlas, the spline basis and the hole patches need there.
-template <class Mesh, class Say>
-void refine_thin_handles(Mesh& domain, int min_edges, int max_rounds, int& rounds, const Say& say)
+template <class Mesh, class Say, class Affordable>
+void refine_thin_handles(Mesh& domain, int min_edges, int max_rounds, int& rounds, const Say& say,
+                         const Affordable& affordable)
 {
   rounds = 0;
   if(min_edges <= 0) return;
@@ -245,6 +247,10 @@ void refine_thin_handles(Mesh& domain, int min_edges, int max_rounds, int& round
     Mesh refined;
     Atlas_form<Mesh> unused;
     refine_domain(domain, none, marked, refined, unused);
+    if(!affordable(refined)) {
+      say("domain: refining its thin handles further would exceed the control-point budget");
+      break;
+    }
     say("domain: " + std::to_string(thin) + " generator loop(s) shorter than " + std::to_string(min_edges) +
         " edges (shortest " + std::to_string(shortest) + "): " + std::to_string(num_faces(domain)) + " -> " +
         std::to_string(num_faces(refined)) + " faces around them");
@@ -512,7 +518,11 @@ std::unique_ptr<Manifold_spline_fit<D>> fit_manifold_spline_attempt(const FaceGr
   make_spline_domain(dense, domain_faces, fit->domain);
   if(refine_handles)
     internal::refine_thin_handles(fit->domain, o.min_handle_loop_edges, o.handle_refinement_rounds,
-                                  fit->handle_refinement_rounds, say);
+                                  fit->handle_refinement_rounds, say, [&](const Mesh& m) {
+                                    return internal::estimated_control_points(num_vertices(m), num_edges(m),
+                                                                              num_faces(m), o.degree, o.layout) <=
+                                           o.max_control_points;
+                                  });
   stage("domain");
   say("one-form: " + std::to_string(num_faces(fit->domain)) + " domain faces");
   try {
@@ -719,15 +729,6 @@ std::unique_ptr<Manifold_spline_fit<D>> fit_manifold_spline(const FaceGraph& inp
       fit->domain_attempts = attempt + 1;
       return fit;
     } catch(const Numerical_failure& e) {
-      // Handles only a few edges around leave no room for the disks around nearby zeros: refine
-      // them first, on the same domain size (only then, since coarse handles are fine elsewhere)
-      if(!refine_handles && options.min_handle_loop_edges > 0 && options.handle_refinement_rounds > 0) {
-        refine_handles = true;
-        if(options.progress)
-          options.progress("domain of " + std::to_string(faces) + " faces failed (" + e.what() +
-                           "); retrying with its thin handles refined");
-        continue;
-      }
       // Coarse domains of high genus put zeros on handles that are thin at their resolution (no
       // disk-shaped neighbourhood): a finer domain, within the control-point budget, resolves them
       std::size_t next = faces * 13 / 10;
@@ -735,8 +736,20 @@ std::unique_ptr<Manifold_spline_fit<D>> fit_manifold_spline(const FaceGraph& inp
         internal::estimated_control_points(next / 2, next * 3 / 2, next, options.degree, options.layout);
       if(estimate > options.max_control_points) // the largest domain within the budget
         next = std::size_t(double(next) * double(options.max_control_points) / double(estimate) * 0.98);
-      if(retries++ >= options.domain_retries || faces == 0 || next >= num_faces(input) || next <= faces + faces / 20)
-        throw;
+      if(retries++ >= options.domain_retries || faces == 0 || next >= num_faces(input) || next <= faces + faces / 20) {
+        // Handles only a few edges around leave no room for the disks around nearby zeros at any of
+        // these sizes: start again from the first size with them refined (only then, since coarse
+        // handles are fine elsewhere and the refinement costs control points)
+        if(refine_handles || options.min_handle_loop_edges <= 0 || options.handle_refinement_rounds <= 0) throw;
+        refine_handles = true;
+        retries = 0;
+        if(options.progress)
+          options.progress("domain of " + std::to_string(faces) + " faces failed (" + e.what() +
+                           "); starting again from " + std::to_string(options.domain_faces) +
+                           " faces with the thin handles refined");
+        faces = options.domain_faces;
+        continue;
+      }
       if(options.progress)
         options.progress("domain of " + std::to_string(faces) + " faces failed (" + e.what() + "); retrying with " +
                          std::to_string(next) + " faces");
