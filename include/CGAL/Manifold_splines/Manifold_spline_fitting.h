@@ -70,8 +70,9 @@ struct Manifold_spline_fitting_options
   int domain_retries = 4;
   /// handles thinner than the spline basis and the hole patches need (a tunnel a few edges around,
   /// common in scans): when the atlas or a hole patch fails at every initial domain size (see
-  /// `domain_retries`), the sizes are tried again with them refined: while a homology generator of the
-  /// domain (short generators)
+  /// `domain_retries`), the fit starts again from `domain_faces` with them refined, and then from
+  /// coarser domains (1/1.3 times the faces, `domain_retries` times, so that the refined handles fit
+  /// in the budget): while a homology generator of the domain (short generators)
   /// has fewer edges than this, the faces within one ring of its vertices are split 1 -> 4 (red-green),
   /// at most `handle_refinement_rounds` times; 0 turns it off
   int min_handle_loop_edges = 16;
@@ -729,6 +730,16 @@ std::unique_ptr<Manifold_spline_fit<D>> fit_manifold_spline(const FaceGraph& inp
       fit->domain_attempts = attempt + 1;
       return fit;
     } catch(const Numerical_failure& e) {
+      if(refine_handles) {
+        // the refined handles cost faces: coarser base domains leave room for them in the budget
+        const std::size_t coarser = faces * 10 / 13;
+        if(retries++ >= options.domain_retries || coarser < 100) throw;
+        if(options.progress)
+          options.progress("domain of " + std::to_string(faces) + " faces with refined handles failed (" + e.what() +
+                           "); retrying with " + std::to_string(coarser) + " faces");
+        faces = coarser;
+        continue;
+      }
       // Coarse domains of high genus put zeros on handles that are thin at their resolution (no
       // disk-shaped neighbourhood): a finer domain, within the control-point budget, resolves them
       std::size_t next = faces * 13 / 10;
@@ -740,7 +751,7 @@ std::unique_ptr<Manifold_spline_fit<D>> fit_manifold_spline(const FaceGraph& inp
         // Handles only a few edges around leave no room for the disks around nearby zeros at any of
         // these sizes: start again from the first size with them refined (only then, since coarse
         // handles are fine elsewhere and the refinement costs control points)
-        if(refine_handles || options.min_handle_loop_edges <= 0 || options.handle_refinement_rounds <= 0) throw;
+        if(options.min_handle_loop_edges <= 0 || options.handle_refinement_rounds <= 0) throw;
         refine_handles = true;
         retries = 0;
         if(options.progress)
