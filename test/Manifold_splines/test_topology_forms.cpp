@@ -790,6 +790,14 @@ TEST_P(RealMeshSpuriousLeft, Mollification_repairs_what_refinement_cannot)
       CGAL::Holomorphic_one_form<Mesh> ho(tm, other);
       if(ho.mollification() == d && ho.zeros().is_valid()) { EXPECT_GE(ho.conformal_distortion().first, k.first) << d; }
     }
+    // the same on a Polyhedron_3 (the repair works on the package's index, not on the mesh type)
+    Poly pm;
+    load(path, pm);
+    CGAL::Holomorphic_one_form<Poly> hp(pm);
+    EXPECT_TRUE(hp.zeros().is_valid());
+    EXPECT_EQ(hp.mollification(), hm.mollification());
+    EXPECT_EQ(hp.zeros().number_of_clusters(), zm.number_of_clusters());
+    EXPECT_NEAR(hp.conformal_distortion().first, k.first, 1e-9 * k.first);
     std::printf("femur mollified: delta %g (%d tried), %zu clusters, distortion mean %.4g max %.4g, %.3f s\n",
                 hm.mollification(), hm.mollification_attempts(), zm.number_of_clusters(), k.first, k.second,
                 hm.timings().total);
