@@ -520,9 +520,10 @@ std::unique_ptr<Manifold_spline_fit<D>> fit_manifold_spline_attempt(const FaceGr
   if(refine_handles)
     internal::refine_thin_handles(fit->domain, o.min_handle_loop_edges, o.handle_refinement_rounds,
                                   fit->handle_refinement_rounds, say, [&](const Mesh& m) {
-                                    return internal::estimated_control_points(num_vertices(m), num_edges(m),
-                                                                              num_faces(m), o.degree, o.layout) <=
-                                           o.max_control_points;
+                                    // a fifth of the budget stays for the adaptive refinement
+                                    return 5 * internal::estimated_control_points(num_vertices(m), num_edges(m),
+                                                                                  num_faces(m), o.degree, o.layout) <=
+                                           4 * o.max_control_points;
                                   });
   stage("domain");
   say("one-form: " + std::to_string(num_faces(fit->domain)) + " domain faces");
