@@ -400,6 +400,9 @@ TEST(Generated, BadParameters)
   o.fairness = -1;
   EXPECT_THROW(MS::fit_manifold_spline<3>(input, P, o), MS::Invalid_input);
   o.fairness = 1e-9;
+  o.min_handle_loop_edges = -1;
+  EXPECT_THROW(MS::fit_manifold_spline<3>(input, P, o), MS::Invalid_input);
+  o.min_handle_loop_edges = 16;
   EXPECT_THROW(MS::fit_manifold_spline<3>(input, Eigen::MatrixXd::Zero(3, 3), o), MS::Invalid_input);
   Eigen::MatrixXd Q = P;
   Q(0, 0) = std::nan("");

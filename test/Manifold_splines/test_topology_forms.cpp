@@ -681,6 +681,10 @@ TEST(GeneratedInvalid, Typed_exceptions)
   MS::Holomorphic_one_form_options o;
   o.validate_input = false;
   EXPECT_THROW(CGAL::Holomorphic_one_form<Mesh>(tm, o), MS::No_holomorphic_one_form);
+  // a mollification that is not > 0: refused up front, whether or not the repair would run
+  MS::Holomorphic_one_form_options bad;
+  bad.mollification_repair = {0.1, -1.};
+  EXPECT_THROW(CGAL::Holomorphic_one_form<Mesh>(to_mesh<Mesh>(torus(12, 6)), bad), MS::Invalid_input);
   CGAL::Homology_basis<Mesh> hb(tm);
   EXPECT_EQ(hb.number_of_components(), 2u);
   EXPECT_EQ(hb.number_of_generators(), 4u);

@@ -96,9 +96,9 @@ struct Holomorphic_one_form_options
   /// Delaunay weights and keep the better result
   bool intrinsic_delaunay_repair = true;
   /// when spurious zero clusters remain after the intrinsic Delaunay repair, recompute with the
-  /// intrinsic Delaunay weights of the mollified metric `l_e + δ·mean(l)` for these `δ` in turn and
-  /// keep the first result that passes the zero checks (else the one with the fewest spurious
-  /// clusters). Spike and sliver triangles (cone angles far from 2π) are self-similar under 1→4
+  /// intrinsic Delaunay weights of the mollified metric `l_e + δ·mean(l)` for these `δ` (ascending)
+  /// and keep, among the results that pass the zero checks, the one of smallest mean conformal
+  /// distortion (else the one with the fewest spurious clusters). Spike and sliver triangles (cone angles far from 2π) are self-similar under 1→4
   /// splits, so refinement alone does not remove the flip pairs they cause; mollification moves every
   /// triangle towards equilateral. The form is then holomorphic for a nearby conformal structure on
   /// the same mesh (still exactly closed, transitions still translations); its conformal distortion
@@ -404,6 +404,9 @@ public:
     homology_ = std::make_unique<Homology>(index_, options.homology);
     timings_.homology = seconds_since(t);
     refuse_unsupported(*homology_);
+    for(double delta : options.mollification_repair)
+      if(!(delta > 0) || !std::isfinite(delta))
+        throw Invalid_input("mollification_repair: every delta must be finite and > 0, got " + std::to_string(delta));
     dec_ = std::make_unique<Discrete_exterior_calculus<TriangleMesh>>(index_);
     compute_forms(options.weights);
     spurious_before_repair_ = zeros_->spurious_clusters_left();
@@ -436,8 +439,6 @@ public:
       int fewest_left = zeros_->spurious_clusters_left();
       for(double delta : options.mollification_repair)
       {
-        if(!(delta > 0) || !std::isfinite(delta))
-          throw Invalid_input("mollification_repair: every delta must be finite and > 0, got " + std::to_string(delta));
         compute_forms(Laplacian_weights::INTRINSIC_DELAUNAY, delta);
         ++mollification_attempts_;
         if(zeros_->is_valid())
@@ -557,11 +558,12 @@ public:
   std::vector<Eigen::VectorXd> alternative_coefficients() const
   {
     const int n = int(phi_.size());
+    const Manifold_splines::internal::Distortion_energy E = distortion_energy(); // built once for all
     std::vector<std::pair<double, Eigen::VectorXd>> r;
     auto add = [&](Eigen::VectorXd c) {
       c.normalize();
       if((c - c_.normalized()).norm() < 1e-9 || (c + c_.normalized()).norm() < 1e-9) return;
-      r.push_back({energy_of(c), c});
+      r.push_back({E(c), c});
     };
     for(int i = 0; i < n; ++i) add(Eigen::VectorXd::Unit(n, i));
     for(int i = 0; i < n; ++i)
@@ -591,7 +593,9 @@ public:
     for(int f = 0; f < m.nf; ++f)
     {
       if(zeros_->analysis().orientation[f] != 1) continue;
-      const auto& p0 = m.point[m.face_vertex(f, 0)]; const auto& p1 = m.point[m.face_vertex(f, 1)]; const auto& p2 = m.point[m.face_vertex(f, 2)];
+      const auto& p0 = m.point[m.face_vertex(f, 0)];
+      const auto& p1 = m.point[m.face_vertex(f, 1)];
+      const auto& p2 = m.point[m.face_vertex(f, 2)];
       double e1[3], e2[3];
       for(int k = 0; k < 3; ++k) { e1[k] = p1[k] - p0[k]; e2[k] = p2[k] - p0[k]; }
       const double a = std::sqrt(e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]);

@@ -485,6 +485,8 @@ std::unique_ptr<Manifold_spline_fit<D>> fit_manifold_spline_attempt(const FaceGr
   if(o.degree < 2 || o.degree > 5) throw Invalid_input("fit_manifold_spline: the degree must be in [2, 5]");
   if(o.parameter_corrections < 0 || o.max_refinements < 0)
     throw Invalid_input("fit_manifold_spline: parameter_corrections and max_refinements must be >= 0");
+  if(o.min_handle_loop_edges < 0 || o.handle_refinement_rounds < 0)
+    throw Invalid_input("fit_manifold_spline: min_handle_loop_edges and handle_refinement_rounds must be >= 0");
   if(P.rows() != Eigen::Index(num_vertices(input)) || P.cols() != D)
     throw Invalid_input("fit_manifold_spline: " + std::to_string(P.rows()) + " values given for " +
                         std::to_string(num_vertices(input)) + " vertices");

@@ -310,6 +310,9 @@ template <class TriangleMesh>
 Atlas_form<TriangleMesh> compute_atlas_form(const TriangleMesh& tm, const Atlas_form_options& options = Atlas_form_options())
 {
   typedef typename boost::graph_traits<TriangleMesh>::face_descriptor face_descriptor;
+  if(options.hole_margin_rings < 0)
+    throw Invalid_input("compute_atlas_form: hole_margin_rings must be >= 0 (got " +
+                        std::to_string(options.hole_margin_rings) + ")");
   Atlas_form<TriangleMesh> out;
   const CGAL::Homology_basis<TriangleMesh> hb(tm);
   if(hb.number_of_components() != 1)
