@@ -237,6 +237,7 @@ int run_fit_dimension(const Fit_options& o, const CGAL::Surface_mesh<CGAL::Epick
   report["flip_clusters_removed"] = fit->form.flip_clusters;
   report["domain_refinement_rounds_for_zeros"] = fit->domain_refinement_rounds;
   report["spurious_clusters_as_holes"] = fit->spurious_clusters_as_holes;
+  report["chart_slivers_in_clusters"] = fit->chart_slivers_in_clusters;
   report["form_combinations_tried"] = fit->form.combinations_tried;
   report["handle_refinement_rounds"] = fit->handle_refinement_rounds;
   report["form_coefficients"] = fit->form.coefficients;

@@ -467,6 +467,34 @@ TEST_P(RealMeshFit, FitWithHoles)
   EXPECT_EQ(topo.first, 2 - 2 * fit->form.genus - long(fit->form.boundary_loops));
 }
 
+// The capsule (genus 0, 3 boundary loops): its zero sits next to a boundary, so that the hole
+// patch's disk holds ghost faces of the collar that are nearly flat. Mean value weights then give
+// the patch degenerate triangles (no valid knot clouds: the fit used to fail); blended with
+// uniform weights they do not.
+TEST(RealMeshOpen, CapsuleHoleNextToTheCollar)
+{
+  MS_REQUIRE_DATA_FILE(path, "open/pmp_hole_capsule.off");
+  Mesh input;
+  MS::read_triangle_mesh(path, input);
+  const Eigen::MatrixXd P = vertex_positions(input);
+  MS::Manifold_spline_fitting_options o;
+  const auto fit = MS::fit_manifold_spline<3>(input, P, o);
+  ASSERT_EQ(fit->patches.size(), 1u);
+  const auto& r = fit->patches.front()->report();
+  std::printf("[ measure ] capsule: RMS %.3e, max %.3e, patch blend %g, %zu spline samples, gap %.3e, angle max %.1f mean %.2f deg\n",
+              fit->rms_error, fit->max_error, r.embedding_uniform_blend, r.spline_samples, r.position_gap_max / fit->scale,
+              r.normal_deviation_max_deg, r.normal_deviation_mean_deg);
+  EXPECT_GT(r.embedding_uniform_blend, 0.0);
+  EXPECT_GT(r.spline_samples, 0u);
+  EXPECT_TRUE(fit->tolerance_met);
+  EXPECT_LE(r.kkt_residual, 1e-10);
+  EXPECT_LE(r.normal_constraint_max, 1e-10);
+  const MS::Complete_tessellation<3> tess = MS::tessellate_complete(*fit, 2);
+  const auto topo = MS::triangle_soup_topology(std::size_t(tess.values.rows()), tess.lattice.triangles);
+  EXPECT_EQ(topo.second, 2 * tess.surface_boundary_edges);
+  EXPECT_EQ(topo.first, 2 - 2 * fit->form.genus - long(fit->form.boundary_loops));
+}
+
 // The femur: two tunnels 5 edges around on the input (3 on the simplified domain) and, for the form
 // of lowest energy, both zeros on one of them. Thin-handle refinement of the domain and another
 // combination of the holomorphic basis make the fit possible; without them it fails loudly.

@@ -43,6 +43,12 @@ struct Hole_filling_options
   int rings = 2;                  ///< rings of faces around the hole in the patch's domain (>= 1)
   double fairness = 1e-9;         ///< thin-plate weight over the unit disk of the patch (see the class)
   std::uint64_t seed = 1;         ///< seed of the patch's knot clouds
+  /// whether the tangent plane is matched at the constraint samples besides the position
+  /// (\f$n\cdot G_s = n\cdot G_t = 0\f$, surfaces only)
+  bool normal_constraints = true;
+  /// the patch fits the spline at a lattice of (n+1)(n+2)/2 points on every face of the ring around
+  /// the hole where the spline is used (instead of the data points there); 0 fits the data there
+  int spline_samples_per_face = 4;
 };
 
 /// \ingroup PkgManifoldSplinesRef
@@ -52,6 +58,8 @@ struct Hole_patch_report
   std::size_t hole_faces = 0, patch_triangles = 0, control_points = 0;
   int rings = 0;                        ///< rings of faces around the hole in the patch's domain
   std::size_t data_points = 0;          ///< data points inside the hole fitted by the patch
+  std::size_t spline_samples = 0;       ///< points of the spline around the hole fitted by the patch
+  double embedding_uniform_blend = 0;   ///< weight of the uniform part of the disk embedding's weights (0: mean value)
   std::size_t constraints = 0;          ///< constraint rows given
   std::size_t independent_constraints = 0; ///< rows kept after the rank-revealing QR
   double constraint_residual_max = 0;   ///< max |C g - d| of the kept rows after the solve
@@ -73,11 +81,13 @@ struct Hole_patch_report
 ///
 /// The hole \f$H\f$ is a set of faces of the domain mesh (a disk). The patch is a planar DMS spline
 /// (`Triangular_bspline_2`) over a convex-combination (mean value, Floater) embedding in the unit
-/// disk of \f$H\f$ plus `options.rings` rings of faces around it (fewer when that is not a disk), so
+/// disk of \f$H\f$ plus `options.rings` rings of faces around it (fewer when that is not a disk; the
+/// weights are blended with uniform ones when the embedding or the patch's knot clouds degenerate), so
 /// that the basis is complete on \f$H\f$ (which does not touch the embedding's boundary). Its
 /// control points minimize
 /// \f[ \|A g - P\|^2 + \lambda_H\, N_P \int_{\mathrm{disk}} \|\mathrm{Hess}\, G\|^2 \f]
-/// over the data points of the hole and its first ring (\f$N_P\f$ of them; \f$\lambda_H\f$ =
+/// over the data points of the hole and, on the faces of its first ring where the spline is used,
+/// the spline itself at `options.spline_samples_per_face` lattice points per face (\f$N_P\f$ of them; \f$\lambda_H\f$ =
 /// `options.fairness`; the plain thin-plate energy of the disk coordinates, which are not conformal)
 /// subject to \f$G(w_m) = F(u_m)\f$ and, for surfaces, \f$n_m\cdot G_s(w_m) =
 /// n_m\cdot G_t(w_m) = 0\f$ with \f$n_m\f$ the unit normal of \f$F\f$, at samples \f$q_m\f$ on the
@@ -101,8 +111,8 @@ public:
   /// already fitted), with `data` the parameters of the data points (those on the faces of the
   /// patch are used) and `values` their values (one row each). `complete` flags the domain triangles where `spline` is used.
   /// Without data on the patch the thin-plate energy alone is minimized.
-  /// \throws Numerical_failure if the hole plus its ring is not a disk or the KKT system fails,
-  ///         Invalid_knot_configuration if no valid knot clouds are found for the patch
+  /// \throws Numerical_failure if the hole plus its ring is not a disk, no disk embedding with valid
+  ///         knot clouds is found (after blending uniform weights in) or the KKT system fails
   Hole_patch(const Spline& spline, const std::vector<Face_index>& hole_faces, const std::vector<char>& complete,
              const std::vector<Surface_parameter<Face_index>>& data, const Eigen::MatrixXd& values,
              const Hole_filling_options& options = Hole_filling_options())
@@ -182,84 +192,135 @@ public:
                                 std::to_string(loop.size()) + ")");
     }
     // 3. disk embedding: the loop on the unit circle by arc length, mean value weights inside
-    std::vector<double> arc(loop.size() + 1, 0);
-    for(std::size_t i = 0; i < loop.size(); ++i)
-      arc[i + 1] = arc[i] + std::sqrt(CGAL::squared_distance(tm.point(loop[i]), tm.point(loop[(i + 1) % loop.size()])));
-    w_.assign(nv, {0, 0});
-    std::vector<char> fixed(nv, 0);
+    std::vector<double> edge_length(loop.size());
+    double mean_length = 0;
     for(std::size_t i = 0; i < loop.size(); ++i) {
-      const double a = 2 * CGAL_PI * arc[i] / arc.back();
-      const std::size_t k = local[loop[i]];
-      w_[k] = {std::cos(a), std::sin(a)};
-      fixed[k] = 1;
+      edge_length[i] = std::sqrt(CGAL::squared_distance(tm.point(loop[i]), tm.point(loop[(i + 1) % loop.size()])));
+      mean_length += edge_length[i] / double(loop.size());
     }
-    {
-      // Floater's mean value weights: positive, so the embedding into the convex disk is a
-      // bijection (as Tutte's uniform weights), with much less distortion of the 3-D triangles
-      std::vector<std::size_t> unknown(nv, std::size_t(-1));
-      std::size_t nu = 0;
-      for(std::size_t k = 0; k < nv; ++k)
-        if(!fixed[k]) unknown[k] = nu++;
-      std::vector<Vertex_index> vertex_of(nv);
-      for(const auto& p : local) vertex_of[p.second] = p.first;
-      std::map<std::pair<std::size_t, std::size_t>, double> weight; // w_ij of vertex i for neighbour j
-      auto angle = [&](Vertex_index at, Vertex_index u, Vertex_index v) {
-        const auto a = tm.point(u) - tm.point(at), b = tm.point(v) - tm.point(at);
-        const double c = a * b / std::sqrt(a.squared_length() * b.squared_length());
-        return std::acos((std::max)(-1.0, (std::min)(1.0, c)));
-      };
-      for(Face_index f : pf) {
-        const auto cv = internal::face_corners(f, tm);
-        for(int m = 0; m < 3; ++m) {
-          const Vertex_index vi = cv[std::size_t(m)], vj = cv[std::size_t((m + 1) % 3)], vk = cv[std::size_t((m + 2) % 3)];
-          const double t = std::tan(0.5 * angle(vi, vj, vk)); // the angle at vi between its two edges
-          const std::size_t i = local[vi];
-          weight[{i, local[vj]}] += t / std::sqrt(CGAL::squared_distance(tm.point(vi), tm.point(vj)));
-          weight[{i, local[vk]}] += t / std::sqrt(CGAL::squared_distance(tm.point(vi), tm.point(vk)));
-        }
-      }
-      if(nu > 0) {
-        std::vector<Eigen::Triplet<double>> trip;
-        Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(Eigen::Index(nu), 2);
-        for(const auto& kv : weight) {
-          const std::size_t k = kv.first.first, j = kv.first.second;
-          if(fixed[k]) continue;
-          const double wk = kv.second;
-          trip.emplace_back(Eigen::Index(unknown[k]), Eigen::Index(unknown[k]), wk);
-          if(fixed[j]) {
-            rhs(Eigen::Index(unknown[k]), 0) += wk * w_[j][0];
-            rhs(Eigen::Index(unknown[k]), 1) += wk * w_[j][1];
-          } else
-            trip.emplace_back(Eigen::Index(unknown[k]), Eigen::Index(unknown[j]), -wk);
-        }
-        Eigen::SparseMatrix<double> L{Eigen::Index(nu), Eigen::Index(nu)};
-        L.setFromTriplets(trip.begin(), trip.end());
-        Eigen::SparseLU<Eigen::SparseMatrix<double>> lu(L);
-        if(lu.info() != Eigen::Success) throw Numerical_failure("Hole_patch: the disk embedding could not be solved");
-        const Eigen::MatrixXd X = lu.solve(rhs);
-        for(std::size_t k = 0; k < nv; ++k)
-          if(!fixed[k]) w_[k] = {X(Eigen::Index(unknown[k]), 0), X(Eigen::Index(unknown[k]), 1)};
-      }
-    }
-    // 4. the planar spline over the embedding
+    // the embedding and the patch's knot clouds: mean value weights first, blended with more and
+    // more uniform weights when a triangle comes out degenerate or no valid knot clouds exist
+    const std::vector<double> blends{0.0, 0.1, 1.0, 10.0};
     std::vector<CGAL::Epick::Point_2> pts;
-    for(const auto& p : w_) pts.emplace_back(p[0], p[1]);
     std::vector<std::array<std::size_t, 3>> tris;
-    triangle_of_face_.assign(num_faces(tm), -1);
-    for(Face_index f : pf) {
-      std::array<std::size_t, 3> c;
-      int m = 0;
-      for(Vertex_index v : internal::face_corners(f, tm)) c[m++] = local[v];
-      if(internal::signed_area_2(pts[c[0]], pts[c[1]], pts[c[2]]) <= 0)
-        throw Numerical_failure("Hole_patch: the disk embedding of the hole at face " +
-                                std::to_string(std::size_t(hole_faces.front())) + " has a flipped or degenerate triangle");
-      triangle_of_face_[std::size_t(f)] = long(tris.size());
-      tris.push_back(c);
-      corners_.push_back(c);
+    for(std::size_t attempt = 0; attempt < blends.size(); ++attempt) {
+      const double uniform_blend = blends[attempt];
+      const bool last_blend = attempt + 1 == blends.size();
+      std::vector<double> arc(loop.size() + 1, 0);
+      for(std::size_t i = 0; i < loop.size(); ++i) // (the uniform part also spaces out coincident boundary vertices)
+        arc[i + 1] = arc[i] + edge_length[i] + uniform_blend * mean_length;
+      w_.assign(nv, {0, 0});
+      std::vector<char> fixed(nv, 0);
+      for(std::size_t i = 0; i < loop.size(); ++i) {
+        const double a = 2 * CGAL_PI * arc[i] / arc.back();
+        const std::size_t k = local[loop[i]];
+        w_[k] = {std::cos(a), std::sin(a)};
+        fixed[k] = 1;
+      }
+      {
+        // Floater's mean value weights: positive, so the embedding into the convex disk is a
+        // bijection (as Tutte's uniform weights), with much less distortion of the 3-D triangles
+        std::vector<std::size_t> unknown(nv, std::size_t(-1));
+        std::size_t nu = 0;
+        for(std::size_t k = 0; k < nv; ++k)
+          if(!fixed[k]) unknown[k] = nu++;
+        std::vector<Vertex_index> vertex_of(nv);
+        for(const auto& p : local) vertex_of[p.second] = p.first;
+        std::map<std::pair<std::size_t, std::size_t>, double> weight; // w_ij of vertex i for neighbour j
+        auto angle = [&](Vertex_index at, Vertex_index u, Vertex_index v) {
+          const auto a = tm.point(u) - tm.point(at), b = tm.point(v) - tm.point(at);
+          const double c = a * b / std::sqrt(a.squared_length() * b.squared_length());
+          return std::acos((std::max)(-1.0, (std::min)(1.0, c)));
+        };
+        for(Face_index f : pf) {
+          const auto cv = internal::face_corners(f, tm);
+          for(int m = 0; m < 3; ++m) {
+            const Vertex_index vi = cv[std::size_t(m)], vj = cv[std::size_t((m + 1) % 3)], vk = cv[std::size_t((m + 2) % 3)];
+            const double t = std::tan(0.5 * angle(vi, vj, vk)); // the angle at vi between its two edges
+            const std::size_t i = local[vi];
+            const double wj = t / std::sqrt(CGAL::squared_distance(tm.point(vi), tm.point(vj)));
+            const double wk = t / std::sqrt(CGAL::squared_distance(tm.point(vi), tm.point(vk)));
+            // a degenerate face (ghost faces next to a boundary zero) has no usable angle: its
+            // edges get only the uniform part below
+            weight[{i, local[vj]}] += std::isfinite(wj) && wj > 0 ? wj : 0.0;
+            weight[{i, local[vk]}] += std::isfinite(wk) && wk > 0 ? wk : 0.0;
+          }
+        }
+        // blend with uniform (Tutte) weights: w_ij + beta * S_i / deg_i, S_i the sum of the mean value
+        // weights of i (any positive weights keep the embedding a bijection; the uniform part bounds
+        // how much it compresses, which the knot clouds of the patch need)
+        {
+          std::vector<double> sum(nv, 0);
+          std::vector<std::size_t> deg(nv, 0);
+          for(const auto& kv : weight) {
+            sum[kv.first.first] += kv.second;
+            ++deg[kv.first.first];
+          }
+          for(auto& kv : weight) {
+            const std::size_t k = kv.first.first;
+            const double base = sum[k] > 0 ? sum[k] / double(deg[k]) : 1.0;
+            kv.second += (sum[k] > 0 ? uniform_blend : 1.0) * base;
+          }
+        }
+        if(nu > 0) {
+          std::vector<Eigen::Triplet<double>> trip;
+          Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(Eigen::Index(nu), 2);
+          for(const auto& kv : weight) {
+            const std::size_t k = kv.first.first, j = kv.first.second;
+            if(fixed[k]) continue;
+            const double wk = kv.second;
+            trip.emplace_back(Eigen::Index(unknown[k]), Eigen::Index(unknown[k]), wk);
+            if(fixed[j]) {
+              rhs(Eigen::Index(unknown[k]), 0) += wk * w_[j][0];
+              rhs(Eigen::Index(unknown[k]), 1) += wk * w_[j][1];
+            } else
+              trip.emplace_back(Eigen::Index(unknown[k]), Eigen::Index(unknown[j]), -wk);
+          }
+          Eigen::SparseMatrix<double> L{Eigen::Index(nu), Eigen::Index(nu)};
+          L.setFromTriplets(trip.begin(), trip.end());
+          Eigen::SparseLU<Eigen::SparseMatrix<double>> lu(L);
+          if(lu.info() != Eigen::Success) throw Numerical_failure("Hole_patch: the disk embedding could not be solved");
+          const Eigen::MatrixXd X = lu.solve(rhs);
+          for(std::size_t k = 0; k < nv; ++k)
+            if(!fixed[k]) w_[k] = {X(Eigen::Index(unknown[k]), 0), X(Eigen::Index(unknown[k]), 1)};
+        }
+      }
+      // 4. the planar spline over the embedding
+      pts.clear();
+      tris.clear();
+      for(const auto& p : w_) pts.emplace_back(p[0], p[1]);
+      triangle_of_face_.assign(num_faces(tm), -1);
+      corners_.clear();
+      bool flipped = false;
+      for(Face_index f : pf) {
+        std::array<std::size_t, 3> c;
+        int m = 0;
+        for(Vertex_index v : internal::face_corners(f, tm)) c[m++] = local[v];
+        if(!(internal::signed_area_2(pts[c[0]], pts[c[1]], pts[c[2]]) > 0))
+          flipped = true;
+        triangle_of_face_[std::size_t(f)] = long(tris.size());
+        tris.push_back(c);
+        corners_.push_back(c);
+      }
+      Knot_cloud_options ko;
+      ko.seed = options.seed;
+      if(flipped) {
+        if(last_blend)
+          throw Numerical_failure("Hole_patch: the disk embedding of the hole at face " +
+                                  std::to_string(std::size_t(hole_faces.front())) + " has a flipped or degenerate triangle");
+        continue;
+      }
+      try {
+        patch_ = std::make_unique<Patch_spline>(pts, tris, options.degree, ko);
+      } catch(const Invalid_knot_configuration& e) {
+        if(last_blend)
+          throw Numerical_failure("Hole_patch: the hole at face " + std::to_string(std::size_t(hole_faces.front())) +
+                                  ": " + e.what());
+        continue;
+      }
+      report_.embedding_uniform_blend = uniform_blend;
+      break;
     }
-    Knot_cloud_options ko;
-    ko.seed = options.seed;
-    patch_ = std::make_unique<Patch_spline>(pts, tris, options.degree, ko);
     report_.patch_triangles = tris.size();
     const std::size_t ng = patch_->number_of_basis_functions();
     // The control net of the manifold-spline paper, as for the spline (SHARED_CONTROL_NET): basis
@@ -293,16 +354,44 @@ public:
     std::vector<typename Patch_spline::Basis_value> row;
     const double data_weight = 1.0;
     std::size_t used = 0;
-    for(std::size_t i = 0; i < data.size(); ++i) {
-      if(!in_patch[std::size_t(data[i].first)] || !fitted[std::size_t(data[i].first)]) continue;
-      ++used;
-      if(in_hole_[std::size_t(data[i].first)]) ++report_.data_points;
-      patch_->basis_functions(point_of(data[i]), row, 0);
+    auto add_sample = [&](const CGAL::Epick::Point_2& w, const Value& target, double weight) {
+      patch_->basis_functions(w, row, 0);
       for(const auto& x : row) {
         for(const auto& y : row)
           for(int j = 0; j < d; ++j)
-            hq.emplace_back(Eigen::Index(shared[x.index]) * d + j, Eigen::Index(shared[y.index]) * d + j, data_weight * x.value * y.value);
-        for(int j = 0; j < d; ++j) b(Eigen::Index(shared[x.index]) * d + j) += data_weight * x.value * values(Eigen::Index(i), j);
+            hq.emplace_back(Eigen::Index(shared[x.index]) * d + j, Eigen::Index(shared[y.index]) * d + j, weight * x.value * y.value);
+        for(int j = 0; j < d; ++j) b(Eigen::Index(shared[x.index]) * d + j) += weight * x.value * target(j);
+      }
+    };
+    // the data of the hole; on the ring around it, where the spline is used, the spline itself
+    // at a lattice of points per face (as many as the face holds data points, at least): the patch
+    // then follows the surface it has to meet over a band, not only at the constraint samples
+    // (with the raw data there it overshoots between the samples and folds near the corners of
+    // the hole boundary)
+    std::vector<std::size_t> data_in_face(num_faces(tm), 0);
+    for(std::size_t i = 0; i < data.size(); ++i) {
+      const Face_index f = data[i].first;
+      if(!in_patch[std::size_t(f)] || !fitted[std::size_t(f)]) continue;
+      ++data_in_face[std::size_t(f)];
+      const bool matched_to_spline = options.spline_samples_per_face > 0 && !in_hole_[std::size_t(f)] && is_complete(f);
+      if(matched_to_spline) continue;
+      ++used;
+      if(in_hole_[std::size_t(f)]) ++report_.data_points;
+      add_sample(point_of(data[i]), Value(values.row(Eigen::Index(i)).transpose()), data_weight);
+    }
+    if(options.spline_samples_per_face > 0) {
+      const int n = options.spline_samples_per_face;
+      const int lattice = (n + 1) * (n + 2) / 2;
+      for(Face_index f : pf) {
+        if(!fitted[std::size_t(f)] || in_hole_[std::size_t(f)] || !is_complete(f)) continue;
+        const double weight = (std::max)(1.0, double(data_in_face[std::size_t(f)]) / double(lattice));
+        for(int i = 0; i <= n; ++i)
+          for(int j = 0; i + j <= n; ++j) {
+            const std::array<double, 3> bc{{double(i) / n, double(j) / n, double(n - i - j) / n}};
+            add_sample(point_of({f, bc}), spline.evaluate(f, bc, 0).value, weight);
+            ++report_.spline_samples;
+            used += std::size_t(std::ceil(weight));
+          }
       }
     }
     static const double q[3][3] = {{2.0 / 3, 1.0 / 6, 1.0 / 6}, {1.0 / 6, 2.0 / 3, 1.0 / 6}, {1.0 / 6, 1.0 / 6, 2.0 / 3}};
@@ -361,7 +450,7 @@ public:
             rhs_c.push_back(Fj.value(j));
             kind.push_back(0);
           }
-          if(d == 3) {
+          if(d == 3 && options.normal_constraints) {
             const Eigen::Vector3d n = spline_normal(bp, Fj);
             for(int dir = 0; dir < 2; ++dir) {
               const Eigen::Index r = Eigen::Index(rhs_c.size());

@@ -65,6 +65,11 @@ struct Manifold_spline_fitting_options
   /// rings of ghost faces glued along the boundary of an open surface (`add_boundary_collar()`),
   /// so that the spline basis is complete up to the boundary
   int collar_rings = 1;
+  /// faces whose image under the atlas form has an angle with sine below this are added to the
+  /// singular cluster they touch (or form one; the hole patches cover them): near a zero of the
+  /// form the development squashes faces, and knot clouds as small as such a sliver's inradius
+  /// are below the resolution of the coordinates
+  double min_chart_angle_sine = 1e-3;
   /// when the atlas or a hole patch of the initial domain fails (`Numerical_failure`), the whole fit
   /// is retried this many times with 1.3 times as many domain faces, within `max_control_points`
   int domain_retries = 4;
@@ -131,6 +136,9 @@ public:
   /// spurious zero clusters (multiplicity <= 0) the local refinement left: removed from the atlas
   /// and filled by patches like the singular neighbourhoods
   std::size_t spurious_clusters_as_holes = 0;
+  /// faces outside the clusters whose developed image is a sliver (see
+  /// `Manifold_spline_fitting_options::min_chart_angle_sine`): added to the clusters they touch
+  std::size_t chart_slivers_in_clusters = 0;
   /// rounds of the thin-handle refinement of the initial domain (`min_handle_loop_edges`)
   int handle_refinement_rounds = 0;
   /// fits of the whole pipeline made (1 + retries with finer initial domains, see `domain_retries`)
@@ -205,6 +213,61 @@ public:
     return n;
   }
 };
+
+namespace internal {
+// adds the faces outside the clusters whose image under the form (developed from its halfedge
+// values) has an angle with sine below `min_sine` to the cluster they touch, or to a new one
+template <class Mesh>
+std::size_t absorb_chart_slivers(const Mesh& tm, Atlas_form<Mesh>& form, double min_sine)
+{
+  typedef typename boost::graph_traits<Mesh>::vertex_descriptor Vertex_index;
+  typedef typename boost::graph_traits<Mesh>::face_descriptor Face_index;
+  if(!(min_sine > 0)) return 0;
+  std::map<Vertex_index, std::size_t> cluster_of_vertex;
+  std::set<Face_index> in_cluster;
+  for(std::size_t c = 0; c < form.clusters.size(); ++c) {
+    for(Face_index f : form.clusters[c].faces) {
+      in_cluster.insert(f);
+      for(Vertex_index v : CGAL::vertices_around_face(halfedge(f, tm), tm)) cluster_of_vertex.emplace(v, c);
+    }
+    for(Vertex_index v : form.clusters[c].vertices) cluster_of_vertex.emplace(v, c);
+  }
+  // the orientation of the development (a form may develop the surface mirrored)
+  double area = 0;
+  for(Face_index f : faces(tm)) {
+    const auto h = halfedge(f, tm);
+    const std::complex<double> a = form(h), b = -form(prev(h, tm));
+    area += a.real() * b.imag() - a.imag() * b.real();
+  }
+  const double orientation = area < 0 ? -1.0 : 1.0;
+  std::size_t added = 0;
+  for(Face_index f : faces(tm)) {
+    if(in_cluster.count(f)) continue;
+    const auto h = halfedge(f, tm);
+    const std::complex<double> e[3] = {form(h), form(next(h, tm)), form(next(next(h, tm), tm))};
+    double worst = 1;
+    for(int k = 0; k < 3; ++k) { // the angle between edge k and the reversed edge k - 1
+      const std::complex<double> a = e[k], b = -e[(k + 2) % 3];
+      const double l = std::abs(a) * std::abs(b);
+      worst = (std::min)(worst, l > 0 ? orientation * (a.real() * b.imag() - a.imag() * b.real()) / l : 0.0);
+    }
+    if(worst >= min_sine) continue;
+    std::size_t c = std::size_t(-1);
+    for(Vertex_index v : CGAL::vertices_around_face(h, tm)) {
+      const auto it = cluster_of_vertex.find(v);
+      if(it != cluster_of_vertex.end()) c = it->second;
+    }
+    if(c == std::size_t(-1)) {
+      c = form.clusters.size();
+      form.clusters.emplace_back();
+    }
+    form.clusters[c].faces.push_back(f);
+    for(Vertex_index v : CGAL::vertices_around_face(h, tm)) cluster_of_vertex.emplace(v, c);
+    ++added;
+  }
+  return added;
+}
+} // namespace internal
 
 namespace internal {
 inline double seconds_between(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b)
@@ -581,6 +644,9 @@ std::unique_ptr<Manifold_spline_fit<D>> fit_manifold_spline_attempt(const FaceGr
         std::to_string(fit->collar.ghost_faces_in_clusters) + " of them in singular clusters)");
   }
   fit->ghost.resize(num_faces(fit->domain), 0);
+  fit->chart_slivers_in_clusters = internal::absorb_chart_slivers(fit->domain, fit->form, o.min_chart_angle_sine);
+  if(fit->chart_slivers_in_clusters > 0)
+    say("atlas: " + std::to_string(fit->chart_slivers_in_clusters) + " sliver face(s) of the development added to the singular clusters");
   stage("one_form");
   {
     typedef CGAL::AABB_face_graph_triangle_primitive<Mesh> Primitive;
