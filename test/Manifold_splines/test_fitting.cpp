@@ -467,32 +467,74 @@ TEST_P(RealMeshFit, FitWithHoles)
   EXPECT_EQ(topo.first, 2 - 2 * fit->form.genus - long(fit->form.boundary_loops));
 }
 
-// The capsule (genus 0, 3 boundary loops): its zero sits next to a boundary, so that the hole
-// patch's disk holds ghost faces of the collar that are nearly flat. Mean value weights then give
-// the patch degenerate triangles (no valid knot clouds: the fit used to fail); blended with
-// uniform weights they do not.
+// The capsule (genus 0, 3 boundary loops): its zero sits next to a boundary loop. Without caps
+// (see the bunny below) the hole patch's disk holds ghost faces of the collar that are nearly flat:
+// mean value weights then give the patch degenerate triangles (no valid knot clouds: the fit used to
+// fail), blended with uniform weights they do not. With the caps (the default) the loop is inside
+// the patch's disk.
 TEST(RealMeshOpen, CapsuleHoleNextToTheCollar)
 {
   MS_REQUIRE_DATA_FILE(path, "open/pmp_hole_capsule.off");
   Mesh input;
   MS::read_triangle_mesh(path, input);
   const Eigen::MatrixXd P = vertex_positions(input);
+  for(bool caps : {false, true}) {
+    MS::Manifold_spline_fitting_options o;
+    o.holes.cap_boundary_loops = caps;
+    const auto fit = MS::fit_manifold_spline<3>(input, P, o);
+    ASSERT_EQ(fit->patches.size(), 1u);
+    const auto& r = fit->patches.front()->report();
+    std::printf("[ measure ] capsule (caps %d): RMS %.3e, max %.3e, patch blend %g, %zu capped loops, %zu spline samples, "
+                "gap %.3e, angle max %.1f mean %.2f deg\n",
+                int(caps), fit->rms_error, fit->max_error, r.embedding_uniform_blend, r.capped_boundary_loops,
+                r.spline_samples, r.position_gap_max / fit->scale, r.normal_deviation_max_deg, r.normal_deviation_mean_deg);
+    if(caps)
+      EXPECT_GE(r.capped_boundary_loops, 1u);
+    else
+      EXPECT_GT(r.embedding_uniform_blend, 0.0);
+    EXPECT_GT(r.spline_samples, 0u);
+    EXPECT_TRUE(fit->tolerance_met);
+    EXPECT_LE(r.kkt_residual, 1e-10);
+    EXPECT_LE(r.normal_constraint_max, 1e-10);
+    const MS::Complete_tessellation<3> tess = MS::tessellate_complete(*fit, 2);
+    const auto topo = MS::triangle_soup_topology(std::size_t(tess.values.rows()), tess.lattice.triangles);
+    EXPECT_EQ(topo.second, 2 * tess.surface_boundary_edges);
+    EXPECT_EQ(topo.first, 2 - 2 * fit->form.genus - long(fit->form.boundary_loops));
+  }
+}
+
+// The stanford-bunny (genus 0, 5 boundary loops): a zero next to a small hole of the scan, so that
+// the region of its patch (hole and ring) is an annulus around that hole with its collar. The patch
+// caps the loop with a fan for its disk (never evaluated); the tessellation keeps the loop open.
+TEST(RealMeshOpen, BunnyPatchAroundASmallBoundaryLoop)
+{
+  MS_REQUIRE_DATA_FILE(path, "open/c3d_stanford-bunny.off");
+  Mesh input;
+  MS::read_triangle_mesh(path, input);
+  const Eigen::MatrixXd P = vertex_positions(input);
   MS::Manifold_spline_fitting_options o;
+  o.max_refinements = 0;
   const auto fit = MS::fit_manifold_spline<3>(input, P, o);
-  ASSERT_EQ(fit->patches.size(), 1u);
-  const auto& r = fit->patches.front()->report();
-  std::printf("[ measure ] capsule: RMS %.3e, max %.3e, patch blend %g, %zu spline samples, gap %.3e, angle max %.1f mean %.2f deg\n",
-              fit->rms_error, fit->max_error, r.embedding_uniform_blend, r.spline_samples, r.position_gap_max / fit->scale,
-              r.normal_deviation_max_deg, r.normal_deviation_mean_deg);
-  EXPECT_GT(r.embedding_uniform_blend, 0.0);
-  EXPECT_GT(r.spline_samples, 0u);
-  EXPECT_TRUE(fit->tolerance_met);
-  EXPECT_LE(r.kkt_residual, 1e-10);
-  EXPECT_LE(r.normal_constraint_max, 1e-10);
+  std::size_t capped = 0;
+  for(const auto& p : fit->patches) {
+    const auto& r = p->report();
+    capped += r.capped_boundary_loops;
+    EXPECT_LE(r.kkt_residual, 1e-10);
+    EXPECT_LE(r.constraint_residual_max / fit->scale, 1e-10);
+  }
+  std::printf("[ measure ] bunny: %zu patches, %zu capped loops, RMS %.3e, max %.3e\n", fit->patches.size(), capped,
+              fit->rms_error, fit->max_error);
+  EXPECT_GE(capped, 1u);
+  EXPECT_LE(fit->rms_error, 2e-3);
   const MS::Complete_tessellation<3> tess = MS::tessellate_complete(*fit, 2);
   const auto topo = MS::triangle_soup_topology(std::size_t(tess.values.rows()), tess.lattice.triangles);
   EXPECT_EQ(topo.second, 2 * tess.surface_boundary_edges);
   EXPECT_EQ(topo.first, 2 - 2 * fit->form.genus - long(fit->form.boundary_loops));
+  // without the caps the patch fails (as before)
+  o.holes.cap_boundary_loops = false;
+  o.domain_retries = 0;
+  o.handle_refinement_rounds = 0;
+  EXPECT_THROW(MS::fit_manifold_spline<3>(input, P, o), MS::Numerical_failure);
 }
 
 // The femur: two tunnels 5 edges around on the input (3 on the simplified domain) and, for the form

@@ -49,6 +49,10 @@ struct Hole_filling_options
   /// the patch fits the spline at a lattice of (n+1)(n+2)/2 points on every face of the ring around
   /// the hole where the spline is used (instead of the data points there); 0 fits the data there
   int spline_samples_per_face = 4;
+  /// boundary loops of the mesh inside the region (every edge next to it: a small hole of the
+  /// surface next to a zero) are capped by a fan for the patch's disk, which then covers the cap too
+  /// (never evaluated there); without, such a region is an annulus and the patch fails
+  bool cap_boundary_loops = true;
 };
 
 /// \ingroup PkgManifoldSplinesRef
@@ -60,6 +64,7 @@ struct Hole_patch_report
   std::size_t data_points = 0;          ///< data points inside the hole fitted by the patch
   std::size_t spline_samples = 0;       ///< points of the spline around the hole fitted by the patch
   double embedding_uniform_blend = 0;   ///< weight of the uniform part of the disk embedding's weights (0: mean value)
+  std::size_t capped_boundary_loops = 0; ///< boundary loops of the mesh inside the patch's region, capped for the patch
   std::size_t constraints = 0;          ///< constraint rows given
   std::size_t independent_constraints = 0; ///< rows kept after the rank-revealing QR
   double constraint_residual_max = 0;   ///< max |C g - d| of the kept rows after the solve
@@ -162,25 +167,51 @@ public:
         const Face_index f = face(h, tm);
         return f != Mesh::null_face() && in_patch[std::size_t(f)];
       };
+      // boundary loops of the mesh whose every edge borders the region (a small hole of the
+      // surface, with its collar, next to a zero) are capped, for the patch only, by a fan around a
+      // virtual vertex: the region is then a disk, and the cap is never evaluated
+      std::set<Halfedge_index> capped;
+      caps_.clear();
+      for(Face_index f : pf)
+        for(Halfedge_index h : halfedges_around_face(halfedge(f, tm), tm)) {
+          const Halfedge_index b = opposite(h, tm);
+          if(face(b, tm) != Mesh::null_face() || capped.count(b)) continue;
+          std::vector<Vertex_index> cycle;
+          bool all_inside = true;
+          Halfedge_index c = b;
+          do {
+            cycle.push_back(source(c, tm));
+            all_inside = all_inside && inside(opposite(c, tm));
+            c = next(c, tm);
+          } while(c != b && cycle.size() <= num_halfedges(tm));
+          if(!all_inside || !options.cap_boundary_loops) continue;
+          c = b;
+          do {
+            capped.insert(c);
+            c = next(c, tm);
+          } while(c != b);
+          caps_.push_back(cycle);
+        }
       std::set<std::size_t> edges_seen;
       std::vector<Halfedge_index> border;
       for(Face_index f : pf)
         for(Halfedge_index h : halfedges_around_face(halfedge(f, tm), tm)) {
           edges_seen.insert(std::size_t(edge(h, tm)));
-          if(!inside(opposite(h, tm))) border.push_back(h);
+          if(!inside(opposite(h, tm)) && !capped.count(opposite(h, tm))) border.push_back(h);
         }
-      const long chi = long(nv) - long(edges_seen.size()) + long(pf.size());
+      const long chi = long(nv) - long(edges_seen.size()) + long(pf.size()) + long(caps_.size());
       loop.clear();
       if(!border.empty()) {
         Halfedge_index h = border.front();
         do {
           loop.push_back(source(h, tm));
           Halfedge_index g = next(h, tm);
-          while(inside(opposite(g, tm))) g = next(opposite(g, tm), tm);
+          while(inside(opposite(g, tm)) || capped.count(opposite(g, tm))) g = next(opposite(g, tm), tm);
           h = g;
         } while(h != border.front() && loop.size() <= border.size());
       }
       if(chi == 1 && loop.size() == border.size()) {
+        report_.capped_boundary_loops = caps_.size();
         report_.rings = rings;
         break;
       }
@@ -191,7 +222,34 @@ public:
                                 std::to_string(chi) + ", " + std::to_string(border.size()) + " boundary edges, loop of " +
                                 std::to_string(loop.size()) + ")");
     }
-    // 3. disk embedding: the loop on the unit circle by arc length, mean value weights inside
+    // 3. disk embedding: the loop on the unit circle by arc length, mean value weights inside.
+    // Local vertices: those of the region, then one virtual vertex per cap (at the centroid of its
+    // loop); triangles: the faces of the region, then the fans of the caps
+    typedef typename Mesh::Point Point_3;
+    std::vector<Point_3> pos(nv + caps_.size());
+    for(const auto& p : local) pos[p.second] = tm.point(p.first);
+    std::vector<std::array<std::size_t, 3>> region_triangles;
+    for(Face_index f : pf) {
+      std::array<std::size_t, 3> c;
+      int m = 0;
+      for(Vertex_index v : internal::face_corners(f, tm)) c[std::size_t(m++)] = local[v];
+      region_triangles.push_back(c);
+    }
+    for(std::size_t k = 0; k < caps_.size(); ++k) {
+      double x = 0, y = 0, z = 0;
+      for(Vertex_index v : caps_[k]) {
+        x += CGAL::to_double(tm.point(v).x());
+        y += CGAL::to_double(tm.point(v).y());
+        z += CGAL::to_double(tm.point(v).z());
+      }
+      const double n = double(caps_[k].size());
+      pos[nv + k] = Point_3(x / n, y / n, z / n);
+      // the border halfedges run around the hole of the mesh as its face would: the fan triangles
+      // (source, target, centre) are oriented like the mesh
+      for(std::size_t i = 0; i < caps_[k].size(); ++i)
+        region_triangles.push_back({{local[caps_[k][i]], local[caps_[k][(i + 1) % caps_[k].size()]], nv + k}});
+    }
+    const std::size_t nv_all = nv + caps_.size();
     std::vector<double> edge_length(loop.size());
     double mean_length = 0;
     for(std::size_t i = 0; i < loop.size(); ++i) {
@@ -209,8 +267,8 @@ public:
       std::vector<double> arc(loop.size() + 1, 0);
       for(std::size_t i = 0; i < loop.size(); ++i) // (the uniform part also spaces out coincident boundary vertices)
         arc[i + 1] = arc[i] + edge_length[i] + uniform_blend * mean_length;
-      w_.assign(nv, {0, 0});
-      std::vector<char> fixed(nv, 0);
+      w_.assign(nv_all, {0, 0});
+      std::vector<char> fixed(nv_all, 0);
       for(std::size_t i = 0; i < loop.size(); ++i) {
         const double a = 2 * CGAL_PI * arc[i] / arc.back();
         const std::size_t k = local[loop[i]];
@@ -220,38 +278,34 @@ public:
       {
         // Floater's mean value weights: positive, so the embedding into the convex disk is a
         // bijection (as Tutte's uniform weights), with much less distortion of the 3-D triangles
-        std::vector<std::size_t> unknown(nv, std::size_t(-1));
+        std::vector<std::size_t> unknown(nv_all, std::size_t(-1));
         std::size_t nu = 0;
-        for(std::size_t k = 0; k < nv; ++k)
+        for(std::size_t k = 0; k < nv_all; ++k)
           if(!fixed[k]) unknown[k] = nu++;
-        std::vector<Vertex_index> vertex_of(nv);
-        for(const auto& p : local) vertex_of[p.second] = p.first;
         std::map<std::pair<std::size_t, std::size_t>, double> weight; // w_ij of vertex i for neighbour j
-        auto angle = [&](Vertex_index at, Vertex_index u, Vertex_index v) {
-          const auto a = tm.point(u) - tm.point(at), b = tm.point(v) - tm.point(at);
+        auto angle = [&](std::size_t at, std::size_t u, std::size_t v) {
+          const auto a = pos[u] - pos[at], b = pos[v] - pos[at];
           const double c = a * b / std::sqrt(a.squared_length() * b.squared_length());
           return std::acos((std::max)(-1.0, (std::min)(1.0, c)));
         };
-        for(Face_index f : pf) {
-          const auto cv = internal::face_corners(f, tm);
+        for(const auto& tri : region_triangles) {
           for(int m = 0; m < 3; ++m) {
-            const Vertex_index vi = cv[std::size_t(m)], vj = cv[std::size_t((m + 1) % 3)], vk = cv[std::size_t((m + 2) % 3)];
-            const double t = std::tan(0.5 * angle(vi, vj, vk)); // the angle at vi between its two edges
-            const std::size_t i = local[vi];
-            const double wj = t / std::sqrt(CGAL::squared_distance(tm.point(vi), tm.point(vj)));
-            const double wk = t / std::sqrt(CGAL::squared_distance(tm.point(vi), tm.point(vk)));
+            const std::size_t i = tri[std::size_t(m)], j = tri[std::size_t((m + 1) % 3)], k = tri[std::size_t((m + 2) % 3)];
+            const double t = std::tan(0.5 * angle(i, j, k)); // the angle at i between its two edges
+            const double wj = t / std::sqrt(CGAL::squared_distance(pos[i], pos[j]));
+            const double wk = t / std::sqrt(CGAL::squared_distance(pos[i], pos[k]));
             // a degenerate face (ghost faces next to a boundary zero) has no usable angle: its
             // edges get only the uniform part below
-            weight[{i, local[vj]}] += std::isfinite(wj) && wj > 0 ? wj : 0.0;
-            weight[{i, local[vk]}] += std::isfinite(wk) && wk > 0 ? wk : 0.0;
+            weight[{i, j}] += std::isfinite(wj) && wj > 0 ? wj : 0.0;
+            weight[{i, k}] += std::isfinite(wk) && wk > 0 ? wk : 0.0;
           }
         }
         // blend with uniform (Tutte) weights: w_ij + beta * S_i / deg_i, S_i the sum of the mean value
         // weights of i (any positive weights keep the embedding a bijection; the uniform part bounds
         // how much it compresses, which the knot clouds of the patch need)
         {
-          std::vector<double> sum(nv, 0);
-          std::vector<std::size_t> deg(nv, 0);
+          std::vector<double> sum(nv_all, 0);
+          std::vector<std::size_t> deg(nv_all, 0);
           for(const auto& kv : weight) {
             sum[kv.first.first] += kv.second;
             ++deg[kv.first.first];
@@ -281,7 +335,7 @@ public:
           Eigen::SparseLU<Eigen::SparseMatrix<double>> lu(L);
           if(lu.info() != Eigen::Success) throw Numerical_failure("Hole_patch: the disk embedding could not be solved");
           const Eigen::MatrixXd X = lu.solve(rhs);
-          for(std::size_t k = 0; k < nv; ++k)
+          for(std::size_t k = 0; k < nv_all; ++k)
             if(!fixed[k]) w_[k] = {X(Eigen::Index(unknown[k]), 0), X(Eigen::Index(unknown[k]), 1)};
         }
       }
@@ -299,6 +353,12 @@ public:
         if(!(internal::signed_area_2(pts[c[0]], pts[c[1]], pts[c[2]]) > 0))
           flipped = true;
         triangle_of_face_[std::size_t(f)] = long(tris.size());
+        tris.push_back(c);
+        corners_.push_back(c);
+      }
+      for(std::size_t t = pf.size(); t < region_triangles.size(); ++t) { // the caps
+        const auto& c = region_triangles[t];
+        if(!(internal::signed_area_2(pts[c[0]], pts[c[1]], pts[c[2]]) > 0)) flipped = true;
         tris.push_back(c);
         corners_.push_back(c);
       }
@@ -399,10 +459,10 @@ public:
     // E = |A g - P|^2 + fairness * N_used * ||Hess G||^2 over the unit disk: both terms scale like
     // a squared length times the number of data points
     const double tp_weight = used == 0 ? 1.0 : options.fairness * double(used);
-    for(Face_index f : pf) {
-      const auto& c = corners_[std::size_t(triangle_of_face_[std::size_t(f)])];
+    for(std::size_t t = 0; t < corners_.size(); ++t) { // the faces of the region and the caps
+      const auto& c = corners_[t];
       const double aw = internal::signed_area_2(pts[c[0]], pts[c[1]], pts[c[2]]);
-      const double a3 = internal::face_area_3(tm, f);
+      const double a3 = std::sqrt(CGAL::squared_area(pos[c[0]], pos[c[1]], pos[c[2]]));
       if(!(a3 > 0)) continue;
       // plain thin-plate energy of the disk coordinates: the embedding is not conformal, and an
       // intrinsic factor would leave the most compressed triangles without fairness
@@ -664,6 +724,7 @@ private:
   std::vector<std::array<std::size_t, 3>> corners_;
   std::vector<std::array<double, 2>> w_;
   std::vector<Halfedge_index> boundary_;
+  std::vector<std::vector<Vertex_index>> caps_; // capped boundary loops of the mesh
   std::unique_ptr<Patch_spline> patch_;
   Hole_patch_report report_;
   double fairness_ = 0;
