@@ -344,7 +344,19 @@ void fit_round(Manifold_spline_fit<D>& fit, const Eigen::MatrixXd& P, const Mani
   stage("atlas");
   Knot_cloud_options ko;
   ko.seed = o.seed;
-  fit.spline = std::make_unique<typename Fit::Spline>(fit.domain, *fit.atlas, o.degree, o.layout, ko);
+  try {
+    fit.spline = std::make_unique<typename Fit::Spline>(fit.domain, *fit.atlas, o.degree, o.layout, ko);
+  } catch(const Invalid_knot_configuration&) {
+    // a face the development squashed to a sliver (next to a zero) leaves no room for valid knot
+    // clouds: such faces join the singular clusters (their holes are patched), only when needed
+    // since every extra hole face costs patch quality
+    const std::size_t added = internal::absorb_chart_slivers(fit.domain, fit.form, o.min_chart_angle_sine);
+    if(added == 0) throw;
+    fit.chart_slivers_in_clusters += added;
+    fit.atlas.reset();
+    fit.atlas = make_one_form_atlas(fit.domain, fit.form, fit.form.clusters, ao);
+    fit.spline = std::make_unique<typename Fit::Spline>(fit.domain, *fit.atlas, o.degree, o.layout, ko);
+  }
   fit.complete = complete_basis_triangles(*fit.spline);
   const std::vector<char> basis_complete = fit.complete;
   for(std::size_t t = 0; t < fit.complete.size(); ++t)
@@ -644,9 +656,6 @@ std::unique_ptr<Manifold_spline_fit<D>> fit_manifold_spline_attempt(const FaceGr
         std::to_string(fit->collar.ghost_faces_in_clusters) + " of them in singular clusters)");
   }
   fit->ghost.resize(num_faces(fit->domain), 0);
-  fit->chart_slivers_in_clusters = internal::absorb_chart_slivers(fit->domain, fit->form, o.min_chart_angle_sine);
-  if(fit->chart_slivers_in_clusters > 0)
-    say("atlas: " + std::to_string(fit->chart_slivers_in_clusters) + " sliver face(s) of the development added to the singular clusters");
   stage("one_form");
   {
     typedef CGAL::AABB_face_graph_triangle_primitive<Mesh> Primitive;
@@ -718,6 +727,7 @@ std::unique_ptr<Manifold_spline_fit<D>> fit_manifold_spline_attempt(const FaceGr
       next->domain_refinement_rounds = fit->domain_refinement_rounds;
       next->handle_refinement_rounds = fit->handle_refinement_rounds;
       next->spurious_clusters_as_holes = fit->spurious_clusters_as_holes;
+      next->chart_slivers_in_clusters = fit->chart_slivers_in_clusters;
       next->ghost = fit->ghost;
       next->collar = fit->collar;
       next->history = fit->history;
