@@ -426,6 +426,16 @@ TEST(Generated, PolyhedronInput)
   EXPECT_TRUE(fit->tolerance_met);
 }
 
+// crack-free complete tessellation: its only boundary edges are those of the surface's own
+// boundary loops, and its Euler characteristic is the input's
+void expect_crack_free_of_the_input_topology(const MS::Manifold_spline_fit<3>& fit)
+{
+  const MS::Complete_tessellation<3> tess = MS::tessellate_complete(fit, 2);
+  const auto topo = MS::triangle_soup_topology(std::size_t(tess.values.rows()), tess.lattice.triangles);
+  EXPECT_EQ(topo.second, 2 * tess.surface_boundary_edges);
+  EXPECT_EQ(topo.first, 2 - 2 * fit.form.genus - long(fit.form.boundary_loops));
+}
+
 class RealMeshFit : public ::testing::TestWithParam<const char*>
 {};
 
@@ -460,11 +470,7 @@ TEST_P(RealMeshFit, FitWithHoles)
     EXPECT_LE(r.normal_constraint_max, 1e-10);
   }
   EXPECT_LE(fit->rms_error, 2e-3);
-  const MS::Complete_tessellation<3> tess = MS::tessellate_complete(*fit, 2);
-  const auto topo = MS::triangle_soup_topology(std::size_t(tess.values.rows()), tess.lattice.triangles);
-  // crack-free: the only boundary edges are those of the surface's own boundary loops
-  EXPECT_EQ(topo.second, 2 * tess.surface_boundary_edges);
-  EXPECT_EQ(topo.first, 2 - 2 * fit->form.genus - long(fit->form.boundary_loops));
+  expect_crack_free_of_the_input_topology(*fit);
 }
 
 // The capsule (genus 0, 3 boundary loops): its zero sits next to a boundary loop. Without caps
@@ -496,10 +502,7 @@ TEST(RealMeshOpen, CapsuleHoleNextToTheCollar)
     EXPECT_TRUE(fit->tolerance_met);
     EXPECT_LE(r.kkt_residual, 1e-10);
     EXPECT_LE(r.normal_constraint_max, 1e-10);
-    const MS::Complete_tessellation<3> tess = MS::tessellate_complete(*fit, 2);
-    const auto topo = MS::triangle_soup_topology(std::size_t(tess.values.rows()), tess.lattice.triangles);
-    EXPECT_EQ(topo.second, 2 * tess.surface_boundary_edges);
-    EXPECT_EQ(topo.first, 2 - 2 * fit->form.genus - long(fit->form.boundary_loops));
+    expect_crack_free_of_the_input_topology(*fit);
   }
 }
 
@@ -526,10 +529,7 @@ TEST(RealMeshOpen, BunnyPatchAroundASmallBoundaryLoop)
               fit->rms_error, fit->max_error);
   EXPECT_GE(capped, 1u);
   EXPECT_LE(fit->rms_error, 2e-3);
-  const MS::Complete_tessellation<3> tess = MS::tessellate_complete(*fit, 2);
-  const auto topo = MS::triangle_soup_topology(std::size_t(tess.values.rows()), tess.lattice.triangles);
-  EXPECT_EQ(topo.second, 2 * tess.surface_boundary_edges);
-  EXPECT_EQ(topo.first, 2 - 2 * fit->form.genus - long(fit->form.boundary_loops));
+  expect_crack_free_of_the_input_topology(*fit);
   // without the caps the patch fails (as before)
   o.holes.cap_boundary_loops = false;
   o.domain_retries = 0;

@@ -29,6 +29,38 @@
 namespace CGAL {
 namespace Manifold_splines {
 
+namespace internal {
+// adds every face of `added` to the cluster one of its vertices touches (a vertex of a cluster
+// face or a singular vertex), or to a new cluster; returns how many faces were added
+template <class Mesh>
+std::size_t add_faces_to_clusters(const Mesh& tm, const std::vector<typename boost::graph_traits<Mesh>::face_descriptor>& added,
+                                  std::vector<Singular_cluster<Mesh>>& clusters)
+{
+  typedef typename boost::graph_traits<Mesh>::vertex_descriptor Vertex_index;
+  typedef typename boost::graph_traits<Mesh>::face_descriptor Face_index;
+  std::map<Vertex_index, std::size_t> cluster_of_vertex;
+  for(std::size_t c = 0; c < clusters.size(); ++c) {
+    for(Face_index f : clusters[c].faces)
+      for(Vertex_index v : CGAL::vertices_around_face(halfedge(f, tm), tm)) cluster_of_vertex.emplace(v, c);
+    for(Vertex_index v : clusters[c].vertices) cluster_of_vertex.emplace(v, c);
+  }
+  for(Face_index f : added) {
+    std::size_t c = std::size_t(-1);
+    for(Vertex_index v : CGAL::vertices_around_face(halfedge(f, tm), tm)) {
+      const auto it = cluster_of_vertex.find(v);
+      if(it != cluster_of_vertex.end()) c = it->second;
+    }
+    if(c == std::size_t(-1)) {
+      c = clusters.size();
+      clusters.emplace_back();
+    }
+    clusters[c].faces.push_back(f);
+    for(Vertex_index v : CGAL::vertices_around_face(halfedge(f, tm), tm)) cluster_of_vertex.emplace(v, c);
+  }
+  return added.size();
+}
+} // namespace internal
+
 /// \ingroup PkgManifoldSplinesRef
 /// What `add_boundary_collar()` did.
 struct Boundary_collar_report
@@ -186,28 +218,7 @@ Boundary_collar_report add_boundary_collar(CGAL::Surface_mesh<Point_3>& domain,
   std::size_t k = 0;
   for(Halfedge_index h : halfedges(domain)) form.halfedge_position.emplace(h, k++);
   // 4. badly developed ghost faces join the cluster they touch, or form new clusters
-  if(!bad_ghosts.empty()) {
-    std::map<Vertex_index, std::size_t> cluster_of_vertex;
-    for(std::size_t c = 0; c < form.clusters.size(); ++c) {
-      for(Face_index f : form.clusters[c].faces)
-        for(Vertex_index v : CGAL::vertices_around_face(halfedge(f, domain), domain)) cluster_of_vertex.emplace(v, c);
-      for(Vertex_index v : form.clusters[c].vertices) cluster_of_vertex.emplace(v, c);
-    }
-    for(Face_index f : bad_ghosts) {
-      std::size_t c = std::size_t(-1);
-      for(Vertex_index v : CGAL::vertices_around_face(halfedge(f, domain), domain)) {
-        const auto it = cluster_of_vertex.find(v);
-        if(it != cluster_of_vertex.end()) c = it->second;
-      }
-      if(c == std::size_t(-1)) {
-        c = form.clusters.size();
-        form.clusters.emplace_back();
-      }
-      form.clusters[c].faces.push_back(f);
-      for(Vertex_index v : CGAL::vertices_around_face(halfedge(f, domain), domain)) cluster_of_vertex.emplace(v, c);
-      ++report.ghost_faces_in_clusters;
-    }
-  }
+  report.ghost_faces_in_clusters = internal::add_faces_to_clusters(domain, bad_ghosts, form.clusters);
   return report;
 }
 

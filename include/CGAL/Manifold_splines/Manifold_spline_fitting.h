@@ -220,18 +220,10 @@ namespace internal {
 template <class Mesh>
 std::size_t absorb_chart_slivers(const Mesh& tm, Atlas_form<Mesh>& form, double min_sine)
 {
-  typedef typename boost::graph_traits<Mesh>::vertex_descriptor Vertex_index;
   typedef typename boost::graph_traits<Mesh>::face_descriptor Face_index;
   if(!(min_sine > 0)) return 0;
-  std::map<Vertex_index, std::size_t> cluster_of_vertex;
   std::set<Face_index> in_cluster;
-  for(std::size_t c = 0; c < form.clusters.size(); ++c) {
-    for(Face_index f : form.clusters[c].faces) {
-      in_cluster.insert(f);
-      for(Vertex_index v : CGAL::vertices_around_face(halfedge(f, tm), tm)) cluster_of_vertex.emplace(v, c);
-    }
-    for(Vertex_index v : form.clusters[c].vertices) cluster_of_vertex.emplace(v, c);
-  }
+  for(const auto& cl : form.clusters) in_cluster.insert(cl.faces.begin(), cl.faces.end());
   // the orientation of the development (a form may develop the surface mirrored)
   double area = 0;
   for(Face_index f : faces(tm)) {
@@ -240,7 +232,7 @@ std::size_t absorb_chart_slivers(const Mesh& tm, Atlas_form<Mesh>& form, double 
     area += a.real() * b.imag() - a.imag() * b.real();
   }
   const double orientation = area < 0 ? -1.0 : 1.0;
-  std::size_t added = 0;
+  std::vector<Face_index> slivers;
   for(Face_index f : faces(tm)) {
     if(in_cluster.count(f)) continue;
     const auto h = halfedge(f, tm);
@@ -251,21 +243,9 @@ std::size_t absorb_chart_slivers(const Mesh& tm, Atlas_form<Mesh>& form, double 
       const double l = std::abs(a) * std::abs(b);
       worst = (std::min)(worst, l > 0 ? orientation * (a.real() * b.imag() - a.imag() * b.real()) / l : 0.0);
     }
-    if(worst >= min_sine) continue;
-    std::size_t c = std::size_t(-1);
-    for(Vertex_index v : CGAL::vertices_around_face(h, tm)) {
-      const auto it = cluster_of_vertex.find(v);
-      if(it != cluster_of_vertex.end()) c = it->second;
-    }
-    if(c == std::size_t(-1)) {
-      c = form.clusters.size();
-      form.clusters.emplace_back();
-    }
-    form.clusters[c].faces.push_back(f);
-    for(Vertex_index v : CGAL::vertices_around_face(h, tm)) cluster_of_vertex.emplace(v, c);
-    ++added;
+    if(worst < min_sine) slivers.push_back(f);
   }
-  return added;
+  return add_faces_to_clusters(tm, slivers, form.clusters);
 }
 } // namespace internal
 
