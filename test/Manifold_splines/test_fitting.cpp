@@ -403,6 +403,12 @@ TEST(Generated, BadParameters)
   o.min_handle_loop_edges = -1;
   EXPECT_THROW(MS::fit_manifold_spline<3>(input, P, o), MS::Invalid_input);
   o.min_handle_loop_edges = 16;
+  o.min_chart_angle_sine = std::nan("");
+  EXPECT_THROW(MS::fit_manifold_spline<3>(input, P, o), MS::Invalid_input);
+  o.min_chart_angle_sine = 1e-3;
+  o.holes.spline_samples_per_face = -1;
+  EXPECT_THROW(MS::fit_manifold_spline<3>(input, P, o), MS::Invalid_input);
+  o.holes.spline_samples_per_face = 4;
   EXPECT_THROW(MS::fit_manifold_spline<3>(input, Eigen::MatrixXd::Zero(3, 3), o), MS::Invalid_input);
   Eigen::MatrixXd Q = P;
   Q(0, 0) = std::nan("");

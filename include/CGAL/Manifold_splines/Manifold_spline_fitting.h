@@ -546,6 +546,12 @@ std::unique_ptr<Manifold_spline_fit<D>> fit_manifold_spline_attempt(const FaceGr
     throw Invalid_input("fit_manifold_spline: " + std::to_string(P.rows()) + " values given for " +
                         std::to_string(num_vertices(input)) + " vertices");
   if(!P.allFinite()) throw Invalid_input("fit_manifold_spline: the values are not all finite");
+  if(!(o.min_chart_angle_sine >= 0 && o.min_chart_angle_sine < 1))
+    throw Invalid_input("fit_manifold_spline: min_chart_angle_sine must be in [0, 1) (got " +
+                        std::to_string(o.min_chart_angle_sine) + ")");
+  if(o.holes.spline_samples_per_face < 0)
+    throw Invalid_input("fit_manifold_spline: holes.spline_samples_per_face must be >= 0 (got " +
+                        std::to_string(o.holes.spline_samples_per_face) + ")");
   auto say = [&](const std::string& s) { if(o.progress) o.progress(s); };
   auto t0 = std::chrono::steady_clock::now();
   std::map<std::string, double> timings;
