@@ -238,6 +238,9 @@ int run_fit_dimension(const Fit_options& o, const CGAL::Surface_mesh<CGAL::Epick
   report["domain_refinement_rounds_for_zeros"] = fit->domain_refinement_rounds;
   report["spurious_clusters_as_holes"] = fit->spurious_clusters_as_holes;
   report["chart_slivers_in_clusters"] = fit->chart_slivers_in_clusters;
+  report["data_points"] = fit->parameters.size();
+  report["face_samples_per_input_face"] = fit->face_samples_per_face;
+  report["face_sample_max_error"] = fit->face_sample_max_error;
   report["form_combinations_tried"] = fit->form.combinations_tried;
   report["handle_refinement_rounds"] = fit->handle_refinement_rounds;
   report["form_coefficients"] = fit->form.coefficients;
@@ -256,6 +259,8 @@ int run_fit_dimension(const Fit_options& o, const CGAL::Surface_mesh<CGAL::Epick
                                        {"hole_control_points", it.hole_control_points}, {"rms_error", it.rms_error},
                                        {"max_error", it.max_error}, {"spline_max_error", it.spline_max_error},
                                        {"hole_max_error", it.hole_max_error}, {"refined_faces", it.refined_faces},
+                                       {"face_sample_max_error", it.face_sample_max_error},
+                                       {"rounded_holes", it.rounded_holes}, {"notch_faces", it.notch_faces},
                                        {"hole_position_gap_max", it.hole_position_gap_max},
                                        {"hole_normal_deviation_max_deg", it.hole_normal_deviation_max_deg},
                                        {"seconds", it.seconds}});

@@ -233,6 +233,7 @@ TEST(Generated, PipelineTorusMeetsTolerance)
   o.domain_faces = 300;
   o.tolerance = 2e-3;
   o.fairness = 1e-9;
+  o.min_data_per_control_point = 3; // 3600 vertices, about 1340 control points: points on the faces too
   const auto fit = MS::fit_manifold_spline<3>(input, P, o);
   ASSERT_FALSE(fit->history.empty());
   for(const auto& it : fit->history)
@@ -240,9 +241,19 @@ TEST(Generated, PipelineTorusMeetsTolerance)
                 it.rms_error, it.max_error);
   EXPECT_TRUE(fit->tolerance_met);
   EXPECT_LE(fit->max_error, o.tolerance);
-  double mx = 0;
-  for(double e : fit->errors) mx = std::max(mx, e);
+  // the reported errors are those at the input's vertices (the first data points); this coarse
+  // input gets points on its faces as data too
+  ASSERT_EQ(fit->input_vertices, num_vertices(input));
+  EXPECT_GT(fit->face_samples_per_face, 0u);
+  ASSERT_EQ(fit->errors.size(), num_vertices(input) + fit->face_samples_per_face * num_faces(input));
+  double mx = 0, mxs = 0;
+  for(std::size_t i = 0; i < fit->errors.size(); ++i) {
+    double& m = i < fit->input_vertices ? mx : mxs;
+    m = std::max(m, fit->errors[i]);
+  }
   EXPECT_NEAR(mx / fit->scale, fit->max_error, 1e-15);
+  EXPECT_NEAR(mxs / fit->scale, fit->face_sample_max_error, 1e-15);
+  measure("torus: max error at the points on the input's faces", fit->face_sample_max_error);
   EXPECT_TRUE(fit->patches.empty()); // genus 1: no singular points
   const MS::Complete_tessellation<3> tess = MS::tessellate_complete(*fit, 3);
   const auto topo = MS::triangle_soup_topology(std::size_t(tess.values.rows()), tess.lattice.triangles);
@@ -341,6 +352,10 @@ TEST(Generated, PlanarDiskWithCollar)
     o.domain_faces = 400;
     o.max_refinements = 0;
     o.fairness = lambda;
+    // the vertices alone: with the points on the faces the data are as affine, but the Tikhonov
+    // pull (towards zero in the first solve) weighs more on the collar's control points, which hold
+    // no data (measured: field 7.5e-7 .. 9.5e-7 at lambda <= 1e-2, 2.2e-6 at 1)
+    o.min_data_per_control_point = 0;
     const auto fit = MS::fit_manifold_spline<3>(input, P, o);
     const auto ffit = MS::fit_manifold_spline<1>(input, F, o);
     std::printf("[ measure ] planar disk, lambda %g: plane max error %.2e of the diagonal, affine field %.2e of the range\n",
@@ -409,6 +424,12 @@ TEST(Generated, BadParameters)
   o.holes.spline_samples_per_face = -1;
   EXPECT_THROW(MS::fit_manifold_spline<3>(input, P, o), MS::Invalid_input);
   o.holes.spline_samples_per_face = 4;
+  o.min_data_per_control_point = -1;
+  EXPECT_THROW(MS::fit_manifold_spline<3>(input, P, o), MS::Invalid_input);
+  o.min_data_per_control_point = 3;
+  o.face_sample_weight = 0;
+  EXPECT_THROW(MS::fit_manifold_spline<3>(input, P, o), MS::Invalid_input);
+  o.face_sample_weight = 0.1;
   EXPECT_THROW(MS::fit_manifold_spline<3>(input, Eigen::MatrixXd::Zero(3, 3), o), MS::Invalid_input);
   Eigen::MatrixXd Q = P;
   Q(0, 0) = std::nan("");
@@ -432,6 +453,14 @@ TEST(Generated, PolyhedronInput)
   EXPECT_TRUE(fit->tolerance_met);
 }
 
+// a real mesh of ../shared/data (see MS_REQUIRE_DATA_FILE)
+Mesh read_mesh(const std::string& path)
+{
+  Mesh tm;
+  MS::read_triangle_mesh(path, tm);
+  return tm;
+}
+
 // crack-free complete tessellation: its only boundary edges are those of the surface's own
 // boundary loops, and its Euler characteristic is the input's
 void expect_crack_free_of_the_input_topology(const MS::Manifold_spline_fit<3>& fit)
@@ -450,8 +479,7 @@ class RealMeshFit : public ::testing::TestWithParam<const char*>
 TEST_P(RealMeshFit, FitWithHoles)
 {
   MS_REQUIRE_DATA_FILE(path, GetParam());
-  Mesh input;
-  MS::read_triangle_mesh(path, input);
+  const Mesh input = read_mesh(path);
   const Eigen::MatrixXd P = vertex_positions(input);
   MS::Manifold_spline_fitting_options o;
   o.domain_faces = 2000;
@@ -479,6 +507,57 @@ TEST_P(RealMeshFit, FitWithHoles)
   expect_crack_free_of_the_input_topology(*fit);
 }
 
+// A coarse closed mesh (genus 2, 231 vertices: the domain is the mesh itself, about 3700 control
+// points): with its vertices alone as data most control points were left to the fairness term, and
+// the spline rippled between the vertices (position gap 0.15 of the diagonal along a hole boundary).
+// Points on the input's faces join the data: measured gap 7.8e-4.
+TEST(RealMeshCoarse, DoubleTorusFaceSamplesCloseTheHoleGaps)
+{
+  MS_REQUIRE_DATA_FILE(path, "closed_g2/cgal_double-torus.off");
+  const Mesh input = read_mesh(path);
+  const Eigen::MatrixXd P = vertex_positions(input);
+  MS::Manifold_spline_fitting_options o;
+  const auto fit = MS::fit_manifold_spline<3>(input, P, o);
+  const auto& it = fit->history.back();
+  std::printf("[ measure ] double torus: %zu points per input face, %zu control points, max %.3e, at the face points "
+              "%.3e, hole gap %.3e\n", fit->face_samples_per_face, it.control_points, fit->max_error,
+              fit->face_sample_max_error, it.hole_position_gap_max);
+  EXPECT_GT(fit->face_samples_per_face, 0u);
+  EXPECT_TRUE(fit->tolerance_met);
+  ASSERT_FALSE(fit->patches.empty());
+  for(const auto& p : fit->patches) EXPECT_LE(p->report().position_gap_max / fit->scale, o.tolerance);
+  expect_crack_free_of_the_input_topology(*fit);
+}
+
+// The patches fold where the hole boundary has a sharp corner (a vertex with most of its faces in
+// the hole): every hole is also patched with its notches filled, and the one with the smaller
+// largest normal deviation is kept (both meet the tolerance inside).
+TEST(RealMeshHoles, RoundedHolesLowerTheLargestFold)
+{
+  MS_REQUIRE_DATA_FILE(path, "closed_g0/c3d_horse.off");
+  const Mesh input = read_mesh(path);
+  const Eigen::MatrixXd P = vertex_positions(input);
+  MS::Manifold_spline_fitting_options o;
+  o.domain_faces = 2000;
+  o.max_refinements = 0;
+  double deviation[2], gap[2];
+  std::size_t rounded = 0;
+  for(int on = 0; on < 2; ++on) {
+    o.rounded_hole_candidates = on != 0;
+    const auto fit = MS::fit_manifold_spline<3>(input, P, o);
+    const auto& it = fit->history.back();
+    deviation[on] = it.hole_normal_deviation_max_deg;
+    gap[on] = it.hole_position_gap_max;
+    if(on) rounded = it.rounded_holes;
+    std::printf("[ measure ] horse, rounded holes %s: %zu of %zu holes rounded (%zu faces), largest normal deviation "
+                "%.1f deg, gap %.2e, max error %.3e\n", on ? "on" : "off", it.rounded_holes, it.hole_patches,
+                it.notch_faces, deviation[on], gap[on], fit->max_error);
+    if(on) expect_crack_free_of_the_input_topology(*fit);
+  }
+  EXPECT_GE(rounded, 1u);
+  EXPECT_LT(deviation[1], deviation[0]);
+}
+
 // The capsule (genus 0, 3 boundary loops): its zero sits next to a boundary loop. Without caps
 // (see the bunny below) the hole patch's disk holds ghost faces of the collar that are nearly flat:
 // mean value weights then give the patch degenerate triangles (no valid knot clouds: the fit used to
@@ -487,8 +566,7 @@ TEST_P(RealMeshFit, FitWithHoles)
 TEST(RealMeshOpen, CapsuleHoleNextToTheCollar)
 {
   MS_REQUIRE_DATA_FILE(path, "open/pmp_hole_capsule.off");
-  Mesh input;
-  MS::read_triangle_mesh(path, input);
+  const Mesh input = read_mesh(path);
   const Eigen::MatrixXd P = vertex_positions(input);
   for(bool caps : {false, true}) {
     MS::Manifold_spline_fitting_options o;
@@ -518,8 +596,7 @@ TEST(RealMeshOpen, CapsuleHoleNextToTheCollar)
 TEST(RealMeshOpen, BunnyPatchAroundASmallBoundaryLoop)
 {
   MS_REQUIRE_DATA_FILE(path, "open/c3d_stanford-bunny.off");
-  Mesh input;
-  MS::read_triangle_mesh(path, input);
+  const Mesh input = read_mesh(path);
   const Eigen::MatrixXd P = vertex_positions(input);
   MS::Manifold_spline_fitting_options o;
   o.max_refinements = 0;
@@ -549,8 +626,7 @@ TEST(RealMeshOpen, BunnyPatchAroundASmallBoundaryLoop)
 TEST(RealMeshFemur, ThinHandlesAndZerosNextToThem)
 {
   MS_REQUIRE_DATA_FILE(path, "closed_g2/cgal_femur.off");
-  Mesh input;
-  MS::read_triangle_mesh(path, input);
+  const Mesh input = read_mesh(path);
   const Eigen::MatrixXd P = vertex_positions(input);
   MS::Manifold_spline_fitting_options o;
   o.max_refinements = 0;

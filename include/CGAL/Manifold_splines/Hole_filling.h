@@ -115,12 +115,13 @@ public:
   /// Builds and solves the patch of the hole `hole_faces` of `spline` (whose control points are
   /// already fitted), with `data` the parameters of the data points (those on the faces of the
   /// patch are used) and `values` their values (one row each). `complete` flags the domain triangles where `spline` is used.
+  /// `data_weights` (empty: all 1) weighs the data points in the objective.
   /// Without data on the patch the thin-plate energy alone is minimized.
   /// \throws Numerical_failure if the hole plus its ring is not a disk, no disk embedding with valid
   ///         knot clouds is found (after blending uniform weights in) or the KKT system fails
   Hole_patch(const Spline& spline, const std::vector<Face_index>& hole_faces, const std::vector<char>& complete,
              const std::vector<Surface_parameter<Face_index>>& data, const Eigen::MatrixXd& values,
-             const Hole_filling_options& options = Hole_filling_options())
+             const Hole_filling_options& options = Hole_filling_options(), const std::vector<double>& data_weights = {})
     : spline_(spline), fairness_(options.fairness)
   {
     const Mesh& tm = spline.mesh();
@@ -413,7 +414,7 @@ public:
     Eigen::VectorXd b = Eigen::VectorXd::Zero(N);
     std::vector<typename Patch_spline::Basis_value> row;
     const double data_weight = 1.0;
-    std::size_t used = 0;
+    double used = 0; // total weight of the data term
     auto add_sample = [&](const CGAL::Epick::Point_2& w, const Value& target, double weight) {
       patch_->basis_functions(w, row, 0);
       for(const auto& x : row) {
@@ -435,9 +436,10 @@ public:
       ++data_in_face[std::size_t(f)];
       const bool matched_to_spline = options.spline_samples_per_face > 0 && !in_hole_[std::size_t(f)] && is_complete(f);
       if(matched_to_spline) continue;
-      ++used;
+      const double wi = i < data_weights.size() ? data_weights[i] : data_weight;
+      used += wi;
       if(in_hole_[std::size_t(f)]) ++report_.data_points;
-      add_sample(point_of(data[i]), Value(values.row(Eigen::Index(i)).transpose()), data_weight);
+      add_sample(point_of(data[i]), Value(values.row(Eigen::Index(i)).transpose()), wi);
     }
     if(options.spline_samples_per_face > 0) {
       const int n = options.spline_samples_per_face;
@@ -450,7 +452,7 @@ public:
             const std::array<double, 3> bc{{double(i) / n, double(j) / n, double(n - i - j) / n}};
             add_sample(point_of({f, bc}), spline.evaluate(f, bc, 0).value, weight);
             ++report_.spline_samples;
-            used += std::size_t(std::ceil(weight));
+            used += std::ceil(weight);
           }
       }
     }
@@ -458,7 +460,7 @@ public:
     // without data, the energy alone decides: scale does not matter then
     // E = |A g - P|^2 + fairness * N_used * ||Hess G||^2 over the unit disk: both terms scale like
     // a squared length times the number of data points
-    const double tp_weight = used == 0 ? 1.0 : options.fairness * double(used);
+    const double tp_weight = !(used > 0) ? 1.0 : options.fairness * used;
     for(std::size_t t = 0; t < corners_.size(); ++t) { // the faces of the region and the caps
       const auto& c = corners_[t];
       const double aw = internal::signed_area_2(pts[c[0]], pts[c[1]], pts[c[2]]);

@@ -82,6 +82,22 @@ struct Manifold_spline_fitting_options
   /// at most `handle_refinement_rounds` times; 0 turns it off
   int min_handle_loop_edges = 16;
   int handle_refinement_rounds = 3; ///< see `min_handle_loop_edges`
+  /// a coarse input, with fewer vertices than this many per control point of the initial spline
+  /// (estimated from its domain), leaves most control points to the fairness term, and the spline
+  /// ripples between the vertices (measured on a 231-vertex double torus: gaps of 0.15 of the
+  /// diagonal between spline and hole patch). Points on the input's faces (the interior points of a
+  /// barycentric lattice, values interpolated linearly) then join the data of the fit, as many per
+  /// face as this ratio needs (at most 45). The errors reported and refined on stay those at the
+  /// input's vertices; `Manifold_spline_fit::face_sample_max_error` is the error at these points.
+  /// 0 turns it off
+  double min_data_per_control_point = 1;
+  /// weight of those points in the least squares (the vertices weigh 1)
+  double face_sample_weight = 0.1;
+  /// every hole is also patched with the notches of its boundary filled (faces with two edges on the
+  /// hole, or at a corner where the hole holds more than half of the faces; two passes): the patch
+  /// whose data inside meet the tolerance with the smaller largest normal deviation along the
+  /// boundary is kept (the sharp corners of a hole boundary are where the patches fold)
+  bool rounded_hole_candidates = true;
   /// called with a one-line message at every stage (e.g. to print progress)
   std::function<void(const std::string&)> progress;
 };
@@ -94,9 +110,14 @@ struct Fitting_iteration
   std::size_t hole_control_points = 0;
   double rms_error = 0, max_error = 0;   ///< relative (to the diagonal or the value range), all data points
   double spline_max_error = 0, hole_max_error = 0; ///< relative, split by where the point is evaluated
+  /// relative max error at the points on the input's faces added to the data of a coarse input
+  /// (`Manifold_spline_fitting_options::min_data_per_control_point`; 0 without them)
+  double face_sample_max_error = 0;
   double hole_position_gap_max = 0, hole_normal_deviation_max_deg = 0; ///< relative gap, degrees
   std::vector<double> hole_fairness;     ///< the fairness weight chosen for every hole patch
   std::size_t refined_faces = 0;         ///< faces marked for refinement after this round
+  /// holes patched with their notches filled, and those faces (`rounded_hole_candidates`)
+  std::size_t rounded_holes = 0, notch_faces = 0;
   double seconds = 0;
 };
 
@@ -127,8 +148,14 @@ public:
   /// per domain face: a ghost face of the boundary collar (open surfaces), not part of the surface
   std::vector<char> ghost;
   Boundary_collar_report collar;         ///< the collar of an open surface (0 rings when closed)
-  std::vector<Surface_parameter<Face_index>> parameters; ///< of every data point
+  /// of every data point: the input's vertices (in `vertices(input)` order), then the points on
+  /// its faces added for a coarse input (see `face_samples`)
+  std::vector<Surface_parameter<Face_index>> parameters;
   std::vector<double> errors;            ///< absolute error of every data point
+  std::size_t input_vertices = 0;        ///< data points that are input vertices (the first ones)
+  /// points on every input face added to the data (`Manifold_spline_fitting_options::min_data_per_control_point`)
+  std::size_t face_samples_per_face = 0;
+  double face_sample_max_error = 0;      ///< relative max error at those points (0 without them)
   double scale = 1;                      ///< the diagonal (surfaces) or value range (fields)
   /// rounds of the local refinement repair of the initial domain (`refine_until_zeros_are_valid()`;
   /// 0 when the simplified domain already had valid zeros)
@@ -250,6 +277,48 @@ std::size_t absorb_chart_slivers(const Mesh& tm, Atlas_form<Mesh>& form, double 
 } // namespace internal
 
 namespace internal {
+// the notches of hole `c` (faces where the spline is used, with two edges on the hole or a corner
+// where the hole holds more than half of the faces), two passes, without faces that touch another
+// hole: sharp corners of the hole boundary are where the patches fold
+template <class Fit>
+std::vector<typename Fit::Face_index> hole_notches(const Fit& fit, const std::vector<char>& in_spline, const std::vector<int>& comp, int c)
+{
+  typedef typename Fit::Mesh Mesh;
+  typedef typename Fit::Face_index Face_index;
+  const Mesh& tm = fit.domain;
+  std::vector<char> in(num_faces(tm), 0);
+  for(Face_index f : faces(tm)) in[std::size_t(f)] = comp[std::size_t(f)] == c;
+  auto usable = [&](Face_index g) { return g != Mesh::null_face() && !fit.is_ghost(g); };
+  std::vector<Face_index> out;
+  for(int pass = 0; pass < 2; ++pass) {
+    std::vector<Face_index> join;
+    for(Face_index f : faces(tm)) {
+      if(!in_spline[std::size_t(f)] || in[std::size_t(f)] || fit.is_ghost(f)) continue;
+      int edges_on_hole = 0;
+      bool other_hole = false, corner = false;
+      for(auto h : halfedges_around_face(halfedge(f, tm), tm)) {
+        const Face_index g = face(opposite(h, tm), tm);
+        edges_on_hole += usable(g) && in[std::size_t(g)];
+      }
+      for(auto v : face_corners(f, tm)) {
+        int total = 0, inside = 0;
+        for(Face_index g : faces_around_target(halfedge(v, tm), tm)) {
+          if(!usable(g)) continue;
+          ++total;
+          inside += in[std::size_t(g)];
+          other_hole = other_hole || (!in[std::size_t(g)] && !in_spline[std::size_t(g)]);
+        }
+        corner = corner || 2 * inside > total;
+      }
+      if(!other_hole && (edges_on_hole >= 2 || corner)) join.push_back(f);
+    }
+    if(join.empty()) break;
+    for(Face_index f : join) in[std::size_t(f)] = 1;
+    out.insert(out.end(), join.begin(), join.end());
+  }
+  return out;
+}
+
 inline double seconds_between(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b)
 {
   return std::chrono::duration<double>(b - a).count();
@@ -377,6 +446,14 @@ void fit_round(Manifold_spline_fit<D>& fit, const Eigen::MatrixXd& P, const Mani
   lo.surface_area = surface_area;
   lo.parameter_corrections = o.parameter_corrections;
   lo.tikhonov = o.tikhonov;
+  // the points on the faces of a coarse input weigh less than its vertices: they determine what the
+  // vertices leave open, without trading the vertices for the flat faces
+  std::vector<double> data_weights;
+  if(fit.parameters.size() > fit.input_vertices) {
+    data_weights.assign(fit.parameters.size(), o.face_sample_weight);
+    std::fill(data_weights.begin(), data_weights.begin() + std::ptrdiff_t(fit.input_vertices), 1.0);
+    for(std::size_t k = 0; k < main_ids.size(); ++k) lo.weights.push_back(data_weights[main_ids[k]]);
+  }
   say("fit: " + std::to_string(fit.spline->number_of_control_points()) + " control points, " +
       std::to_string(main_ids.size()) + " data points on the spline");
   const Least_squares_report lsr = fit_spline_least_squares(*fit.spline, ps, Pm, K, surface_triangles, lo);
@@ -415,30 +492,76 @@ void fit_round(Manifold_spline_fit<D>& fit, const Eigen::MatrixXd& P, const Mani
   std::vector<double> weights = o.hole_fairness_choices;
   if(weights.empty()) weights.push_back(o.holes.fairness);
   for(int c = 0; c < ncomp; ++c) {
+    // candidate holes: the component, and (see `rounded_hole_candidates`) the component with the
+    // notches of its boundary filled
+    std::vector<std::vector<Face_index>> candidates{hole_faces[std::size_t(c)]};
+    if(o.rounded_hole_candidates) {
+      std::vector<Face_index> notches = internal::hole_notches(fit, in_spline, comp, c);
+      if(!notches.empty()) {
+        candidates.push_back(hole_faces[std::size_t(c)]);
+        candidates.back().insert(candidates.back().end(), notches.begin(), notches.end());
+      }
+    }
     std::unique_ptr<typename Fit::Patch> chosen;
+    std::size_t chosen_candidate = 0;
     bool chosen_meets = false;
-    for(std::size_t k = 0; k < weights.size(); ++k) {
-      ho.fairness = weights[k];
-      std::unique_ptr<typename Fit::Patch> p;
-      try {
-        p = std::make_unique<typename Fit::Patch>(*fit.spline, hole_faces[std::size_t(c)], fit.complete, fit.parameters, P, ho);
-      } catch(const Numerical_failure&) {
-        if(k + 1 == weights.size() && !chosen) throw;
-        continue;
+    double gap_limit = std::numeric_limits<double>::infinity();
+    for(std::size_t ci = 0; ci < candidates.size(); ++ci) {
+      if(ci == 1 && chosen)
+        gap_limit = (std::max)(1.25 * chosen->report().position_gap_max, 0.1 * o.tolerance * fit.scale);
+      std::vector<char> complete = fit.complete;
+      for(Face_index f : candidates[ci]) {
+        const long t = fit.spline->domain_triangle(f);
+        if(t >= 0) complete[std::size_t(t)] = 0;
       }
-      const auto& r = p->report();
-      const bool meets = r.data_max <= o.tolerance * fit.scale;
-      const bool better =
-        !chosen || (meets && !chosen_meets) ||
-        (meets == chosen_meets && (meets ? r.normal_deviation_mean_deg < chosen->report().normal_deviation_mean_deg
-                                         : r.data_max < chosen->report().data_max));
-      if(better) {
-        chosen = std::move(p);
-        chosen_meets = meets;
+      for(std::size_t k = 0; k < weights.size(); ++k) {
+        ho.fairness = weights[k];
+        std::unique_ptr<typename Fit::Patch> p;
+        try {
+          p = std::make_unique<typename Fit::Patch>(*fit.spline, candidates[ci], complete, fit.parameters, P, ho, data_weights);
+        } catch(const Numerical_failure&) {
+          if(ci + 1 == candidates.size() && k + 1 == weights.size() && !chosen) throw;
+          continue;
+        }
+        const auto& r = p->report();
+        const bool meets = r.data_max <= o.tolerance * fit.scale;
+        // a rounded hole only where its largest position gap stays about that of the hole itself
+        // (measured on the head: a rounded hole with the smaller fold and the smaller data error but
+        // a gap of 1.7e-2 of the diagonal, against 3.6e-4)
+        if(ci > 0 && r.position_gap_max > gap_limit) continue;
+        // among the patches that meet the tolerance inside: the same hole by the mean normal
+        // deviation along its boundary, another candidate hole by the largest deviation (a fold)
+        bool better = !chosen || (meets && !chosen_meets);
+        if(!better && meets == chosen_meets) {
+          const auto& q = chosen->report();
+          if(!meets) better = r.data_max < q.data_max;
+          else if(ci == chosen_candidate) better = r.normal_deviation_mean_deg < q.normal_deviation_mean_deg;
+          else better = r.normal_deviation_max_deg < q.normal_deviation_max_deg;
+        }
+        if(better) {
+          chosen = std::move(p);
+          chosen_meets = meets;
+          chosen_candidate = ci;
+        }
       }
+    }
+    if(chosen_candidate > 0) { // the notches join the hole: the patch is used there
+      for(std::size_t j = hole_faces[std::size_t(c)].size(); j < candidates[chosen_candidate].size(); ++j) {
+        const Face_index f = candidates[chosen_candidate][j];
+        fit.complete[std::size_t(fit.spline->domain_triangle(f))] = 0;
+        in_spline[std::size_t(f)] = 0;
+        comp[std::size_t(f)] = c;
+      }
+      it.rounded_holes += 1;
+      it.notch_faces += candidates[chosen_candidate].size() - hole_faces[std::size_t(c)].size();
     }
     it.hole_fairness.push_back(chosen->fairness());
     fit.patches.push_back(std::move(chosen));
+  }
+  for(auto& ids : hole_ids) ids.clear();
+  for(std::size_t i = 0; i < fit.parameters.size(); ++i) {
+    const int c = comp[std::size_t(fit.parameters[i].first)];
+    if(c >= 0) hole_ids[std::size_t(c)].push_back(i);
   }
   stage("hole_filling");
   // errors at all data points against the complete surface
@@ -448,7 +571,7 @@ void fit_round(Manifold_spline_fit<D>& fit, const Eigen::MatrixXd& P, const Mani
   for(std::size_t k = 0; k < main_ids.size(); ++k) {
     if(!in_spline[std::size_t(ps[k].first)]) continue; // measured on the patch below
     fit.errors[main_ids[k]] = lsr.errors[k];
-    mxs = (std::max)(mxs, lsr.errors[k]);
+    if(main_ids[k] < fit.input_vertices) mxs = (std::max)(mxs, lsr.errors[k]);
   }
   for(int c = 0; c < ncomp; ++c)
     for(std::size_t i : hole_ids[std::size_t(c)]) {
@@ -456,14 +579,22 @@ void fit_round(Manifold_spline_fit<D>& fit, const Eigen::MatrixXd& P, const Mani
       const double e = (fit.patches[std::size_t(c)]->evaluate(s.first, s.second, 0).value -
                         typename Fit::Value(P.row(Eigen::Index(i)).transpose())).norm();
       fit.errors[i] = e;
-      mxh = (std::max)(mxh, e);
+      if(i < fit.input_vertices) mxh = (std::max)(mxh, e);
     }
-  for(double e : fit.errors) {
+  // the reported errors are those at the input's vertices; the points on its faces apart
+  double mx_samples = 0;
+  for(std::size_t i = 0; i < fit.errors.size(); ++i) {
+    const double e = fit.errors[i];
+    if(i >= fit.input_vertices) {
+      mx_samples = (std::max)(mx_samples, e);
+      continue;
+    }
     sq += e * e;
     mx = (std::max)(mx, e);
   }
+  it.face_sample_max_error = fit.face_sample_max_error = mx_samples / fit.scale;
   stage("errors");
-  fit.rms_error = std::sqrt(sq / double(fit.errors.size())) / fit.scale;
+  fit.rms_error = std::sqrt(sq / double(fit.input_vertices)) / fit.scale;
   fit.max_error = mx / fit.scale;
   it.domain_faces = nf;
   it.domain_triangles = fit.spline->number_of_triangles();
@@ -549,6 +680,11 @@ std::unique_ptr<Manifold_spline_fit<D>> fit_manifold_spline_attempt(const FaceGr
   if(!(o.min_chart_angle_sine >= 0 && o.min_chart_angle_sine < 1))
     throw Invalid_input("fit_manifold_spline: min_chart_angle_sine must be in [0, 1) (got " +
                         std::to_string(o.min_chart_angle_sine) + ")");
+  if(!(o.face_sample_weight > 0) || !std::isfinite(o.face_sample_weight))
+    throw Invalid_input("fit_manifold_spline: face_sample_weight must be > 0 (got " + std::to_string(o.face_sample_weight) + ")");
+  if(!(o.min_data_per_control_point >= 0) || !std::isfinite(o.min_data_per_control_point))
+    throw Invalid_input("fit_manifold_spline: min_data_per_control_point must be >= 0 (got " +
+                        std::to_string(o.min_data_per_control_point) + ")");
   if(o.holes.spline_samples_per_face < 0)
     throw Invalid_input("fit_manifold_spline: holes.spline_samples_per_face must be >= 0 (got " +
                         std::to_string(o.holes.spline_samples_per_face) + ")");
@@ -643,6 +779,48 @@ std::unique_ptr<Manifold_spline_fit<D>> fit_manifold_spline_attempt(const FaceGr
   }
   fit->ghost.resize(num_faces(fit->domain), 0);
   stage("one_form");
+  // a coarse input: points on its faces join the data (see `min_data_per_control_point`)
+  fit->input_vertices = points.size();
+  Eigen::MatrixXd sampled_values;
+  const Eigen::MatrixXd* values = &P;
+  {
+    const double needed = o.min_data_per_control_point *
+                          double(internal::estimated_control_points(num_vertices(fit->domain), num_edges(fit->domain),
+                                                                    num_faces(fit->domain), o.degree, o.layout));
+    const std::size_t nfi = std::size_t(num_faces(input));
+    if(double(points.size()) < needed && nfi > 0) {
+      // the interior points of the lattice of step 1/n on every face: (n-1)(n-2)/2 of them
+      int n = 3;
+      while(n < 11 && double(points.size()) + double(nfi) * double((n - 1) * (n - 2) / 2) < needed) ++n;
+      const std::size_t per_face = std::size_t((n - 1) * (n - 2) / 2);
+      fit->face_samples_per_face = per_face;
+      auto row_of = get(CGAL::dynamic_vertex_property_t<std::size_t>(), input);
+      std::size_t r = 0;
+      for(auto v : vertices(input)) put(row_of, v, r++);
+      sampled_values.resize(P.rows() + Eigen::Index(nfi * per_face), D);
+      sampled_values.topRows(P.rows()) = P;
+      Eigen::Index row = P.rows();
+      for(auto f : faces(input)) {
+        std::array<std::size_t, 3> c;
+        int m = 0;
+        for(auto v : CGAL::vertices_around_face(halfedge(f, input), input)) {
+          if(m < 3) c[std::size_t(m)] = get(row_of, v);
+          ++m;
+        }
+        if(m != 3) throw Invalid_input("fit_manifold_spline: a face of the input has " + std::to_string(m) + " vertices, not 3");
+        for(int i = 1; i < n; ++i)
+          for(int j = 1; i + j < n; ++j) {
+            const double a = double(i) / n, b = double(j) / n, g = 1.0 - a - b;
+            points.emplace_back(CGAL::ORIGIN + (a * (points[c[0]] - CGAL::ORIGIN) + b * (points[c[1]] - CGAL::ORIGIN) +
+                                                g * (points[c[2]] - CGAL::ORIGIN)));
+            sampled_values.row(row++) = a * P.row(Eigen::Index(c[0])) + b * P.row(Eigen::Index(c[1])) + g * P.row(Eigen::Index(c[2]));
+          }
+      }
+      values = &sampled_values;
+      say("data: " + std::to_string(fit->input_vertices) + " vertices for about " + std::to_string(std::size_t(needed / o.min_data_per_control_point)) +
+          " control points; " + std::to_string(per_face) + " points on every input face join them");
+    }
+  }
   {
     typedef CGAL::AABB_face_graph_triangle_primitive<Mesh> Primitive;
     typedef CGAL::AABB_tree<CGAL::AABB_traits<CGAL::Epick, Primitive>> Tree;
@@ -676,7 +854,7 @@ std::unique_ptr<Manifold_spline_fit<D>> fit_manifold_spline_attempt(const FaceGr
     Fitting_iteration it;
     const auto tr = std::chrono::steady_clock::now();
     try {
-      internal::fit_round<D>(*fit, P, o, area, it, timings);
+      internal::fit_round<D>(*fit, *values, o, area, it, timings);
     } catch(const Numerical_failure& e) {
       // a refined domain whose holes or atlas fail: keep the best complete round so far
       if(!best) throw;
@@ -694,7 +872,7 @@ std::unique_ptr<Manifold_spline_fit<D>> fit_manifold_spline_attempt(const FaceGr
     // (and the largest error on every face, which decides what to refine when the budget is short)
     std::vector<char> marked(num_faces(fit->domain), 0);
     std::vector<double> worst(num_faces(fit->domain), 0);
-    for(std::size_t i = 0; i < fit->errors.size(); ++i) {
+    for(std::size_t i = 0; i < fit->input_vertices; ++i) {
       const std::size_t f = std::size_t(fit->parameters[i].first);
       if(fit->errors[i] > o.tolerance * fit->scale) marked[f] = 1;
       worst[f] = (std::max)(worst[f], fit->errors[i]);
@@ -709,6 +887,8 @@ std::unique_ptr<Manifold_spline_fit<D>> fit_manifold_spline_attempt(const FaceGr
       next->domain = fit->domain;
       next->form = fit->form;
       next->parameters = fit->parameters;
+      next->input_vertices = fit->input_vertices;
+      next->face_samples_per_face = fit->face_samples_per_face;
       next->scale = fit->scale;
       next->domain_refinement_rounds = fit->domain_refinement_rounds;
       next->handle_refinement_rounds = fit->handle_refinement_rounds;

@@ -148,6 +148,8 @@ struct Least_squares_options
   double tikhonov = 1e-10;
   /// steps of iterative refinement of each solve (residual of the normal equations, same factorization)
   int refinement_steps = 3;
+  /// weight of every sample in the data term (empty: all 1); \f$N\f$ of the objective is then their sum
+  std::vector<double> weights;
 };
 
 /// \ingroup PkgManifoldSplinesRef
@@ -261,6 +263,15 @@ Least_squares_report fit_spline_least_squares(Spline& spline,
                         " data for " + std::to_string(samples.size()) + " samples of dimension " + std::to_string(d));
   if(!(options.fairness >= 0)) throw Invalid_input("fit_spline_least_squares: the fairness weight must be >= 0");
   if(samples.empty()) throw Invalid_input("fit_spline_least_squares: no samples");
+  if(!options.weights.empty() && options.weights.size() != samples.size())
+    throw Invalid_input("fit_spline_least_squares: " + std::to_string(options.weights.size()) + " weights for " +
+                        std::to_string(samples.size()) + " samples");
+  Eigen::VectorXd w = Eigen::VectorXd::Ones(Eigen::Index(samples.size()));
+  for(std::size_t i = 0; i < options.weights.size(); ++i) {
+    if(!(options.weights[i] >= 0) || !std::isfinite(options.weights[i]))
+      throw Invalid_input("fit_spline_least_squares: weight " + std::to_string(i) + " is negative or not finite");
+    w(Eigen::Index(i)) = options.weights[i];
+  }
   const Eigen::Index n = Eigen::Index(spline.number_of_control_points());
   Least_squares_report r;
   Eigen::MatrixXd C(n, d);
@@ -279,20 +290,21 @@ Least_squares_report fit_spline_least_squares(Spline& spline,
     const Evaluation_stencils st(spline, samples, derivatives);
     const Evaluation_stencils::Matrix& B = st.values();
     r.weights_per_sample = st.weights_per_sample();
-    Eigen::SparseMatrix<double> M = Eigen::SparseMatrix<double>(B.transpose()) * B;
+    const Eigen::SparseMatrix<double> BtW = Eigen::SparseMatrix<double>(B.transpose()) * w.asDiagonal();
+    Eigen::SparseMatrix<double> M = BtW * B;
     // the Tikhonov weight is relative to the data term only: relative to the whole matrix, a large
     // fairness weight would make it large enough to bias the data fit (an affine function, which
     // has no bending energy, would no longer be reproduced)
     double mean_diag = 0;
     for(Eigen::Index i = 0; i < n; ++i) mean_diag += M.coeff(i, i);
     mean_diag /= double((std::max)(Eigen::Index(1), n));
-    const double lambda = options.fairness * double(samples.size()) * options.surface_area;
+    const double lambda = options.fairness * w.sum() * options.surface_area;
     if(lambda > 0) M += lambda * K;
     const double mu = options.tikhonov * (mean_diag > 0 ? mean_diag : 1.0);
     Eigen::SparseMatrix<double> I(n, n);
     I.setIdentity();
     M += mu * I;
-    const Eigen::MatrixXd rhs = Eigen::SparseMatrix<double>(B.transpose()) * P + mu * C;
+    const Eigen::MatrixXd rhs = BtW * P + mu * C;
     Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(M);
     if(solver.info() != Eigen::Success)
       throw Numerical_failure("fit_spline_least_squares: the normal equations could not be factored");
