@@ -149,7 +149,7 @@ public:
   std::vector<char> ghost;
   Boundary_collar_report collar;         ///< the collar of an open surface (0 rings when closed)
   /// of every data point: the input's vertices (in `vertices(input)` order), then the points on
-  /// its faces added for a coarse input (see `face_samples`)
+  /// its faces added for a coarse input (see `face_samples_per_face`)
   std::vector<Surface_parameter<Face_index>> parameters;
   std::vector<double> errors;            ///< absolute error of every data point
   std::size_t input_vertices = 0;        ///< data points that are input vertices (the first ones)
@@ -319,6 +319,39 @@ std::vector<typename Fit::Face_index> hole_notches(const Fit& fit, const std::ve
   return out;
 }
 
+// appends the interior points of the barycentric lattice of step 1/n of every face of `input` to
+// `points` (the vertex positions, in `vertices(input)` order) and writes to `values` the rows of
+// `P` followed by their linear interpolation at those points; returns the points per face
+template <class FaceGraph, class Point>
+std::size_t append_face_samples(const FaceGraph& input, const Eigen::MatrixXd& P, int n, std::vector<Point>& points,
+                                Eigen::MatrixXd& values)
+{
+  const std::size_t per_face = std::size_t((n - 1) * (n - 2) / 2);
+  auto row_of = get(CGAL::dynamic_vertex_property_t<std::size_t>(), input);
+  std::size_t r = 0;
+  for(auto v : vertices(input)) put(row_of, v, r++);
+  values.resize(P.rows() + Eigen::Index(std::size_t(num_faces(input)) * per_face), P.cols());
+  values.topRows(P.rows()) = P;
+  Eigen::Index row = P.rows();
+  for(auto f : faces(input)) {
+    std::array<std::size_t, 3> c;
+    int m = 0;
+    for(auto v : CGAL::vertices_around_face(halfedge(f, input), input)) {
+      if(m < 3) c[std::size_t(m)] = get(row_of, v);
+      ++m;
+    }
+    if(m != 3) throw Invalid_input("fit_manifold_spline: a face of the input has " + std::to_string(m) + " vertices, not 3");
+    for(int i = 1; i < n; ++i)
+      for(int j = 1; i + j < n; ++j) {
+        const double a = double(i) / n, b = double(j) / n, g = 1.0 - a - b;
+        points.emplace_back(CGAL::ORIGIN + (a * (points[c[0]] - CGAL::ORIGIN) + b * (points[c[1]] - CGAL::ORIGIN) +
+                                            g * (points[c[2]] - CGAL::ORIGIN)));
+        values.row(row++) = a * P.row(Eigen::Index(c[0])) + b * P.row(Eigen::Index(c[1])) + g * P.row(Eigen::Index(c[2]));
+      }
+  }
+  return per_face;
+}
+
 inline double seconds_between(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b)
 {
   return std::chrono::duration<double>(b - a).count();
@@ -478,11 +511,6 @@ void fit_round(Manifold_spline_fit<D>& fit, const Eigen::MatrixXd& P, const Mani
   std::vector<std::vector<Face_index>> hole_faces((std::size_t(ncomp)));
   for(Face_index f : faces(fit.domain))
     if(comp[std::size_t(f)] >= 0) hole_faces[std::size_t(comp[std::size_t(f)])].push_back(f);
-  std::vector<std::vector<std::size_t>> hole_ids((std::size_t(ncomp)));
-  for(std::size_t i = 0; i < fit.parameters.size(); ++i) {
-    const int c = comp[std::size_t(fit.parameters[i].first)];
-    if(c >= 0) hole_ids[std::size_t(c)].push_back(i);
-  }
   Hole_filling_options ho = o.holes;
   ho.seed = o.seed;
   // per hole, the fairness weight among `hole_fairness_choices` whose patch meets the tolerance at
@@ -558,7 +586,8 @@ void fit_round(Manifold_spline_fit<D>& fit, const Eigen::MatrixXd& P, const Mani
     it.hole_fairness.push_back(chosen->fairness());
     fit.patches.push_back(std::move(chosen));
   }
-  for(auto& ids : hole_ids) ids.clear();
+  // the data points of every hole, notches included
+  std::vector<std::vector<std::size_t>> hole_ids((std::size_t(ncomp)));
   for(std::size_t i = 0; i < fit.parameters.size(); ++i) {
     const int c = comp[std::size_t(fit.parameters[i].first)];
     if(c >= 0) hole_ids[std::size_t(c)].push_back(i);
@@ -784,41 +813,18 @@ std::unique_ptr<Manifold_spline_fit<D>> fit_manifold_spline_attempt(const FaceGr
   Eigen::MatrixXd sampled_values;
   const Eigen::MatrixXd* values = &P;
   {
-    const double needed = o.min_data_per_control_point *
-                          double(internal::estimated_control_points(num_vertices(fit->domain), num_edges(fit->domain),
-                                                                    num_faces(fit->domain), o.degree, o.layout));
+    const double cps = double(internal::estimated_control_points(num_vertices(fit->domain), num_edges(fit->domain),
+                                                                 num_faces(fit->domain), o.degree, o.layout));
     const std::size_t nfi = std::size_t(num_faces(input));
+    const double needed = o.min_data_per_control_point * cps;
     if(double(points.size()) < needed && nfi > 0) {
       // the interior points of the lattice of step 1/n on every face: (n-1)(n-2)/2 of them
       int n = 3;
       while(n < 11 && double(points.size()) + double(nfi) * double((n - 1) * (n - 2) / 2) < needed) ++n;
-      const std::size_t per_face = std::size_t((n - 1) * (n - 2) / 2);
-      fit->face_samples_per_face = per_face;
-      auto row_of = get(CGAL::dynamic_vertex_property_t<std::size_t>(), input);
-      std::size_t r = 0;
-      for(auto v : vertices(input)) put(row_of, v, r++);
-      sampled_values.resize(P.rows() + Eigen::Index(nfi * per_face), D);
-      sampled_values.topRows(P.rows()) = P;
-      Eigen::Index row = P.rows();
-      for(auto f : faces(input)) {
-        std::array<std::size_t, 3> c;
-        int m = 0;
-        for(auto v : CGAL::vertices_around_face(halfedge(f, input), input)) {
-          if(m < 3) c[std::size_t(m)] = get(row_of, v);
-          ++m;
-        }
-        if(m != 3) throw Invalid_input("fit_manifold_spline: a face of the input has " + std::to_string(m) + " vertices, not 3");
-        for(int i = 1; i < n; ++i)
-          for(int j = 1; i + j < n; ++j) {
-            const double a = double(i) / n, b = double(j) / n, g = 1.0 - a - b;
-            points.emplace_back(CGAL::ORIGIN + (a * (points[c[0]] - CGAL::ORIGIN) + b * (points[c[1]] - CGAL::ORIGIN) +
-                                                g * (points[c[2]] - CGAL::ORIGIN)));
-            sampled_values.row(row++) = a * P.row(Eigen::Index(c[0])) + b * P.row(Eigen::Index(c[1])) + g * P.row(Eigen::Index(c[2]));
-          }
-      }
+      fit->face_samples_per_face = internal::append_face_samples(input, P, n, points, sampled_values);
       values = &sampled_values;
-      say("data: " + std::to_string(fit->input_vertices) + " vertices for about " + std::to_string(std::size_t(needed / o.min_data_per_control_point)) +
-          " control points; " + std::to_string(per_face) + " points on every input face join them");
+      say("data: " + std::to_string(fit->input_vertices) + " vertices for about " + std::to_string(std::size_t(cps)) +
+          " control points; " + std::to_string(fit->face_samples_per_face) + " points on every input face join them");
     }
   }
   {
