@@ -1,4 +1,4 @@
-// Shared plumbing of the command-line tool: exit codes, atomic outputs, JSON files, progress.
+// Shared plumbing of the command-line tool: exit codes, option checks, progress.
 #ifndef MANIFOLD_SPLINES_TOOL_SUPPORT_H
 #define MANIFOLD_SPLINES_TOOL_SUPPORT_H
 
@@ -6,17 +6,28 @@
 
 #include <nlohmann/json.hpp>
 
+#include "Safe_outputs.h"
+
+#include <CLI/CLI.hpp>
+
 #include <chrono>
-#include <filesystem>
-#include <fstream>
+#include <cmath>
+#include <cstdlib>
 #include <iostream>
-#include <random>
+#include <sstream>
 #include <string>
 
 namespace ms_tool {
 
 /// exit codes, documented in --help
-enum Exit_code { success = 0, invalid_input = 1, tolerance_not_met = 2, internal_failure = 3 };
+enum Exit_code
+{
+  success = 0,
+  invalid_input = 1,
+  tolerance_not_met = 2,  ///< outputs written, the report says by how much
+  unsupported_input = 2,  ///< a valid input the method cannot handle yet; nothing written
+  internal_failure = 3
+};
 
 /// Stops a stage clock and records it in a JSON object of timings.
 class Stage_timer
@@ -41,62 +52,56 @@ private:
   clock::time_point start_, stage_;
 };
 
-/// All-or-nothing output folder: files go to a hidden temporary sibling of `target`, which is
-/// renamed to `target` by `commit()`; if the command fails before, the temporary folder is removed
-/// and `target` is untouched.
-class Atomic_output_dir
+/// A CLI11 check: a finite number (no trailing text) in [lo, hi]; NaN and infinities are refused.
+inline CLI::Validator finite_in(double lo, double hi)
 {
-public:
-  explicit Atomic_output_dir(const std::string& target) : target_(target)
-  {
-    if(target_.empty()) return;
-    namespace fs = std::filesystem;
-    const fs::path t = fs::absolute(target_);
-    if(fs::exists(t) && !fs::is_directory(t))
-      throw CGAL::Manifold_splines::Invalid_input("--output '" + target_ + "' exists and is not a folder");
-    std::random_device rd;
-    tmp_ = t.parent_path() / ("." + t.filename().string() + ".tmp-" + std::to_string(rd()));
-    fs::create_directories(tmp_);
-  }
-  ~Atomic_output_dir()
-  {
-    std::error_code ec;
-    if(!tmp_.empty() && !committed_) std::filesystem::remove_all(tmp_, ec);
-  }
-  bool enabled() const { return !target_.empty(); }
-  /// path of `name` inside the (temporary) folder
-  std::string file(const std::string& name) const { return (tmp_ / name).string(); }
-  /// moves the finished folder into place, replacing a previous one
-  void commit()
-  {
-    if(target_.empty()) return;
-    namespace fs = std::filesystem;
-    const fs::path t = fs::absolute(target_);
-    if(fs::exists(t)) fs::remove_all(t);
-    fs::rename(tmp_, t);
-    committed_ = true;
-  }
+  std::ostringstream range;
+  range << "[" << lo << ", " << hi << "]";
+  return CLI::Validator(
+    [lo, hi, r = range.str()](std::string& s) -> std::string {
+      const char* b = s.c_str();
+      char* e = nullptr;
+      const long double v = std::strtold(b, &e);
+      if(e == b || *e != '\0') return "'" + s + "' is not a number";
+      if(!std::isfinite(v)) return "'" + s + "' is not a finite number";
+      if(v < lo || v > hi) return "'" + s + "' is outside " + r;
+      return std::string();
+    },
+    "FLOAT in " + range.str());
+}
 
-private:
-  std::string target_;
-  std::filesystem::path tmp_;
-  bool committed_ = false;
-};
-
-/// writes a JSON document atomically (temporary file, then rename)
-inline void write_json_atomically(const std::string& filename, const nlohmann::json& j)
+/// A CLI11 check: a whole number (digits only, no sign or trailing text) in [lo, hi].
+inline CLI::Validator integer_in(unsigned long long lo, unsigned long long hi)
 {
-  namespace fs = std::filesystem;
-  const fs::path target = fs::absolute(filename);
-  if(!target.parent_path().empty()) fs::create_directories(target.parent_path());
-  const fs::path tmp = target.parent_path() / ("." + target.filename().string() + ".tmp");
-  {
-    std::ofstream os(tmp);
-    if(!os) throw CGAL::Manifold_splines::Error("cannot write '" + filename + "'");
-    os << j.dump(2) << "\n";
-    if(!os) throw CGAL::Manifold_splines::Error("writing '" + filename + "' failed");
-  }
-  fs::rename(tmp, target);
+  const std::string r = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  return CLI::Validator(
+    [lo, hi, r](std::string& s) -> std::string {
+      if(s.empty() || s.size() > 19 || s.find_first_not_of("0123456789") != std::string::npos)
+        return "'" + s + "' is not a whole number >= 0";
+      const unsigned long long v = std::stoull(s);
+      if(v < lo || v > hi) return "'" + s + "' is outside " + r;
+      return std::string();
+    },
+    "UINT in " + r);
+}
+
+/// The output options shared by every command: --output, --json and --overwrite.
+inline void add_output_options(CLI::App* c, std::string& output, std::string& json, bool& overwrite)
+{
+  c->add_option("--output", output,
+                "output folder, written all or nothing; an existing folder must be empty or a previous output of "
+                "this tool (see --overwrite)");
+  c->add_option("--json", json, "write a JSON report to this file");
+  c->add_flag("--overwrite", overwrite,
+              "write the outputs into an existing --output folder that holds other files (those are kept)");
+}
+
+/// Prints the validation warnings and repairs on stderr (the JSON report lists them too).
+template <class Report>
+void print_warnings(const Report& vr)
+{
+  for(const auto& w : vr.issues) std::cerr << "  warning: " << w.message << "\n";
+  for(const auto& r : vr.repairs) std::cerr << "  repair: " << r << "\n";
 }
 
 } // namespace ms_tool

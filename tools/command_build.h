@@ -30,6 +30,7 @@ struct Build_options
   std::uint64_t seed = 1;
   std::string output;
   std::string json;
+  bool overwrite = false;
 };
 
 inline int run_build(const Build_options& o)
@@ -37,15 +38,20 @@ inline int run_build(const Build_options& o)
   namespace MS = CGAL::Manifold_splines;
   typedef CGAL::Epick K;
   typedef CGAL::Surface_mesh<K::Point_3> Mesh;
+  Run_outputs out({"build", o.output, o.json, o.overwrite, {o.input}}); // checked before any work
   nlohmann::json report, timings;
   Stage_timer timer(timings);
-  Atomic_output_dir out(o.output); // nothing is written to the target unless everything succeeds
 
   Mesh input;
   const MS::Mesh_validation_report vr = MS::read_triangle_mesh(o.input, input);
+  print_warnings(vr);
   timer.stage("read_validate");
   Mesh domain;
   MS::make_spline_domain(input, o.domain_faces, domain);
+  // bounded memory: refuse before the spline when its tessellation would be too large
+  MS::require_tessellation_size(num_faces(domain), o.density,
+                                "build: --density " + std::to_string(o.density) + " with --domain-faces " +
+                                  std::to_string(o.domain_faces) + " (lower one of them)");
   timer.stage("domain");
   const MS::Atlas_form<Mesh> form = MS::compute_atlas_form(domain);
   timer.stage("one_form");
@@ -158,8 +164,7 @@ inline int run_build(const Build_options& o)
   if(chart_independence > 1e-10)
     throw CGAL::Manifold_splines::Numerical_failure("chart independence self-check failed: " +
                                                     std::to_string(chart_independence));
-  out.commit();
-  if(!o.json.empty()) write_json_atomically(o.json, report);
+  out.commit(report);
   std::cout << "build: genus " << form.genus << ", " << form.boundary_loops << " boundary loops (" << form.route
             << " form), " << form.zero_positions.size() << " singular points; domain " << spline.number_of_triangles()
             << " triangles, " << atlas->number_of_charts() << " charts; degree " << o.degree << ", "
@@ -177,18 +182,18 @@ inline void register_build_command(CLI::App& app, std::function<int()>& action)
                                             "1-form and zeros, affine atlas, spline fitted to the domain geometry; writes "
                                             "DIR/spline.msp, DIR/surface.ply, DIR/control_net.ply, DIR/singular_points.ply");
   c->add_option("input", o->input, "input mesh (OFF, OBJ, PLY, STL)")->required();
-  c->add_option("--degree", o->degree, "spline degree")->check(CLI::Range(1, 5));
+  c->add_option("--degree", o->degree, "spline degree")->check(integer_in(1, 5));
   c->add_option("--domain-faces", o->domain_faces,
-                "faces of the spline domain (topology-preserving simplification; 0 keeps the input)");
+                "faces of the spline domain (topology-preserving simplification; 0 keeps the input)")
+    ->check(integer_in(0, 1000000));
   c->add_option("--layout", o->layout,
                 "control points: 'shared' (the paper's control net: one per vertex, n-1 per edge, ...; default: half the "
                 "unknowns of the full set with the same reproduction and smoothness) or 'full' (one per triangle and "
                 "multi-index)")
     ->check(CLI::IsMember({"shared", "full"}));
-  c->add_option("--density", o->density, "tessellation subdivisions per domain edge")->check(CLI::Range(1, 64));
-  c->add_option("--seed", o->seed, "seed of the knot clouds");
-  c->add_option("--output", o->output, "output folder (written all or nothing)");
-  c->add_option("--json", o->json, "write a JSON report to this file");
+  c->add_option("--density", o->density, "tessellation subdivisions per domain edge")->check(integer_in(1, 64));
+  c->add_option("--seed", o->seed, "seed of the knot clouds")->check(integer_in(0, 18446744073709551615ull));
+  add_output_options(c, o->output, o->json, o->overwrite);
   c->callback([o, &action] { action = [o] { return run_build(*o); }; });
 }
 

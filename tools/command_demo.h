@@ -26,6 +26,7 @@ struct Demo_options
   std::uint64_t seed = 1;
   std::string output = "demo_output";
   std::string json;
+  bool overwrite = false;
 };
 
 /// A jittered regular triangulation of the unit square (interior vertices moved by up to 20 %
@@ -50,6 +51,26 @@ inline void demo_domain(int res, std::uint64_t seed, std::vector<CGAL::Epick::Po
     }
 }
 
+/// Refuses, before any work, a combination of options whose spline space and tessellation would take
+/// more than 512 MiB: the spline space takes about 1.2, 1.7, 2.6, 4.1, 5.1 KB per domain triangle for
+/// degrees 1 to 5 (peak RSS measured at resolutions 50 and 100), the tessellation about 100 bytes per
+/// triangle (3.3 million triangles: 347 MB).
+inline void require_demo_memory(const Demo_options& o)
+{
+  static const double kb_per_triangle[] = {1.2, 1.7, 2.6, 4.1, 5.1};
+  const double limit = 512.0 * 1024 * 1024;
+  const double domain = 2.0 * (o.resolution + 2) * (o.resolution + 2), shown = 2.0 * o.resolution * o.resolution;
+  const double spline = domain * 1024 * kb_per_triangle[(std::min)((std::max)(o.degree, 1), 5) - 1];
+  const double tessellation = shown * o.density * o.density * 100;
+  if(spline + tessellation > limit)
+    throw CGAL::Manifold_splines::Invalid_input(
+      "planar-demo: --resolution " + std::to_string(o.resolution) + ", --degree " + std::to_string(o.degree) +
+      " and --density " + std::to_string(o.density) + " need about " + std::to_string(int((spline + tessellation) / 1048576)) +
+      " MiB (spline space " + std::to_string(int(spline / 1048576)) + " MiB for " + std::to_string(std::size_t(domain)) +
+      " triangles, tessellation " + std::to_string(int(tessellation / 1048576)) + " MiB), above the limit of 512 MiB; "
+      "lower --resolution or --density");
+}
+
 inline int run_demo(const Demo_options& o)
 {
   typedef CGAL::Epick K;
@@ -57,10 +78,16 @@ inline int run_demo(const Demo_options& o)
   nlohmann::json report, timings;
   Stage_timer timer(timings);
   if(o.resolution < 1 || o.resolution > 400) throw CGAL::Manifold_splines::Invalid_input("--resolution must be in [1, 400]");
-  Atomic_output_dir out(o.output);
+  Run_outputs out({"planar-demo", o.output, o.json, o.overwrite, {}});
 
   std::vector<K::Point_2> V;
   std::vector<Spline::Triangle> T;
+  // bounded memory: the shown region has 2 r^2 triangles, each tessellated into density^2
+  CGAL::Manifold_splines::require_tessellation_size(
+    2 * std::size_t(o.resolution) * std::size_t(o.resolution), o.density,
+    "planar-demo: --resolution " + std::to_string(o.resolution) + " with --density " + std::to_string(o.density) +
+      " (lower one of them)");
+  require_demo_memory(o);
   demo_domain(o.resolution + 2, o.seed, V, T); // one extra ring of triangles around the shown region
   CGAL::Manifold_splines::Knot_cloud_options ko;
   ko.seed = o.seed;
@@ -149,9 +176,8 @@ inline int run_demo(const Demo_options& o)
   if(out.enabled()) report["outputs"] = {"tessellation.ply", "knots.ply"};
 
   if(max_xy_error > 1e-10)
-    throw CGAL::Manifold_splines::Numerical_failure("linear precision self-check failed: error " + std::to_string(max_xy_error) + " (tolerance 1e-10)");
-  out.commit();
-  if(!o.json.empty()) write_json_atomically(o.json, report);
+    throw CGAL::Manifold_splines::Numerical_failure("linear precision self-check failed: error " + [&] { std::ostringstream s; s.precision(3); s << std::scientific << max_xy_error; return s.str(); }() + " (tolerance 1e-10)");
+  out.commit(report);
   std::cout << "demo: degree " << o.degree << " triangular B-spline over " << T.size() << " triangles, "
             << spline.number_of_basis_functions() << " basis functions; tessellation " << mesh.points.size()
             << " vertices / " << mesh.faces.size() << " triangles (" << 100.0 * double(in_omega) / double(ts.samples.size())
@@ -165,12 +191,11 @@ inline void register_demo_command(CLI::App& app, std::function<int()>& action)
   auto o = std::make_shared<Demo_options>();
   CLI::App* c = app.add_subcommand("planar-demo", "Planar triangular B-spline (DMS) surface over a generated triangulation, "
                                            "tessellated; writes DIR/tessellation.ply and DIR/knots.ply");
-  c->add_option("--degree", o->degree, "spline degree")->check(CLI::Range(1, 5));
-  c->add_option("--resolution", o->resolution, "grid resolution of the shown region (2 r^2 triangles, plus a ring)")->check(CLI::Range(1, 400));
-  c->add_option("--density", o->density, "tessellation subdivisions per domain edge")->check(CLI::Range(1, 256));
-  c->add_option("--seed", o->seed, "seed of the domain jitter and the knot clouds");
-  c->add_option("--output", o->output, "output folder (written all or nothing)");
-  c->add_option("--json", o->json, "write a JSON report to this file");
+  c->add_option("--degree", o->degree, "spline degree")->check(integer_in(1, 5));
+  c->add_option("--resolution", o->resolution, "grid resolution of the shown region (2 r^2 triangles, plus a ring)")->check(integer_in(1, 400));
+  c->add_option("--density", o->density, "tessellation subdivisions per domain edge")->check(integer_in(1, 256));
+  c->add_option("--seed", o->seed, "seed of the domain jitter and the knot clouds")->check(integer_in(0, 18446744073709551615ull));
+  add_output_options(c, o->output, o->json, o->overwrite);
   c->callback([o, &action] { action = [o] { return run_demo(*o); }; });
 }
 

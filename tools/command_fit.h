@@ -13,6 +13,7 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Manifold_splines/IO/Manifold_spline_file.h>
 #include <CGAL/Manifold_splines/IO/PLY_writer.h>
+#include <CGAL/Manifold_splines/IO/Vertex_field_file.h>
 #include <CGAL/Manifold_splines/Manifold_spline_fitting.h>
 #include <CGAL/Manifold_splines/Mesh_validation.h>
 #include <CGAL/Surface_mesh.h>
@@ -44,62 +45,47 @@ struct Fit_options
   std::string field;
   std::string output;
   std::string json;
+  bool overwrite = false;
 };
+
+/// what a fit reads and writes
+inline Output_request fit_outputs(const Fit_options& o, const char* command)
+{
+  Output_request r{command, o.output, o.json, o.overwrite, {}};
+  if(!o.input.empty()) r.inputs.push_back(o.input);
+  if(!o.field.empty()) r.inputs.push_back(o.field);
+  return r;
+}
 
 /// one value per vertex: a PLY of the input with a per-vertex scalar property, or one number per line
 inline Eigen::MatrixXd read_field(const std::string& file, std::size_t vertices)
 {
   namespace MS = CGAL::Manifold_splines;
   std::vector<double> v;
-  const bool ply = file.size() > 4 && file.substr(file.size() - 4) == ".ply";
-  if(ply) {
-    CGAL::Surface_mesh<CGAL::Epick::Point_3> m;
-    std::ifstream is(file, std::ios::binary);
-    if(!is || !CGAL::IO::read_PLY(is, m)) throw MS::Invalid_input("--field: cannot read the PLY file '" + file + "'");
-    static const std::set<std::string> skip{"v:point", "v:connectivity", "v:removed", "v:normal", "v:color", "v:red",
-                                            "v:green", "v:blue", "v:nx", "v:ny", "v:nz"};
-    for(const std::string& name : m.properties<CGAL::Surface_mesh<CGAL::Epick::Point_3>::Vertex_index>()) {
-      if(skip.count(name)) continue;
-      typedef CGAL::Surface_mesh<CGAL::Epick::Point_3>::Vertex_index V;
-      if(auto pf = m.property_map<V, float>(name); pf.second) {
-        for(V x : m.vertices()) v.push_back(pf.first[x]);
-        break;
-      }
-      if(auto pd = m.property_map<V, double>(name); pd.second) {
-        for(V x : m.vertices()) v.push_back(pd.first[x]);
-        break;
-      }
-    }
-    if(v.empty()) throw MS::Invalid_input("--field: the PLY file '" + file + "' has no scalar vertex property");
-  } else {
-    std::ifstream is(file);
-    if(!is) throw MS::Invalid_input("--field: cannot open '" + file + "'");
-    std::string line;
-    std::size_t ln = 0;
-    while(std::getline(is, line)) {
-      ++ln;
-      if(line.find_first_not_of(" \t\r") == std::string::npos) continue;
-      std::istringstream ss(line);
-      double x;
-      if(!(ss >> x)) throw MS::Invalid_input("--field: line " + std::to_string(ln) + " of '" + file + "' is not a number");
-      v.push_back(x);
-    }
+  try {
+    v = MS::IO::read_vertex_field(file, vertices);
+  } catch(const MS::Invalid_input& e) {
+    throw MS::Invalid_input(std::string("--field: ") + e.what());
   }
-  if(v.size() != vertices)
-    throw MS::Invalid_input("--field: " + std::to_string(v.size()) + " values for " + std::to_string(vertices) +
-                            " vertices in '" + file + "'");
   Eigen::MatrixXd P(Eigen::Index(v.size()), 1);
-  for(std::size_t i = 0; i < v.size(); ++i) {
-    if(!std::isfinite(v[i])) throw MS::Invalid_input("--field: value " + std::to_string(i) + " is not finite");
-    P(Eigen::Index(i), 0) = v[i];
-  }
+  for(std::size_t i = 0; i < v.size(); ++i) P(Eigen::Index(i), 0) = v[i];
+  return P;
+}
+
+/// The field given in the order of the file's vertices, reordered to the mesh's (see
+/// `Mesh_validation_report::source_vertex`: unreferenced vertices dropped, repaired copies added).
+inline Eigen::MatrixXd field_on_mesh(const Eigen::MatrixXd& in_file_order, const std::vector<std::size_t>& source_vertex)
+{
+  if(source_vertex.empty()) return in_file_order;
+  Eigen::MatrixXd P(Eigen::Index(source_vertex.size()), in_file_order.cols());
+  for(std::size_t i = 0; i < source_vertex.size(); ++i) P.row(Eigen::Index(i)) = in_file_order.row(Eigen::Index(source_vertex[i]));
   return P;
 }
 
 template <int D>
 int run_fit_dimension(const Fit_options& o, const CGAL::Surface_mesh<CGAL::Epick::Point_3>& input, const Eigen::MatrixXd& P,
                       const CGAL::Manifold_splines::Mesh_validation_report& vr, nlohmann::json& timings, Stage_timer& timer,
-                      Atomic_output_dir& out)
+                      Run_outputs& out)
 {
   namespace MS = CGAL::Manifold_splines;
   typedef CGAL::Epick K;
@@ -117,6 +103,11 @@ int run_fit_dimension(const Fit_options& o, const CGAL::Surface_mesh<CGAL::Epick
   fo.max_refinements = o.max_refinements;
   fo.seed = o.seed;
   fo.progress = [](const std::string& s) { std::cerr << "  " << s << "\n"; };
+  // bounded memory: refuse before fitting when the tessellation of the largest domain the fit may
+  // reach would be too large
+  MS::require_tessellation_size(MS::max_fitted_domain_faces(num_faces(input), fo), o.density,
+                                "fit: --density " + std::to_string(o.density) + " with --max-control-points " +
+                                  std::to_string(o.max_control_points) + " (lower one of them)");
   const auto fit = MS::fit_manifold_spline<D>(input, P, fo);
   timer.stage("fit");
   const MS::Complete_tessellation<D> tess = MS::tessellate_complete(*fit, o.density);
@@ -126,11 +117,16 @@ int run_fit_dimension(const Fit_options& o, const CGAL::Surface_mesh<CGAL::Epick
   if(D == 3) {
     typedef CGAL::AABB_face_graph_triangle_primitive<Mesh> Primitive;
     typedef CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>> Tree;
-    Tree tree(faces(input).first, faces(input).second, input);
+    // in the unit box: the distance to a triangle squares areas, which over- or underflow in the input's units
+    const MS::Coordinate_normalization unit = MS::coordinate_normalization(input.points());
+    Mesh unit_input = input;
+    MS::internal::map_points(unit_input, [&](const std::array<double, 3>& p) { return unit.to_unit(p); });
+    Tree tree(faces(unit_input).first, faces(unit_input).second, unit_input);
     tree.accelerate_distance_queries();
-    for(Eigen::Index i = 0; i < tess.values.rows(); ++i)
-      tess_error[std::size_t(i)] =
-        std::sqrt(tree.squared_distance(K::Point_3(tess.values(i, 0), tess.values(i, 1), tess.values(i, 2)))) / fit->scale;
+    for(Eigen::Index i = 0; i < tess.values.rows(); ++i) {
+      const std::array<double, 3> q = unit.to_unit({{tess.values(i, 0), tess.values(i, 1), tess.values(i, 2)}});
+      tess_error[std::size_t(i)] = std::sqrt(tree.squared_distance(K::Point_3(q[0], q[1], q[2]))) * unit.scale / fit->scale;
+    }
   }
   const auto topo = MS::triangle_soup_topology(std::size_t(tess.values.rows()), tess.lattice.triangles);
   timer.stage("measure_tessellation");
@@ -218,6 +214,7 @@ int run_fit_dimension(const Fit_options& o, const CGAL::Surface_mesh<CGAL::Epick
   report["input_faces"] = num_faces(input);
   report["warnings"] = nlohmann::json::array();
   for(const auto& w : vr.issues) report["warnings"].push_back(w.message);
+  for(const auto& r : vr.repairs) report["warnings"].push_back("repair: " + r);
   report["genus"] = fit->form.genus;
   report["one_form_route"] = fit->form.route;
   report["degree"] = o.degree;
@@ -281,8 +278,7 @@ int run_fit_dimension(const Fit_options& o, const CGAL::Surface_mesh<CGAL::Epick
   report["timings_s"] = timings;
   if(out.enabled())
     report["outputs"] = {"spline.msp", "surface.ply", "control_net.ply", "singular_points.ply", "hole_patches.ply"};
-  out.commit();
-  if(!o.json.empty()) write_json_atomically(o.json, report);
+  out.commit(report);
   std::cout << "fit: genus " << fit->form.genus << " (" << fit->form.route << " form), " << fit->patches.size()
             << " hole patches; " << fit->spline->number_of_control_points() << " control points (+"
             << fit->total_control_points() - fit->spline->number_of_control_points() << " in the patches), "
@@ -315,21 +311,25 @@ inline CGAL::Surface_mesh<CGAL::Epick::Point_3> generated_torus(int n, int m)
 }
 
 inline int run_fit_mesh(const Fit_options& o, const CGAL::Surface_mesh<CGAL::Epick::Point_3>& input,
-                        const CGAL::Manifold_splines::Mesh_validation_report& vr, nlohmann::json& timings, Stage_timer& timer);
+                        const CGAL::Manifold_splines::Mesh_validation_report& vr, nlohmann::json& timings, Stage_timer& timer,
+                        Run_outputs& out);
 
 inline int run_fit(const Fit_options& o)
 {
   namespace MS = CGAL::Manifold_splines;
   typedef CGAL::Surface_mesh<CGAL::Epick::Point_3> Mesh;
+  Run_outputs out(fit_outputs(o, "fit")); // the output paths are checked before any work
   nlohmann::json timings;
   Stage_timer timer(timings);
   Mesh input;
   const MS::Mesh_validation_report vr = MS::read_triangle_mesh(o.input, input);
-  return run_fit_mesh(o, input, vr, timings, timer);
+  print_warnings(vr);
+  return run_fit_mesh(o, input, vr, timings, timer, out);
 }
 
 inline int run_fit_mesh(const Fit_options& o, const CGAL::Surface_mesh<CGAL::Epick::Point_3>& input,
-                        const CGAL::Manifold_splines::Mesh_validation_report& vr, nlohmann::json& timings, Stage_timer& timer)
+                        const CGAL::Manifold_splines::Mesh_validation_report& vr, nlohmann::json& timings, Stage_timer& timer,
+                        Run_outputs& out)
 {
   namespace MS = CGAL::Manifold_splines;
   typedef CGAL::Epick K;
@@ -360,45 +360,51 @@ inline int run_fit_mesh(const Fit_options& o, const CGAL::Surface_mesh<CGAL::Epi
       const K::Point_3& p = input.point(v);
       P.row(i++) << p.x(), p.y(), p.z();
     }
-  } else
-    P = read_field(o.field, num_vertices(input));
+  } else {
+    const std::size_t file_vertices = vr.source_vertex.empty() ? num_vertices(input) : vr.number_of_source_vertices;
+    P = field_on_mesh(read_field(o.field, file_vertices), vr.source_vertex);
+  }
   timer.stage("read_validate");
-  Atomic_output_dir out(o.output);
   if(o.field.empty()) return run_fit_dimension<3>(o, input, P, vr, timings, timer, out);
   return run_fit_dimension<1>(o, input, P, vr, timings, timer, out);
 }
 
 inline void add_fit_options(CLI::App* c, Fit_options& o)
 {
-  c->add_option("--degree", o.degree, "spline degree (default 3)")->check(CLI::Range(2, 5));
+  c->add_option("--degree", o.degree, "spline degree (default 3)")->check(integer_in(2, 5));
   c->add_option("--tolerance", o.tolerance,
-                "target max error relative to the bounding-box diagonal (fields: to the value range); default 5e-3");
+                "target max error relative to the bounding-box diagonal (fields: to the value range); default 5e-3")
+    ->check(finite_in(1e-12, 1));
   c->add_option("--max-control-points", o.max_control_points,
-                "budget of spline control points for the refinement (default 12000)");
-  c->add_option("--domain-faces", o.domain_faces, "faces of the initial spline domain (default 1000)");
+                "budget of spline control points for the refinement (default 12000)")
+    ->check(integer_in(1, 2000000));
+  c->add_option("--domain-faces", o.domain_faces, "faces of the initial spline domain (default 1000)")
+    ->check(integer_in(0, 1000000));
   c->add_option("--fairness", o.fairness,
                 "thin-plate weight lambda of (1/N) sum |F(u_i)-p_i|^2 + lambda * A * int |Hess F|^2 dA, "
-                "dimensionless: independent of the model's size and sampling (default 1e-9)");
+                "dimensionless: independent of the model's size and sampling (default 1e-9)")
+    ->check(finite_in(0, 1e6));
   c->add_option_function<double>(
     "--hole-fairness", [&o](const double& v) { o.hole_fairness = v; o.hole_fairness_given = true; },
     "thin-plate weight of the hole patches, same meaning over the unit disk of the patch (default: per hole, "
     "the one of 1e-9, 1e-8, 1e-7, 1e-6, 1e-5 whose patch meets the tolerance at its data with the smallest mean "
-    "normal deviation along the hole boundary)");
+    "normal deviation along the hole boundary)")
+    ->check(finite_in(0, 1e6));
   c->add_option("--hole-constraint-samples", o.hole_constraint_samples,
                 "position and tangency constraint points per hole boundary edge (default 2)")
-    ->check(CLI::Range(0, 16));
+    ->check(integer_in(0, 16));
   c->add_option("--tikhonov", o.tikhonov,
                 "pull towards the previous control points, relative to the mean diagonal of the data term B^T B "
-                "(keeps control points with few data determined; default 1e-10)");
-  c->add_option("--corrections", o.corrections, "parameter-correction rounds per fit (default 3)")->check(CLI::Range(0, 20));
-  c->add_option("--max-refinements", o.max_refinements, "adaptive refinement rounds at most (default 8)")->check(CLI::Range(0, 50));
-  c->add_option("--density", o.density, "tessellation subdivisions per domain edge (default 4)")->check(CLI::Range(1, 64));
-  c->add_option("--seed", o.seed, "seed of the knot clouds");
+                "(keeps control points with few data determined; default 1e-10)")
+    ->check(finite_in(0, 1));
+  c->add_option("--corrections", o.corrections, "parameter-correction rounds per fit (default 3)")->check(integer_in(0, 20));
+  c->add_option("--max-refinements", o.max_refinements, "adaptive refinement rounds at most (default 8)")->check(integer_in(0, 50));
+  c->add_option("--density", o.density, "tessellation subdivisions per domain edge (default 4)")->check(integer_in(1, 64));
+  c->add_option("--seed", o.seed, "seed of the knot clouds")->check(integer_in(0, 18446744073709551615ull));
   c->add_option("--field", o.field,
                 "fit this per-vertex scalar field instead of the geometry: a PLY of the input with a scalar vertex "
                 "property, or one value per line in vertex order");
-  c->add_option("--output", o.output, "output folder (written all or nothing)");
-  c->add_option("--json", o.json, "write a JSON report to this file");
+  add_output_options(c, o.output, o.json, o.overwrite);
 }
 
 /// `demo`: `fit` on CGAL's genus-1 example mesh knot1.off (Debian libcgal-demo), or on a generated
@@ -407,20 +413,23 @@ inline int run_fit_demo(Fit_options o)
 {
   namespace MS = CGAL::Manifold_splines;
   const std::string knot = std::string(MANIFOLD_SPLINES_CGAL_DATA_DIR) + "/knot1.off";
+  const bool have_knot = std::ifstream(knot).good();
+  if(have_knot) o.input = knot;
+  Run_outputs out(fit_outputs(o, "demo"));
   nlohmann::json timings;
   Stage_timer timer(timings);
   CGAL::Surface_mesh<CGAL::Epick::Point_3> input;
   MS::Mesh_validation_report vr;
-  if(std::ifstream(knot).good()) {
-    o.input = knot;
+  if(have_knot) {
     vr = MS::read_triangle_mesh(knot, input);
+    print_warnings(vr);
   } else {
     o.input = "generated torus 160 x 60";
     std::cerr << "demo: " << knot << " not found (install libcgal-demo); fitting a generated torus\n";
     input = generated_torus(160, 60);
   }
   timer.stage("input");
-  return run_fit_mesh(o, input, vr, timings, timer);
+  return run_fit_mesh(o, input, vr, timings, timer, out);
 }
 
 inline void register_fit_demo_command(CLI::App& app, std::function<int()>& action)

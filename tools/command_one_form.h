@@ -8,6 +8,7 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Manifold_splines/Holomorphic_one_form.h>
 #include <CGAL/Manifold_splines/IO/PLY_writer.h>
+#include <CGAL/Manifold_splines/Manifold_spline_pipeline.h> // least_squares_conformal_map (disk route)
 #include <CGAL/Manifold_splines/Mesh_validation.h>
 #include <CGAL/Surface_mesh.h>
 
@@ -28,6 +29,7 @@ struct One_form_options
   std::string input;
   std::string json;
   std::string output;
+  bool overwrite = false;
   std::string trees = "shortest";
   std::vector<double> coefficients;
   int hole_rings = 2;
@@ -153,7 +155,9 @@ inline Developed_mesh developed_mesh(const MS::internal::Indexed_mesh& m, const 
   std::size_t seams = 0;
   for(int e = 0; e < m.ne; ++e) seams += cut[e] != 0;
   out.seam_edges = seams;
-  out.mesh.points = m.point;
+  // the index holds the unit box (scale-free numerics): positions and values in the input's units
+  for(int v = 0; v < m.nv; ++v) out.mesh.points.push_back(m.input_point(v));
+  const double unit = m.normalization.scale;
   MS::IO::Face_float_list_attribute tex;
   tex.name = "texcoord";
   tex.values_per_face = 6;
@@ -164,11 +168,12 @@ inline Developed_mesh developed_mesh(const MS::internal::Indexed_mesh& m, const 
     for(int k = 0; k < 3; ++k)
     {
       t[k] = std::uint32_t(m.face_vertex(f, k));
-      tex.values.push_back(corner[3 * std::size_t(f) + k].real());
-      tex.values.push_back(corner[3 * std::size_t(f) + k].imag());
+      tex.values.push_back(unit * corner[3 * std::size_t(f) + k].real());
+      tex.values.push_back(unit * corner[3 * std::size_t(f) + k].imag());
     }
     out.mesh.faces.push_back(t);
   }
+  tex.double_precision = !MS::IO::fits_in_float(tex.values); // in the input's units, which may exceed float
   out.mesh.face_float_list_attributes.push_back(std::move(tex));
   return out;
 }
@@ -214,15 +219,16 @@ inline int run_one_form(const One_form_options& o)
   namespace MS = CGAL::Manifold_splines;
   using namespace one_form_detail;
   nlohmann::json report, timings, warnings = nlohmann::json::array();
+  Run_outputs out({"one-form", o.output, o.json, o.overwrite, {o.input}}); // checked before any work
   Stage_timer timer(timings);
   std::cerr << "one-form: reading " << o.input << "\n";
   Mesh tm;
   MS::Mesh_reading_options ro;
   const MS::Mesh_validation_report vr = MS::read_triangle_mesh(o.input, tm, ro); // throws Invalid_mesh (exit 1)
+  print_warnings(vr);
   for(const auto& i : vr.issues) warnings.push_back(i.message);
   for(const auto& r : vr.repairs) warnings.push_back("repair: " + r);
   timer.stage("read_validate");
-  Atomic_output_dir out(o.output); // created only once the input is known to be valid
 
   CGAL::Homology_basis<Mesh> hb(tm);
   timer.stage("homology");
@@ -442,9 +448,20 @@ inline int run_one_form(const One_form_options& o)
     report["spurious_clusters_found"] = 0;
     report["spurious_clusters_left"] = 0;
     report["flipped_faces_outside_zeros"] = 0;
-    warnings.push_back("topological disk: no holomorphic 1-form is needed, one planar chart covers it "
-                       "(e.g. CGAL::Surface_mesh_parameterization)");
-    summary = "disk: no form needed (one chart)";
+    warnings.push_back("topological disk: no holomorphic 1-form is needed, one planar chart covers it; "
+                       "one_form.ply holds that chart (the least-squares conformal map), the exact form dz");
+    summary = "disk: no form needed (one chart, the least-squares conformal map)";
+    if(out.enabled()) {
+      // the chart's differential dz is the (exact) holomorphic form of a disk: outputs as for the others
+      const auto z = MS::internal::least_squares_conformal_map(tm);
+      const auto& index = *hb.shared_index();
+      std::vector<std::complex<double>> zi(std::size_t(index.mesh.nv));
+      for(auto v : vertices(tm)) zi[std::size_t(index.index(v))] = z.at(v);
+      Eigen::VectorXcd w(index.mesh.ne);
+      for(int e = 0; e < index.mesh.ne; ++e) w[e] = zi[index.mesh.target(2 * e)] - zi[index.mesh.source(2 * e)];
+      developed = developed_mesh(index.mesh, w, {});
+      have_form = true;
+    }
   }
   report["zeros"] = zeros_json(clusters);
   report["zero_check_passed"] = check_passed;
@@ -461,13 +478,12 @@ inline int run_one_form(const One_form_options& o)
   if(out.enabled() && have_form && check_passed) report["outputs"] = {"one_form.ply", "zeros.ply"};
   if(!check_passed && !o.allow_spurious)
   {
-    if(!o.json.empty()) write_json_atomically(o.json, report);
+    out.commit_report_only(report);
     throw MS::Numerical_failure("zero check failed: " + std::to_string(report.value("spurious_clusters_left", 0)) +
                                 " spurious cluster(s) remain after repair (the developing map is not locally injective "
                                 "there); the JSON report was written, no output folder");
   }
-  if(out.enabled() && have_form) out.commit();
-  if(!o.json.empty()) write_json_atomically(o.json, report);
+  out.commit(report);
   std::cout << "one-form: " << o.input << ": genus " << g << ", " << b << " boundary loop(s): " << summary << "\n";
   if(out.enabled() && have_form) std::cout << "outputs in " << o.output << "/\n";
   return success;
@@ -482,19 +498,19 @@ inline void register_one_form_command(CLI::App& app, std::function<int()>& actio
                 "two-pole route (genus 0); writes DIR/one_form.ply (the mesh with per-corner texture "
                 "coordinates integrated over a cut graph, PLY face property texcoord) and DIR/zeros.ply");
   c->add_option("input", o->input, "input mesh (OFF, OBJ, PLY, STL)")->required();
-  c->add_option("--json", o->json, "write a JSON report to this file");
-  c->add_option("--output", o->output, "output folder (written all or nothing)");
+  add_output_options(c, o->output, o->json, o->overwrite);
   c->add_option("--trees", o->trees, "spanning trees of the generators: shortest (default) or bfs")
     ->check(CLI::IsMember({"shortest", "bfs"}));
-  c->add_option("--coefficients", o->coefficients, "2g real coefficients of the form in the basis phi_k (instead of the energy minimum)");
-  c->add_option("--hole-rings", o->hole_rings, "genus 0: vertex rings removed around each pole")->check(CLI::Range(1, 50));
+  c->add_option("--coefficients", o->coefficients, "2g real coefficients of the form in the basis phi_k (instead of the energy minimum)")
+    ->check(finite_in(-1e12, 1e12));
+  c->add_option("--hole-rings", o->hole_rings, "genus 0: vertex rings removed around each pole")->check(integer_in(1, 50));
   c->add_flag("--allow-spurious", o->allow_spurious, "exit 0 even when spurious zero clusters remain (report only)");
   c->add_option("--refine-rounds", o->refine_rounds,
                 "local refinement repair when spurious zero clusters remain after the other repairs: at most this "
                 "many rounds of 1->4 splits around them (0: off); the outputs are then on the refined mesh")
-    ->check(CLI::Range(0, 8));
+    ->check(integer_in(0, 8));
   c->add_option("--refine-rings", o->refine_rings, "local refinement: further vertex rings split around each spurious cluster")
-    ->check(CLI::Range(0, 10));
+    ->check(integer_in(0, 10));
   c->add_flag("!--no-mollification", o->mollify,
               "turn off the repair by a mollified metric (edge lengths + delta mean length, delta 0.05..1) when "
               "spurious zero clusters remain after intrinsic Delaunay weights");

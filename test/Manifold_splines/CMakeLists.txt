@@ -79,4 +79,16 @@ if(TARGET manifold_splines)
     -DDATA=${MANIFOLD_SPLINES_DATA_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/tool_one_form_self_check -DCASE=self_check
     -P ${CMAKE_CURRENT_SOURCE_DIR}/run_tool_one_form.cmake)
   set_tests_properties(tool.one_form_self_check PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
+  # what the tool promises about files, arguments and exit codes (generated inputs, no data needed)
+  foreach(case existing_foreign_folder overwrite_keeps_other_files previous_output_replaced output_holds_input
+          output_dot trailing_slash symlinked_output json_is_input json_unwritable json_is_folder
+          stale_staging_removed interrupted interrupted_while_writing concurrent_writers numeric_options field_trailing_text
+          folder_as_input unreferenced_vertex valid_open_torus one_form_disk)
+    add_test(NAME tool.safety.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tool_safety.sh
+      $<TARGET_FILE:manifold_splines> ${CMAKE_CURRENT_BINARY_DIR}/tool_safety ${case})
+    set_tests_properties(tool.safety.${case} PROPERTIES LABELS tool TIMEOUT 300)
+  endforeach()
 endif()
+
+# Fuzz harnesses: their seed corpora replayed as ordinary tests (fuzz_replay.<harness>).
+add_subdirectory(fuzz)

@@ -261,6 +261,74 @@ TEST(Generated, PipelineTorusMeetsTolerance)
   EXPECT_EQ(topo.first, 0); // genus 1
 }
 
+// Scale-free numerics: a (jittered, so that no tie depends on the rounding) torus at 1e-100, 1 and
+// 1e100, moved away from the origin, gives the same fit up to the factor: genus, zeros, domain and
+// control point counts, rounds and relative errors; positions, control points, absolute errors and
+// the scale multiplied by the factor. Before, 1e100 overflowed the squared areas of the 1-form
+// ("factorization of the cotan Laplacian failed") and 1e-100 underflowed them ("zero area").
+TEST(Generated, FitDoesNotDependOnTheUnits)
+{
+  Mesh base = dense_torus(40, 16);
+  std::mt19937 gen(7);
+  std::uniform_real_distribution<double> jitter(-0.01, 0.01);
+  for(auto v : vertices(base)) {
+    const K::Point_3& p = base.point(v);
+    base.point(v) = K::Point_3(p.x() + jitter(gen) + 3, p.y() + jitter(gen), p.z() + jitter(gen));
+  }
+  MS::Manifold_spline_fitting_options o;
+  o.domain_faces = 300;
+  o.tolerance = 2e-3;
+  auto at = [&](double s) {
+    Mesh m = base;
+    for(auto v : vertices(m)) m.point(v) = K::Point_3(s * m.point(v).x(), s * m.point(v).y(), s * m.point(v).z());
+    return m;
+  };
+  const Mesh m1 = at(1);
+  const auto ref = MS::fit_manifold_spline<3>(m1, vertex_positions(m1), o);
+  const auto& c1 = ref->spline->control_points();
+  for(double s : {1e-100, 1e100}) {
+    const Mesh ms = at(s);
+    const auto fit = MS::fit_manifold_spline<3>(ms, vertex_positions(ms), o);
+    EXPECT_EQ(fit->form.genus, 1);
+    EXPECT_EQ(fit->form.zero_positions.size(), ref->form.zero_positions.size());
+    EXPECT_EQ(num_faces(fit->domain), num_faces(ref->domain));
+    EXPECT_EQ(fit->spline->number_of_control_points(), ref->spline->number_of_control_points());
+    ASSERT_EQ(fit->history.size(), ref->history.size());
+    EXPECT_EQ(fit->tolerance_met, ref->tolerance_met);
+    EXPECT_NEAR(fit->scale / s, ref->scale, 1e-12 * ref->scale);
+    EXPECT_NEAR(fit->rms_error, ref->rms_error, 1e-6 * ref->rms_error) << s;
+    EXPECT_NEAR(fit->max_error, ref->max_error, 1e-6 * ref->max_error) << s;
+    ASSERT_EQ(fit->errors.size(), ref->errors.size());
+    double cp = 0, dom = 0, err = 0;
+    const auto& c = fit->spline->control_points();
+    for(std::size_t i = 0; i < c.size(); ++i) cp = std::max(cp, (c[i] / s - c1[i]).norm());
+    for(auto v : vertices(fit->domain))
+      dom = std::max(dom, std::sqrt(CGAL::squared_distance(
+                              K::Point_3(fit->domain.point(v).x() / s, fit->domain.point(v).y() / s, fit->domain.point(v).z() / s),
+                              ref->domain.point(v))));
+    for(std::size_t i = 0; i < fit->errors.size(); ++i) err = std::max(err, std::abs(fit->errors[i] / s - ref->errors[i]));
+    std::printf("[ measure ] scale %g: control points %zu, max %.6e (at 1: %.6e); |C/s - C(1)| %.2e, domain %.2e, errors %.2e "
+                "of the diagonal\n", s, c.size(), fit->max_error, ref->max_error, cp / ref->scale, dom / ref->scale,
+                err / ref->scale);
+    EXPECT_LT(cp, 1e-9 * ref->scale);
+    EXPECT_LT(dom, 1e-12 * ref->scale);
+    EXPECT_LT(err, 1e-9 * ref->scale);
+    // the tessellation is in the input's units too
+    const MS::Complete_tessellation<3> t = MS::tessellate_complete(*fit, 2), t1 = MS::tessellate_complete(*ref, 2);
+    ASSERT_EQ(t.values.rows(), t1.values.rows());
+    EXPECT_LT((t.values / s - t1.values).cwiseAbs().maxCoeff(), 1e-9 * ref->scale);
+  }
+  // a coordinate beyond the limit is refused before any computation, with the limit in the message
+  Mesh far = at(1);
+  far.point(*vertices(far).begin()) = K::Point_3(2e150, 0, 0);
+  try {
+    MS::fit_manifold_spline<3>(far, vertex_positions(far), o);
+    ADD_FAILURE() << "a coordinate of 2e150 was accepted";
+  } catch(const MS::Invalid_input& e) {
+    EXPECT_NE(std::string(e.what()).find("limit 1e+150"), std::string::npos) << e.what();
+  }
+}
+
 // An unreachable tolerance with a budget that refining every marked face would exceed: the worst
 // faces are refined within the budget (before, the refinement stopped after the first round).
 TEST(Generated, RefinementWithinTheBudget)

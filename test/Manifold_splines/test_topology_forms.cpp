@@ -382,6 +382,64 @@ TEST(GeneratedGenus2, Section1_and_zeros)
   EXPECT_GT(pa.real(), 0.);
 }
 
+// Scale-free numerics: the genus-2 surface at 1e-100, 1 and 1e100, moved away from the origin,
+// gives the same periods and zeros up to the factor (positions scaled and moved; the form, in the
+// input's units, scaled). Before the indexed mesh was normalized into the unit box, 1e100 overflowed
+// the squared areas (the factorization failed) and 1e-100 underflowed them ("face 0 has zero area").
+TEST(GeneratedGenus2, Scale_free_forms_and_zeros)
+{
+  const Soup base = genus2(40, 20);
+  auto at = [&](double s) {
+    Soup q = base;
+    for(auto& p : q.p)
+    {
+      p[0] += 5;
+      for(double& x : p) x *= s;
+    }
+    return to_mesh<Mesh>(q);
+  };
+  const Mesh m1 = at(1);
+  const CGAL::Holomorphic_one_form<Mesh> ref(m1);
+  const Eigen::VectorXcd w1 = ref.omega_values() * ref.shared_index()->mesh.normalization.scale;
+  const auto& z1 = ref.zeros().clusters();
+  for(double s : {1e-100, 1e100})
+  {
+    const Mesh ms = at(s);
+    const CGAL::Holomorphic_one_form<Mesh> hf(ms);
+    ASSERT_EQ(hf.genus(), 2);
+    EXPECT_LT((hf.period_matrix() - ref.period_matrix()).cwiseAbs().maxCoeff(), 1e-9 * ref.period_matrix().cwiseAbs().maxCoeff());
+    const auto& z = hf.zeros().clusters();
+    ASSERT_EQ(z.size(), z1.size()) << s;
+    for(std::size_t i = 0; i < z.size(); ++i)
+    {
+      EXPECT_EQ(z[i].multiplicity, z1[i].multiplicity);
+      for(int k = 0; k < 3; ++k) EXPECT_NEAR(z[i].position[k] / s, z1[i].position[k], 1e-9) << s;
+    }
+    // the form in the input's units: the values on the unit box times its scale
+    const Eigen::VectorXcd w = hf.omega_values() * (hf.shared_index()->mesh.normalization.scale / s);
+    EXPECT_LT((w - w1).cwiseAbs().maxCoeff(), 1e-8 * w1.cwiseAbs().maxCoeff()) << s;
+    std::printf("scale %g: %zu zero clusters, |tau - tau(1)| = %.2e\n", s, z.size(),
+                (hf.period_matrix() - ref.period_matrix()).cwiseAbs().maxCoeff());
+  }
+  // a coordinate beyond the limit is refused before any computation, with the limit in the message
+  Mesh far = at(1);
+  far.point(*vertices(far).begin()) = EPICK::Point_3(1e155, 0, 0);
+  for(bool validate : {true, false})
+  {
+    MS::Holomorphic_one_form_options o;
+    o.validate_input = validate;
+    try
+    {
+      CGAL::Holomorphic_one_form<Mesh> hf(far, o);
+      ADD_FAILURE() << "a coordinate of 1e155 was accepted";
+    }
+    catch(const MS::Invalid_input& e)
+    {
+      EXPECT_NE(std::string(e.what()).find("limit 1e+150"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(GeneratedGenus2, Intrinsic_delaunay_weights)
 {
   Soup s = genus2(24, 12);

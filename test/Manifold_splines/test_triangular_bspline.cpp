@@ -1385,6 +1385,117 @@ TEST(Kernels, EpeckWorkedExample)
 }
 
 // =============================================================================================
+// Basis (continued): linear precision where the double recurrence used to lose digits
+
+// The planar-demo domain: a (res x res) grid of the unit square, interior vertices jittered by up to
+// 20 % of the spacing (the generator of tools/command_demo.h, same seeds).
+Mesh<Point> demo_grid(int res, std::uint64_t seed)
+{
+  Mesh<Point> mesh;
+  std::mt19937_64 gen(seed);
+  auto u = [&] { return double(gen() >> 11) * (1.0 / 9007199254740992.0) - 0.5; };
+  const double h = 1.0 / res;
+  std::vector<bool> interior;
+  for(int j = 0; j <= res; ++j)
+    for(int i = 0; i <= res; ++i) {
+      const bool in = i > 0 && i < res && j > 0 && j < res;
+      double x = i * h, y = j * h;
+      if(in) { x += 0.4 * h * u(); y += 0.4 * h * u(); }
+      mesh.vertices.push_back(Point(x, y));
+      interior.push_back(in);
+    }
+  for(int j = 0; j < res; ++j)
+    for(int i = 0; i < res; ++i) {
+      const std::size_t a = j * (res + 1) + i, b = a + 1, c = a + res + 2, d = a + res + 1;
+      if((i + j) % 2 == 0) { mesh.triangles.push_back({a, b, c}); mesh.triangles.push_back({a, c, d}); }
+      else { mesh.triangles.push_back({a, b, d}); mesh.triangles.push_back({b, c, d}); }
+    }
+  for(const Triangle& t : mesh.triangles)
+    mesh.inner_triangle.push_back(interior[t[0]] && interior[t[1]] && interior[t[2]]);
+  return mesh;
+}
+
+// How close a knot of triangle t comes to one of its edge lines (the knot line through two vertices,
+// on which planar-demo samples): the smallest sine of the largest angle of a triple (two vertices of
+// t, another knot of its clouds). Independent of the library's own measure.
+template <class S>
+double flattest_edge_triple(const S& s, std::size_t t)
+{
+  const Triangle& T = s.triangles()[t];
+  double worst = 1;
+  for(int m = 0; m < 3; ++m) {
+    const Point a = s.knot_cloud(T[m])[0], b = s.knot_cloud(T[(m + 1) % 3])[0];
+    for(std::size_t v : T)
+      for(const Point& c : s.knot_cloud(v)) {
+        if(c == a || c == b) continue;
+        double e[3] = {std::sqrt(CGAL::squared_distance(a, b)), std::sqrt(CGAL::squared_distance(b, c)),
+                       std::sqrt(CGAL::squared_distance(c, a))};
+        std::sort(e, e + 3);
+        worst = std::min(worst, 2 * std::abs(CGAL::to_double(CGAL::area(a, b, c))) / (e[0] * e[1]));
+      }
+  }
+  return worst;
+}
+
+// Linear precision, F(x) = x through the blossom of the identity, on the edges of the triangles with
+// the flattest knot triples of the planar-demo domain at resolution 60, seed 5: planar-demo failed
+// its 1e-10 self-check there (3.3e-9 at an edge point, a knot at a sine of 4e-5 from an edge line,
+// where the double recurrence cancelled a 1/|det| ~ 1e9). Both the extended-precision evaluation
+// alone (no conditioning bound on the clouds) and the default placement must pass.
+TEST(Basis, LinearPrecisionOnKnotLinesOfJitteredDemoGrid)
+{
+  typedef CGAL::Triangular_bspline_2<Epick, 2> Spline2;
+  const Mesh<Point> mesh = demo_grid(62, 5);
+  for(const double min_sine : {0.0, MS::Knot_cloud_options().min_knot_triple_sine}) {
+    MS::Knot_cloud_options ko;
+    ko.seed = 5;
+    ko.min_knot_triple_sine = min_sine;
+    Spline2 s(mesh.vertices, mesh.triangles, 3, ko);
+    s.set_control_points_from_blossom([](const std::vector<Point>& U) {
+      Spline2::Value c(0, 0);
+      for(const Point& p : U) c += Spline2::Value(p.x(), p.y());
+      return Spline2::Value(c / double(U.size()));
+    });
+    std::vector<std::pair<double, std::size_t>> flat;
+    for(std::size_t t = 0; t < mesh.triangles.size(); ++t)
+      if(!s.touches_boundary(t)) flat.emplace_back(flattest_edge_triple(s, t), t);
+    std::sort(flat.begin(), flat.end());
+    std::mt19937 rng(17);
+    std::uniform_real_distribution<double> u(0, 1);
+    double worst = 0;
+    for(std::size_t f = 0; f < 12; ++f) {
+      const std::size_t t = flat[f].second;
+      const Triangle& T = mesh.triangles[t];
+      for(int e = 0; e < 3; ++e)
+        for(int k = 0; k <= 100; ++k) {
+          std::array<double, 3> b{0, 0, 0};
+          const double w = k < 100 ? u(rng) : 0.5;
+          b[(e + 1) % 3] = w;
+          b[(e + 2) % 3] = 1 - w;
+          if(k % 4 == 0) { // and just inside, in the band of the full recurrence
+            b[e] = 1e-3 * u(rng) * std::min(w, 1 - w);
+            b[(e + 1) % 3] -= b[e] / 2;
+            b[(e + 2) % 3] -= b[e] / 2;
+          }
+          double px = 0, py = 0;
+          for(int m = 0; m < 3; ++m) {
+            px += b[m] * mesh.vertices[T[m]].x();
+            py += b[m] * mesh.vertices[T[m]].y();
+          }
+          const Spline2::Jet j = s.evaluate(t, b, 1); // as planar-demo
+          const Spline2::Value v = s.evaluate(Point(px, py)).value;
+          const double err = std::max(std::hypot(j.value[0] - px, j.value[1] - py), std::hypot(v[0] - px, v[1] - py));
+          worst = std::max(worst, err);
+          EXPECT_LE(err, 1e-10) << "triangle " << t << " (knot near an edge line: sine " << flat[f].first << "), barycentric ("
+                                << b[0] << ", " << b[1] << ", " << b[2] << ")";
+        }
+    }
+    measure("n=3 linear precision on knot lines, min_knot_triple_sine " + std::to_string(min_sine), worst);
+    if(min_sine > 0) EXPECT_GE(flat[0].first, min_sine * (1 - 1e-9));
+  }
+}
+
+// =============================================================================================
 // Errors: typed exceptions for bad input
 
 // Degrees outside [1, max_degree] are rejected with Invalid_input.
@@ -1408,6 +1519,11 @@ TEST(Errors, BadKnotCloudOptions)
   o = MS::Knot_cloud_options();
   o.min_radius_fraction = -0.5;
   EXPECT_THROW(Spline(mesh.vertices, mesh.triangles, 2, o), MS::Invalid_input);
+  for(const double bad : {-1e-3, 0.1, nan_d}) {
+    o = MS::Knot_cloud_options();
+    o.min_knot_triple_sine = bad;
+    EXPECT_THROW(Spline(mesh.vertices, mesh.triangles, 2, o), MS::Invalid_input);
+  }
 }
 
 // NaN/inf in vertices, knots or query points give a typed exception, never a silent result.

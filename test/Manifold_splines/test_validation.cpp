@@ -235,12 +235,116 @@ TEST(GeneratedSoup, DegenerateFaces)
   Soup u = tetrahedron();
   u.points.push_back({0.5, 0.5 + 1e-9, 0});
   u.polygons.push_back({1, 4, 2});
-  r = soup_report(u);
-  EXPECT_FALSE(r.has(Mesh_problem::degenerate_face)) << r.to_string();
   MS::Mesh_validation_options o;
+  o.min_angle_sine = 0; // the area tolerance alone (the face is also a needle: sine 1e-9 < 1e-8)
+  r = soup_report(u, o);
+  EXPECT_FALSE(r.has(Mesh_problem::degenerate_face)) << r.to_string();
+  r = soup_report(u);
+  EXPECT_TRUE(r.has_error(Mesh_problem::degenerate_face)) << r.to_string();
   o.degenerate_area_tolerance = 1e-6;
   r = soup_report(u, o);
   EXPECT_TRUE(r.has_error(Mesh_problem::degenerate_face)) << r.to_string();
+}
+
+// Scale-free validation: a torus at 1e-100, 1 and 1e100 (moved away from the origin) gets the same
+// verdict, with and without the relative area tolerance, and a real sliver is found at every scale.
+// Before, the squared cross products underflowed at 1e-100: every face had "an area below the tolerance".
+TEST(GeneratedSoup, VerdictDoesNotDependOnTheUnits)
+{
+  Soup base;
+  const int n = 12, m = 6;
+  const double pi = std::acos(-1.0);
+  for(int j = 0; j < m; ++j)
+    for(int i = 0; i < n; ++i) {
+      const double u = 2 * pi * i / n, w = 2 * pi * j / m;
+      base.points.push_back({(2 + 0.8 * std::cos(w)) * std::cos(u) + 7, (2 + 0.8 * std::cos(w)) * std::sin(u),
+                             0.8 * std::sin(w)});
+    }
+  auto id = [&](int i, int j) { return std::size_t(((j + m) % m) * n + (i + n) % n); };
+  for(int j = 0; j < m; ++j)
+    for(int i = 0; i < n; ++i) {
+      base.polygons.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      base.polygons.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  // a sliver: vertex 0 moved to 1e-9 of the diagonal from the segment of its neighbours 1 and n+1
+  Soup sliver = base;
+  for(int k = 0; k < 3; ++k) sliver.points[0][k] = 0.5 * (base.points[1][k] + base.points[n + 1][k]);
+  sliver.points[0][2] += 1e-8;
+  MS::Mesh_validation_options tol;
+  tol.degenerate_area_tolerance = 1e-6;
+  const std::vector<std::size_t> slivers{0}; // the face (0, 1, n+1)
+  for(double scale : {1e-100, 1.0, 1e100}) {
+    Soup a = base, b = sliver;
+    for(Soup* q : {&a, &b})
+      for(auto& p : q->points)
+        for(double& x : p) x *= scale;
+    const auto plain = soup_report(a), relative = soup_report(a, tol), thin = soup_report(b, tol);
+    EXPECT_TRUE(plain.is_valid()) << scale << ": " << plain.to_string();
+    EXPECT_TRUE(relative.is_valid()) << scale << ": " << relative.to_string();
+    ASSERT_TRUE(thin.has_error(Mesh_problem::degenerate_face)) << scale << ": " << thin.to_string();
+    EXPECT_EQ(thin.find(Mesh_problem::degenerate_face)->elements, slivers) << scale << ": " << thin.to_string();
+  }
+}
+
+// A torus stretched 1e9 times along its axis (every triangle a needle, smallest angle sine 6e-10) is
+// refused as degenerate, with the measured sine and the limit; stretched 1e3 times it is accepted.
+// Before, it was accepted, and the 1-form came out with a conformal distortion of 2e7 while the fit
+// failed with "non-finite cotan weight on edge 54 (degenerate triangle)".
+TEST(GeneratedSoup, StretchedTorusNeedlesAreRefusedWithTheMeasuredSine)
+{
+  const int n = 40, m = 16;
+  const double pi = std::acos(-1.0);
+  auto torus = [&](double stretch) {
+    Soup s;
+    for(int j = 0; j < m; ++j)
+      for(int i = 0; i < n; ++i) {
+        const double u = 2 * pi * i / n, w = 2 * pi * j / m;
+        s.points.push_back({(2 + 0.8 * std::cos(w)) * std::cos(u), (2 + 0.8 * std::cos(w)) * std::sin(u),
+                            stretch * 0.8 * std::sin(w)});
+      }
+    auto id = [&](int i, int j) { return std::size_t(((j + m) % m) * n + (i + n) % n); };
+    for(int j = 0; j < m; ++j)
+      for(int i = 0; i < n; ++i) {
+        s.polygons.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+        s.polygons.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+      }
+    return s;
+  };
+  const auto mild = soup_report(torus(1e3));
+  EXPECT_TRUE(mild.is_valid()) << mild.to_string();
+  const auto r = soup_report(torus(1e9));
+  ASSERT_TRUE(r.has_error(Mesh_problem::degenerate_face)) << r.to_string();
+  const std::string& msg = r.find(Mesh_problem::degenerate_face)->message;
+  EXPECT_NE(msg.find("sine is below the limit 1e-08"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("(smallest: 6."), std::string::npos) << msg; // 6.2e-10
+  EXPECT_FALSE(r.has(Mesh_problem::self_intersection));
+  // the limit is an option: 0 turns it off
+  MS::Mesh_validation_options off;
+  off.min_angle_sine = 0;
+  EXPECT_TRUE(soup_report(torus(1e9), off).is_valid());
+}
+
+// A coordinate beyond `max_coordinate_magnitude` is a typed error naming the vertex and the limit,
+// for soups, meshes and files (before: a crash or unbounded memory in the tree-cotree step).
+TEST(GeneratedSoup, CoordinateBeyondTheLimit)
+{
+  Soup s = tetrahedron();
+  s.points[2][0] = 1e155;
+  const auto r = soup_report(s);
+  ASSERT_TRUE(r.has_error(Mesh_problem::coordinate_out_of_range)) << r.to_string();
+  const MS::Mesh_issue& i = *r.find(Mesh_problem::coordinate_out_of_range);
+  EXPECT_EQ(i.elements, std::vector<std::size_t>{2});
+  EXPECT_NE(i.message.find("1e+155"), std::string::npos) << i.message;
+  EXPECT_NE(i.message.find("limit 1e+150"), std::string::npos) << i.message;
+  EXPECT_STREQ(MS::to_string(Mesh_problem::coordinate_out_of_range), "coordinate_out_of_range");
+  Soup at_limit = tetrahedron(); // the limit itself is accepted
+  for(auto& p : at_limit.points)
+    for(double& x : p) x *= -MS::max_coordinate_magnitude;
+  EXPECT_TRUE(soup_report(at_limit).is_valid()) << soup_report(at_limit).to_string();
+  const std::string path = temp_file("beyond_limit.off", to_off(s));
+  const auto f = expect_refused<CGAL::Surface_mesh<EPICK::Point_3> >(path);
+  EXPECT_TRUE(f.has_error(Mesh_problem::coordinate_out_of_range)) << f.to_string();
+  std::remove(path.c_str());
 }
 
 TEST(GeneratedSoup, TwoComponents)
@@ -586,6 +690,49 @@ TYPED_TEST(GeneratedFile, RepairsAreReported)
   EXPECT_EQ(num_vertices(m), 8u);
 }
 
+// Vertices no face uses are dropped (a fit would take them for data); `source_vertex` maps every mesh
+// vertex to its file vertex, also through the copies of a pinch-vertex repair.
+TYPED_TEST(GeneratedFile, UnreferencedVerticesDroppedAndMappedToTheFile)
+{
+  Soup s = tetrahedron();
+  s.points.insert(s.points.begin() + 2, std::array<double, 3>{{7, 7, 7}}); // unreferenced, in the middle
+  for(auto& f : s.polygons)
+    for(auto& i : f)
+      if(i >= 2) ++i;
+  s.points.push_back({{9, 9, 9}});
+  TypeParam m;
+  auto r = MS::read_triangle_mesh(temp_file("tetra_unreferenced.off", to_off(s)), m);
+  EXPECT_TRUE(r.is_valid()) << r.to_string();
+  EXPECT_TRUE(r.has(Mesh_problem::unreferenced_vertex)) << r.to_string();
+  ASSERT_EQ(r.repairs.size(), 1u) << r.to_string();
+  EXPECT_NE(r.repairs[0].find("dropped 2 vertex(es) that no face uses (file vertices 2, 5)"), std::string::npos)
+    << r.to_string();
+  EXPECT_EQ(num_vertices(m), 4u);
+  EXPECT_EQ(r.number_of_vertices, 4u);
+  EXPECT_EQ(r.number_of_source_vertices, 6u);
+  auto check_sources = [&](const Soup& file) {
+    ASSERT_EQ(r.source_vertex.size(), num_vertices(m));
+    std::size_t k = 0;
+    for(auto v : vertices(m)) {
+      const auto& p = get(CGAL::vertex_point, m, v);
+      const auto& q = file.points[r.source_vertex[k++]];
+      EXPECT_EQ(CGAL::to_double(p.x()), q[0]);
+      EXPECT_EQ(CGAL::to_double(p.y()), q[1]);
+      EXPECT_EQ(CGAL::to_double(p.z()), q[2]);
+    }
+  };
+  check_sources(s);
+
+  MS::Mesh_reading_options split;
+  split.split_non_manifold_vertices = true;
+  split.allow_several_components = true;
+  r = MS::read_triangle_mesh(temp_file("hourglass_sources.off", to_off(hourglass())), m, split);
+  EXPECT_EQ(num_vertices(m), 8u);
+  EXPECT_EQ(r.number_of_source_vertices, 7u);
+  check_sources(hourglass());
+  EXPECT_EQ(std::count(r.source_vertex.begin(), r.source_vertex.end(), std::size_t(0)), 2) << "the pinch and its copy";
+}
+
 // ------------------------------------------------------------------------------------------------
 // Real meshes.
 
@@ -798,7 +945,11 @@ void check_good_row(const std::string& dir, const std::vector<std::string>& row,
   }
   const double t = seconds_since(t0);
   auto count = [&](Mesh_problem p) { return r.has(p) ? r.find(p)->count : std::size_t(0); };
-  EXPECT_EQ(r.number_of_vertices, std::stoul(row[col["V"]]));
+  // the vertices no face uses are dropped: the mesh has the others, and maps back to the file's
+  const std::size_t unreferenced = std::stoul(row[col["unreferenced_vertices"]]);
+  EXPECT_EQ(r.number_of_vertices, std::stoul(row[col["V"]]) - unreferenced);
+  EXPECT_EQ(r.number_of_source_vertices, std::stoul(row[col["V"]]));
+  if(unreferenced > 0) EXPECT_EQ(r.source_vertex.size(), r.number_of_vertices);
   EXPECT_EQ(r.number_of_faces, std::stoul(row[col["F"]]));
   EXPECT_EQ((3 * r.number_of_faces + r.number_of_boundary_edges) / 2, std::stoul(row[col["E"]]));
   EXPECT_EQ(r.number_of_components, std::stoul(row[col["components"]]));

@@ -219,9 +219,14 @@ public:
     }
     return r;
   }
-  /// constant vector of a closed form on face `f` (ALGORITHMS.md §1.2): `g·e01 = ω(h01)`, `g·e02 = ω(h02)`
+  /// constant vector of a closed form on face `f` (ALGORITHMS.md §1.2): `g·e01 = ω(h01)`, `g·e02 = ω(h02)`,
+  /// with the edge vectors `e` in the input's units (the geometry is held in the unit box)
   std::array<double, 3> face_vector(const Form& w, face_descriptor fd) const
-  { return face_vector(w.values(), index_->face_index(fd)); }
+  {
+    std::array<double, 3> g = face_vector(w.values(), index_->face_index(fd));
+    for(double& x : g) x /= index_->mesh.normalization.scale;
+    return g;
+  }
   /// \cond INTERNAL
   std::array<double, 3> face_vector(const Eigen::VectorXd& w, int f) const
   {

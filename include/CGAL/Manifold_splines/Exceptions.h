@@ -73,14 +73,26 @@ public:
 };
 
 /// \ingroup PkgManifoldSplinesRef
+/// A valid input on which a construction of the package cannot proceed yet: a region it must cut out
+/// and fill (a singular neighbourhood, a hole with its ring of faces) is not a topological disk at any
+/// allowed size. Not a bug and not bad input; the command-line tool maps it to exit code 2 with the
+/// message. It derives from `Numerical_failure` so that the retries of the pipeline (another form,
+/// another domain) treat it like the other failures of a stage.
+class Unsupported_configuration : public Numerical_failure
+{
+public:
+  explicit Unsupported_configuration(const std::string& what) : Numerical_failure(what) {}
+};
+
+/// \ingroup PkgManifoldSplinesRef
 /// The neighbourhood of a singular cluster is not a topological disk at any allowed radius (typically
 /// a zero on or next to a handle much thinner than the rings around it), so it cannot be cut out and
 /// filled. `compute_atlas_form()` reacts by choosing another holomorphic form.
-class Singular_neighbourhood_failure : public Numerical_failure
+class Singular_neighbourhood_failure : public Unsupported_configuration
 {
 public:
   Singular_neighbourhood_failure(const std::string& what, std::size_t cluster)
-    : Numerical_failure(what), cluster_(cluster) {}
+    : Unsupported_configuration(what), cluster_(cluster) {}
   /// index of the cluster (in the list given to the atlas, after merging neighbourhoods that touch)
   std::size_t cluster() const { return cluster_; }
 

@@ -138,6 +138,10 @@ public:
     n_ = 0;
     for(int v = 0; v < m.nv; ++v)
       if(!fixed[v] && m.vertex_out[v] >= 0) row_[v] = n_++;
+    // a mesh so coarse that every vertex is fixed (e.g. the two-pole route's holes take them all)
+    if(n_ == 0)
+      throw Unsupported_configuration("cotan Laplacian: no free vertex is left (" + std::to_string(m.nv) +
+                                      " vertices, all fixed); the mesh is too coarse for this route");
     A_ = std::make_unique<Matrix>(std::size_t(n_), std::size_t(n_));
     std::vector<double> diag(n_, 0.);
     for(int e = 0; e < m.ne; ++e)
@@ -287,7 +291,9 @@ public:
     for(int e = 0; e < m.ne; ++e)
       if(!std::isfinite(weights_[e]))
         throw Manifold_splines::Invalid_input("non-finite cotan weight on edge " + std::to_string(e) +
-                                              " (degenerate triangle)");
+                                              ": a triangle next to it is degenerate in double precision (an angle "
+                                              "whose sine rounds to 0; validation refuses angles with a sine below "
+                                              "Mesh_validation_options::min_angle_sine = 1e-8)");
     std::vector<char> fixed(m.nv, 0);
     std::vector<char> comp_pinned(m.number_of_components, 0);
     for(int v = 0; v < m.nv; ++v)

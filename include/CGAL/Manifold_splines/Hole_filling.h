@@ -117,8 +117,9 @@ public:
   /// patch are used) and `values` their values (one row each). `complete` flags the domain triangles where `spline` is used.
   /// `data_weights` (empty: all 1) weighs the data points in the objective.
   /// Without data on the patch the thin-plate energy alone is minimized.
-  /// \throws Numerical_failure if the hole plus its ring is not a disk, no disk embedding with valid
-  ///         knot clouds is found (after blending uniform weights in) or the KKT system fails
+  /// \throws Unsupported_configuration (a `Numerical_failure`) if the hole plus its ring is not a disk
+  /// \throws Numerical_failure if no disk embedding with valid knot clouds is found (after blending
+  ///         uniform weights in) or the KKT system fails
   Hole_patch(const Spline& spline, const std::vector<Face_index>& hole_faces, const std::vector<char>& complete,
              const std::vector<Surface_parameter<Face_index>>& data, const Eigen::MatrixXd& values,
              const Hole_filling_options& options = Hole_filling_options(), const std::vector<double>& data_weights = {})
@@ -217,7 +218,7 @@ public:
         break;
       }
       if(rings == 1)
-        throw Numerical_failure("Hole_patch: the hole of " + std::to_string(hole_faces.size()) + " faces (first face " +
+        throw Unsupported_configuration("Hole_patch: the hole of " + std::to_string(hole_faces.size()) + " faces (first face " +
                                 std::to_string(std::size_t(hole_faces.front())) +
                                 ") with its ring of faces is not a topological disk (Euler characteristic " +
                                 std::to_string(chi) + ", " + std::to_string(border.size()) + " boundary edges, loop of " +
@@ -367,7 +368,7 @@ public:
       ko.seed = options.seed;
       if(flipped) {
         if(last_blend)
-          throw Numerical_failure("Hole_patch: the disk embedding of the hole at face " +
+          throw Unsupported_configuration("Hole_patch: the disk embedding of the hole at face " +
                                   std::to_string(std::size_t(hole_faces.front())) + " has a flipped or degenerate triangle");
         continue;
       }
@@ -375,8 +376,8 @@ public:
         patch_ = std::make_unique<Patch_spline>(pts, tris, options.degree, ko);
       } catch(const Invalid_knot_configuration& e) {
         if(last_blend)
-          throw Numerical_failure("Hole_patch: the hole at face " + std::to_string(std::size_t(hole_faces.front())) +
-                                  ": " + e.what());
+          throw Unsupported_configuration("Hole_patch: the hole at face " +
+                                          std::to_string(std::size_t(hole_faces.front())) + ": " + e.what());
         continue;
       }
       report_.embedding_uniform_blend = uniform_blend;
@@ -525,8 +526,8 @@ public:
         }
       }
     if(boundary_.empty())
-      throw Numerical_failure("Hole_patch: the hole at face " + std::to_string(std::size_t(hole_faces.front())) +
-                              " has no boundary edge next to the spline");
+      throw Unsupported_configuration("Hole_patch: the hole at face " + std::to_string(std::size_t(hole_faces.front())) +
+                                      " has no boundary edge next to the spline");
     const Eigen::Index m = Eigen::Index(rhs_c.size());
     report_.constraints = std::size_t(m);
     Eigen::SparseMatrix<double> C(m, N);
@@ -657,6 +658,19 @@ public:
   CGAL::Epick::Point_2 disk_point(Face_index f, const std::array<double, 3>& b) const { return point_of({f, b}); }
   const Patch_spline& patch() const { return *patch_; }
   const Hole_patch_report& report() const { return report_; }
+  /// Maps the values of the patch by \f$v \mapsto s\,v + c\f$ (the basis is a partition of unity: this
+  /// is the patch of the mapped data; for surfaces, `s > 0` and the same map as the spline's, so
+  /// that the normals still agree) and the absolute lengths of the report by `s`.
+  /// `fit_manifold_spline()` computes in the unit box and maps the result back with it.
+  void map_values(double s, const Value& c)
+  {
+    std::vector<Value> cps = patch_->control_points();
+    for(Value& v : cps) v = s * v + c;
+    patch_->set_control_points(cps);
+    for(double* x : {&report_.constraint_residual_max, &report_.position_gap_max, &report_.position_gap_mean,
+                     &report_.data_rms, &report_.data_max})
+      *x *= s;
+  }
   /// the hole boundary halfedges (hole face on their side)
   const std::vector<Halfedge_index>& boundary() const { return boundary_; }
 

@@ -356,6 +356,12 @@ struct Distortion_energy
 /// fixed by making the period of `ω` on `a_1` real and positive, the scale by `Σ Â_f = Σ A_f`.
 /// Everything is deterministic.
 ///
+/// Units: everything is computed on the input mapped into the unit box (`Coordinate_normalization`,
+/// held by `shared_index()->mesh.normalization`), so the results do not depend on the input's units.
+/// The areas `A_f` are those of the unit box: the form in the input's units is `omega_values()`
+/// times `shared_index()->mesh.normalization.scale`; the period matrix is unchanged, and the zeros'
+/// positions are in the input's coordinates.
+///
 /// \tparam TriangleMesh a model of `FaceListGraph` and `HalfedgeListGraph` (triangles)
 /// \tparam VertexPointMap a readable property map from vertices to points; `Default`: the internal one
 /// \tparam GeomTraits the kernel of the points (coordinates are read through `to_double`); `Default`:
@@ -1179,7 +1185,7 @@ public:
     timings_.zeros = seconds_since(t);
     timings_.total = seconds_since(t_start);
     if(options.throw_on_failed_zero_check && !is_zero_free())
-      throw Numerical_failure("two-pole route: the form du + i*du has " + std::to_string(zeros_->number_of_flipped_faces()) +
+      throw Unsupported_configuration("two-pole route: the form du + i*du has " + std::to_string(zeros_->number_of_flipped_faces()) +
                               " flipped and " + std::to_string(zeros_->number_of_degenerate_faces()) +
                               " degenerate image faces (" + std::to_string(zeros_->number_of_clusters()) +
                               " clusters); try other poles or a finer mesh");
@@ -1387,8 +1393,9 @@ public:
       side.push_back(sd);
       return cover_.add_vertex(Cover::Point(p[0], p[1], p[2]));
     };
-    for(int v = 0; v < m.nv; ++v) vid[v] = add(m.point[v], 0);
-    for(int v = 0; v < m.nv; ++v) mid[v] = m.is_border_vertex(v) ? vid[v] : add(m.point[v], 1);
+    // the cover in the input's coordinates: its own index normalizes it like `tm` (same bounding box)
+    for(int v = 0; v < m.nv; ++v) vid[v] = add(m.input_point(v), 0);
+    for(int v = 0; v < m.nv; ++v) mid[v] = m.is_border_vertex(v) ? vid[v] : add(m.input_point(v), 1);
     std::vector<Cover::Vertex_index> emid(m.ne), emid_m(m.ne);
     std::vector<char> split(m.ne, 0);
     for(int e = 0; e < m.ne; ++e)
@@ -1398,6 +1405,7 @@ public:
       split[e] = 1;
       std::array<double, 3> p;
       for(int d = 0; d < 3; ++d) p[d] = 0.5 * (m.point[a][d] + m.point[b][d]);
+      p = m.normalization.from_unit(p);
       emid[e] = add(p, 0);
       emid_m[e] = add(p, 1);
     }
@@ -1712,7 +1720,10 @@ Locally_refined_one_form<Form> refine_until_valid(const TriangleMesh& tm, const 
     std::vector<std::array<int, 3>> tris(idx.mesh.nf);
     for(int f = 0; f < idx.mesh.nf; ++f)
       for(int k = 0; k < 3; ++k) tris[f][k] = idx.mesh.face_vertex(f, k);
-    soup.init(idx.mesh.point, std::move(tris));
+    // the refined meshes are built in the input's coordinates, like `tm`
+    std::vector<std::array<double, 3>> points(idx.mesh.point.size());
+    for(int v = 0; v < idx.mesh.nv; ++v) points[std::size_t(v)] = idx.mesh.input_point(v);
+    soup.init(points, std::move(tris));
   }
   Locally_refined_one_form<Form> r;
   r.original_vertices = soup.original_vertices;

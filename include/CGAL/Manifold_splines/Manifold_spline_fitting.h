@@ -11,6 +11,7 @@
 
 #include <CGAL/Manifold_splines/Affine_atlas.h>
 #include <CGAL/Manifold_splines/Boundary_collar.h>
+#include <CGAL/Manifold_splines/Coordinate_normalization.h>
 #include <CGAL/Manifold_splines/Domain_refinement.h>
 #include <CGAL/Manifold_splines/Exceptions.h>
 #include <CGAL/Manifold_splines/Hole_filling.h>
@@ -457,7 +458,8 @@ void fit_round(Manifold_spline_fit<D>& fit, const Eigen::MatrixXd& P, const Mani
   std::vector<std::size_t> main_ids;
   for(std::size_t i = 0; i < fit.parameters.size(); ++i)
     if(fit.spline->domain_triangle(fit.parameters[i].first) >= 0) main_ids.push_back(i);
-  if(main_ids.empty()) throw Numerical_failure("fit_manifold_spline: no data point falls where the spline basis is complete");
+  if(main_ids.empty())
+    throw Unsupported_configuration("fit_manifold_spline: no data point falls where the spline basis is complete");
   std::vector<Surface_parameter<Face_index>> ps;
   Eigen::MatrixXd Pm(Eigen::Index(main_ids.size()), D);
   for(std::size_t k = 0; k < main_ids.size(); ++k) {
@@ -649,6 +651,25 @@ inline std::size_t estimated_control_points(std::size_t V, std::size_t E, std::s
 } // namespace internal
 
 /// \ingroup PkgManifoldSplinesRef
+/// An upper bound of the faces of the domain `fit_manifold_spline()` returns for an input of
+/// `input_faces` faces: the initial domain (`options.domain_faces`, or the input), grown at most
+/// fourfold per refinement round and not beyond what `options.max_control_points` allows. Lets a
+/// caller bound what depends on the final domain, such as its tessellation, before fitting.
+inline std::size_t max_fitted_domain_faces(std::size_t input_faces, const Manifold_spline_fitting_options& options)
+{
+  const std::size_t initial =
+    options.domain_faces == 0 || options.domain_faces >= input_faces ? input_faces : options.domain_faces;
+  std::size_t grown = initial;
+  for(int r = 0; r < options.max_refinements && grown < (std::numeric_limits<std::size_t>::max)() / 4; ++r) grown *= 4;
+  // control points per face of a closed shared-layout domain (V = F/2, E = 3F/2)
+  const int n = options.degree;
+  const double per_face = 0.5 + 1.5 * (n - 1) + 0.5 * (n - 1) * (n - 2);
+  const double budget = double(options.max_control_points) / per_face;
+  const double bound = (std::min)(double(grown), (std::max)(double(initial), budget));
+  return std::size_t(bound);
+}
+
+/// \ingroup PkgManifoldSplinesRef
 ///
 /// Fits a manifold spline to the values `P` (one row per vertex of `input`, in `vertices(input)`
 /// order; the vertex positions for a surface) over a domain made from `input`:
@@ -676,9 +697,16 @@ inline std::size_t estimated_control_points(std::size_t V, std::size_t E, std::s
 /// `options.domain_retries` times and within the control-point budget. A surface with boundary gets
 /// a collar of ghost faces (`add_boundary_collar()`).
 ///
+/// Units: the whole fit runs on the input mapped into the unit box (`Coordinate_normalization`; for
+/// fields, the values are mapped by their own range), so that its results do not depend on the
+/// input's units; the domain, the zeros, the control points of the spline and the patches, the
+/// absolute errors and `scale` are mapped back (the relative errors are unchanged). The form and the
+/// atlas are the parameter domain and stay those of the unit box.
+///
 /// \tparam FaceGraph a model of `FaceListGraph` with a vertex point map (e.g. `CGAL::Surface_mesh`,
 ///         `CGAL::Polyhedron_3`), closed of genus >= 0 (see `compute_atlas_form()`)
-/// \throws Invalid_input for bad options or sizes, and whatever the steps throw
+/// \throws Invalid_input for bad options or sizes, a coordinate above `max_coordinate_magnitude`, and
+///         whatever the steps throw
 template <int D, class FaceGraph>
 std::unique_ptr<Manifold_spline_fit<D>> fit_manifold_spline(const FaceGraph& input, const Eigen::MatrixXd& P,
                                                             const Manifold_spline_fitting_options& options);
@@ -687,7 +715,8 @@ namespace internal {
 template <int D, class FaceGraph>
 std::unique_ptr<Manifold_spline_fit<D>> fit_manifold_spline_attempt(const FaceGraph& input, const Eigen::MatrixXd& P,
                                                                     const Manifold_spline_fitting_options& options,
-                                                                    std::size_t domain_faces, bool refine_handles)
+                                                                    std::size_t domain_faces, bool refine_handles,
+                                                                    const Coordinate_normalization& unit)
 {
   typedef Manifold_spline_fit<D> Fit;
   typedef typename Fit::Mesh Mesh;
@@ -725,13 +754,15 @@ std::unique_ptr<Manifold_spline_fit<D>> fit_manifold_spline_attempt(const FaceGr
     timings[name] += internal::seconds_between(t0, t);
     t0 = t;
   };
+  // everything is computed in the unit box of `unit` (`P` is already mapped by the caller)
   Mesh dense;
   CGAL::copy_face_graph(input, dense);
+  internal::map_points(dense, [&](const std::array<double, 3>& p) { return unit.to_unit(p); });
   // the data points in `vertices(input)` order, the order of the rows of `P` (the copy may renumber)
   std::vector<typename Mesh::Point> points;
   for(auto v : vertices(input)) {
-    const auto& p = get(CGAL::vertex_point, input, v);
-    points.emplace_back(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z()));
+    const std::array<double, 3> q = unit.to_unit(coordinates_of(get(CGAL::vertex_point, input, v)));
+    points.emplace_back(q[0], q[1], q[2]);
   }
   double area = 0;
   for(auto f : faces(dense)) area += internal::face_area_3(dense, f);
@@ -967,18 +998,84 @@ std::unique_ptr<Manifold_spline_fit<D>> fit_manifold_spline_attempt(const FaceGr
   best->timings_s = timings;
   return best;
 }
+
+// The affine map of the values of a fit into the unit box: the similarity of the geometry for
+// surfaces (the values are the vertex positions), the value range's own for fields.
+template <int D>
+struct Value_normalization
+{
+  typedef Eigen::Matrix<double, D, 1> Value;
+  Value center = Value::Zero();
+  double scale = 1;
+  Eigen::MatrixXd to_unit(const Eigen::MatrixXd& P) const
+  {
+    Eigen::MatrixXd U = P;
+    if(P.cols() == D) U = (P.rowwise() - center.transpose()) / scale;
+    return U;
+  }
+  Value from_unit(const Value& v) const { return scale * v + center; }
+};
+
+template <int D>
+Value_normalization<D> value_normalization(const Eigen::MatrixXd& P, const Coordinate_normalization& geometry)
+{
+  Value_normalization<D> n;
+  if constexpr(D == 3) {
+    for(int k = 0; k < 3; ++k) n.center(k) = geometry.center[std::size_t(k)];
+    n.scale = geometry.scale;
+  } else {
+    if(P.rows() == 0 || P.cols() != D || !P.allFinite()) return n; // refused by the fit
+    double half = 0;
+    for(int k = 0; k < D; ++k) {
+      const double lo = P.col(k).minCoeff(), hi = P.col(k).maxCoeff();
+      n.center(k) = 0.5 * lo + 0.5 * hi;
+      half = (std::max)(half, 0.5 * hi - 0.5 * lo);
+    }
+    if(half > 0) {
+      int e = 0;
+      const double m = std::frexp(half, &e);
+      n.scale = std::ldexp(1., m == 0.5 ? e - 1 : e);
+    }
+  }
+  return n;
+}
+
+// Maps a fit computed in the unit box back: domain and zeros by the similarity of the geometry,
+// control points by the value map (affine invariance: the basis is a partition of unity), absolute
+// errors and lengths by its scale. The 1-form and the atlas stay in the unit box: they are the
+// parameter domain, independent of the input's units.
+template <int D>
+void map_fit_back(Manifold_spline_fit<D>& fit, const Coordinate_normalization& unit, const Value_normalization<D>& values)
+{
+  map_points(fit.domain, [&](const std::array<double, 3>& p) { return unit.from_unit(p); });
+  for(auto& z : fit.form.zero_positions) z = unit.from_unit(z);
+  std::vector<typename Manifold_spline_fit<D>::Value> cps = fit.spline->control_points();
+  for(auto& c : cps) c = values.from_unit(c);
+  fit.spline->set_control_points(cps);
+  for(auto& p : fit.patches) p->map_values(values.scale, values.center);
+  for(double& e : fit.errors) e *= values.scale;
+  fit.scale *= values.scale;
+}
 } // namespace internal
 
 template <int D, class FaceGraph>
 std::unique_ptr<Manifold_spline_fit<D>> fit_manifold_spline(const FaceGraph& input, const Eigen::MatrixXd& P,
                                                             const Manifold_spline_fitting_options& options)
 {
+  // scale-free numerics: the whole fit runs in the unit box, the result is mapped back
+  std::vector<std::array<double, 3>> xyz;
+  for(auto v : vertices(input)) xyz.push_back(internal::coordinates_of(get(CGAL::vertex_point, input, v)));
+  require_coordinates_within_limit(xyz, "fit_manifold_spline");
+  const Coordinate_normalization unit = coordinate_normalization(xyz);
+  const internal::Value_normalization<D> values = internal::value_normalization<D>(P, unit);
+  const Eigen::MatrixXd unit_P = values.to_unit(P);
   std::size_t faces = options.domain_faces;
   bool refine_handles = false;
   for(int attempt = 0, retries = 0;; ++attempt) {
     try {
-      auto fit = internal::fit_manifold_spline_attempt<D>(input, P, options, faces, refine_handles);
+      auto fit = internal::fit_manifold_spline_attempt<D>(input, unit_P, options, faces, refine_handles, unit);
       fit->domain_attempts = attempt + 1;
+      internal::map_fit_back(*fit, unit, values);
       return fit;
     } catch(const Numerical_failure& e) {
       if(refine_handles) {

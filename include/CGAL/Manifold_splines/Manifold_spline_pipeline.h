@@ -10,6 +10,7 @@
 /// clusters, and control points fitted to the domain geometry.
 
 #include <CGAL/Manifold_splines/Affine_atlas.h>
+#include <CGAL/Manifold_splines/Coordinate_normalization.h>
 #include <CGAL/Manifold_splines/Evaluation_stencils.h>
 #include <CGAL/Manifold_splines/Exceptions.h>
 #include <CGAL/Manifold_splines/Holomorphic_one_form.h>
@@ -123,6 +124,16 @@ void store_form(const TriangleMesh& tm, const Form& form, Atlas_form<TriangleMes
   }
 }
 
+// Replaces every vertex position `p` of `tm` by `f(p)` (coordinates as `std::array<double, 3>`).
+template <class Point_3, class F>
+void map_points(CGAL::Surface_mesh<Point_3>& tm, const F& f)
+{
+  for(auto v : vertices(tm)) {
+    const std::array<double, 3> q = f(coordinates_of(tm.point(v)));
+    tm.point(v) = Point_3(q[0], q[1], q[2]);
+  }
+}
+
 // Least-squares conformal map (Lévy et al. 2002) of a topological disk, solved directly (sparse
 // LDLT of the normal equations, two boundary vertices pinned): the residual of a face is
 // sum_k W_k z_k with W_k the opposite edge of its flattened triangle over sqrt(2 area), zero exactly
@@ -137,10 +148,17 @@ least_squares_conformal_map(const TriangleMesh& tm)
   const auto vpm = get(CGAL::vertex_point, tm);
   std::map<vertex_descriptor, int> id;
   std::vector<Eigen::Vector3d> pos;
+  std::vector<std::array<double, 3>> input;
   for(vertex_descriptor v : vertices(tm)) {
-    const auto& p = get(vpm, v);
-    id.emplace(v, int(pos.size()));
-    pos.emplace_back(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z()));
+    id.emplace(v, int(input.size()));
+    input.push_back(coordinates_of(get(vpm, v)));
+  }
+  // in the unit box, like the other routes: areas neither overflow nor underflow
+  require_coordinates_within_limit(input, "least_squares_conformal_map");
+  const Coordinate_normalization unit = coordinate_normalization(input);
+  for(const auto& p : input) {
+    const std::array<double, 3> q = unit.to_unit(p);
+    pos.emplace_back(q[0], q[1], q[2]);
   }
   // pins: a boundary vertex and the boundary vertex farthest from it
   int p0 = -1, p1 = -1;
@@ -258,7 +276,7 @@ void store_disk_conformal_form(const TriangleMesh& tm, Atlas_form<TriangleMesh>&
     }
   }
   if(flipped > 0)
-    throw Numerical_failure("compute_atlas_form: the maps of the disk flip " + std::to_string(flipped) + " of " +
+    throw Unsupported_configuration("compute_atlas_form: the maps of the disk flip " + std::to_string(flipped) + " of " +
                             std::to_string(num_faces(tm)) + " faces");
   for(auto h : halfedges(tm)) {
     out.halfedge_position.emplace(h, out.values.size());
@@ -400,7 +418,10 @@ Atlas_form<TriangleMesh> compute_atlas_form(const TriangleMesh& tm, const Atlas_
 /// A spline domain for `input`: a copy simplified by topology-preserving edge collapses (CGAL's
 /// `Surface_mesh_simplification`, Lindstrom-Turk cost and placement) down to about `target_faces`
 /// faces, with contiguous indices. A `target_faces` of 0, or one not below the input's face count,
-/// keeps the input as it is.
+/// keeps the input as it is. The simplification runs in the unit box (`Coordinate_normalization`):
+/// the Lindstrom-Turk cost is of degree 4 in the coordinates and would overflow or underflow
+/// otherwise; the result is mapped back to the input's coordinates.
+/// \throws Invalid_input for a coordinate above `max_coordinate_magnitude`
 template <class Point_3>
 void make_spline_domain(const CGAL::Surface_mesh<Point_3>& input, std::size_t target_faces,
                         CGAL::Surface_mesh<Point_3>& domain)
@@ -412,11 +433,16 @@ void make_spline_domain(const CGAL::Surface_mesh<Point_3>& input, std::size_t ta
   }
   if(target_faces < 4) throw Invalid_input("make_spline_domain: at least 4 faces are needed, " +
                                            std::to_string(target_faces) + " requested");
+  domain.collect_garbage();
+  require_coordinates_within_limit(domain.points(), "make_spline_domain");
+  const Coordinate_normalization unit = coordinate_normalization(domain.points());
+  internal::map_points(domain, [&](const std::array<double, 3>& p) { return unit.to_unit(p); });
   // a closed triangle mesh has E = 3F/2 edges
   namespace SMS = CGAL::Surface_mesh_simplification;
   SMS::Count_stop_predicate<CGAL::Surface_mesh<Point_3>> stop(target_faces * 3 / 2);
   SMS::edge_collapse(domain, stop);
   domain.collect_garbage();
+  internal::map_points(domain, [&](const std::array<double, 3>& p) { return unit.from_unit(p); });
 }
 
 /// \ingroup PkgManifoldSplinesRef

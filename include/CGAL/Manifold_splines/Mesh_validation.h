@@ -11,12 +11,15 @@
 /// Every decision is exact (integer combinatorics, `CGAL::collinear` and the self-intersection test
 /// through `Exact_predicates_inexact_constructions_kernel` on the double coordinates).
 
+#include <CGAL/Manifold_splines/Coordinate_normalization.h>
 #include <CGAL/Manifold_splines/Exceptions.h>
+#include <CGAL/Manifold_splines/internal/Ply_scanner.h>
 #include <CGAL/Manifold_splines/internal/Soup_analysis.h>
+#include <CGAL/Manifold_splines/internal/Strict_obj_stl_reader.h>
 #include <CGAL/Manifold_splines/internal/Strict_off_reader.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/IO/polygon_soup_io.h>
+#include <CGAL/IO/PLY.h>
 #include <CGAL/Named_function_parameters.h>
 #include <CGAL/Polygon_mesh_processing/manifoldness.h>
 #include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
@@ -32,8 +35,10 @@
 #include <array>
 #include <cctype>
 #include <chrono>
+#include <cmath>
 #include <cstddef>
 #include <exception>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <map>
@@ -53,11 +58,12 @@ enum class Mesh_problem {
   unreadable_file,            ///< the file cannot be opened or parsed; the message names the line
   not_triangle,               ///< a face with other than 3 vertices
   non_finite_coordinate,      ///< a NaN or infinite coordinate
+  coordinate_out_of_range,    ///< a coordinate of magnitude above `max_coordinate_magnitude` (1e150)
   non_manifold_edge,          ///< an edge shared by more than two faces (soups only)
   non_manifold_vertex,        ///< the faces around a vertex form several fans
   non_orientable,             ///< a part of the surface admits no consistent orientation (Möbius strip)
   inconsistent_orientation,   ///< orientable, but two faces on an edge run it in the same direction
-  degenerate_face,            ///< a repeated vertex index, exactly collinear corners, or area below tolerance
+  degenerate_face,            ///< a repeated vertex index, exactly collinear corners, area below tolerance, or an angle below `Mesh_validation_options::min_angle_sine`
   several_components,         ///< more than one connected component (through shared vertices)
   duplicate_vertex_position,  ///< two referenced vertices at exactly the same position (warning)
   unreferenced_vertex,        ///< a vertex used by no face (warning)
@@ -78,6 +84,7 @@ inline const char* to_string(Mesh_problem p)
     case Mesh_problem::unreadable_file: return "unreadable_file";
     case Mesh_problem::not_triangle: return "not_triangle";
     case Mesh_problem::non_finite_coordinate: return "non_finite_coordinate";
+    case Mesh_problem::coordinate_out_of_range: return "coordinate_out_of_range";
     case Mesh_problem::non_manifold_edge: return "non_manifold_edge";
     case Mesh_problem::non_manifold_vertex: return "non_manifold_vertex";
     case Mesh_problem::non_orientable: return "non_orientable";
@@ -125,6 +132,12 @@ struct Mesh_validation_report
   std::size_t number_of_faces = 0;
   std::size_t number_of_components = 0;      ///< through shared vertices
   std::size_t number_of_boundary_edges = 0;  ///< edges with exactly one incident face
+  /// Set by `read_triangle_mesh()`: for each vertex of the mesh built (in the order of `vertices(tm)`),
+  /// its index among the vertices of the file (after the welding of an STL soup). Vertices of the file
+  /// that no face uses are dropped, and the copies made by a non-manifold-vertex repair refer to their
+  /// original, so per-vertex data given in file order (a scalar field) maps to the mesh through it.
+  std::vector<std::size_t> source_vertex;
+  std::size_t number_of_source_vertices = 0; ///< vertices in the file (after STL welding)
 
   /// `true` when no issue is an error.
   bool is_valid() const
@@ -193,8 +206,16 @@ struct Mesh_validation_options
   /// run `CGAL::Polygon_mesh_processing::self_intersections()` (meshes only; a warning, never an error)
   bool check_self_intersections = true;
   /// a face is degenerate when its corners are exactly collinear, and also, when this is positive,
-  /// when its area is `<= degenerate_area_tolerance * (bounding-box diagonal)^2`
+  /// when its area is `<= degenerate_area_tolerance * (bounding-box diagonal)^2` (a relative test,
+  /// evaluated in the unit box: the same answer in any units)
   double degenerate_area_tolerance = 0;
+  /// a triangle with an angle whose sine is below this is degenerate too (0: no limit). The cotangent
+  /// weights of a needle of angle \f$\theta\f$, about \f$1/\theta\f$ and \f$\theta/2\f$, differ by
+  /// \f$2/\theta^2\f$: beyond \f$1/\varepsilon \approx 4.5\cdot 10^{15}\f$ (\f$\theta \approx 2\cdot
+  /// 10^{-8}\f$) the Laplacian loses its small weights to round-off. Scale-free (a ratio); the
+  /// smallest sine of the meshes of the test data is 9.4e-5, a torus stretched 1e9 times along its
+  /// axis has 6.2e-10.
+  double min_angle_sine = 1e-8;
   /// above this number of faces the self-intersection test is skipped (with a note in the report):
   /// it costs about 0.15 s per 100k faces on the reference machine (0.37 s on 269k faces)
   std::size_t self_intersection_face_limit = 300000;
@@ -264,6 +285,12 @@ inline Mesh_validation_report make_report(const Soup_findings& f, const Mesh_val
               std::to_string(f.non_finite_vertices.size()) + " vertex(es) have a NaN or infinite coordinate (vertices " +
                   list_elements(f.non_finite_vertices) + ")",
               first_elements(f.non_finite_vertices, mx), f.non_finite_vertices.size());
+  if(!f.out_of_range_vertices.empty())
+    add_issue(r, Mesh_problem::coordinate_out_of_range, E,
+              std::to_string(f.out_of_range_vertices.size()) + " vertex(es) are beyond the coordinate limit (vertices " +
+                  list_elements(f.out_of_range_vertices) + "): " +
+                  coordinate_limit_message(f.out_of_range_vertices.front(), f.first_out_of_range_point),
+              first_elements(f.out_of_range_vertices, mx), f.out_of_range_vertices.size());
   if(f.non_manifold_edge_count > 0) {
     std::string e;
     for(std::size_t i = 0; i + 1 < f.non_manifold_edges.size() && i < 6; i += 2)
@@ -301,6 +328,7 @@ inline Mesh_validation_report make_report(const Soup_findings& f, const Mesh_val
     std::vector<std::size_t> deg(f.repeated_index_faces);
     deg.insert(deg.end(), f.collinear_faces.begin(), f.collinear_faces.end());
     deg.insert(deg.end(), f.small_area_faces.begin(), f.small_area_faces.end());
+    deg.insert(deg.end(), f.needle_faces.begin(), f.needle_faces.end());
     std::sort(deg.begin(), deg.end());
     if(!deg.empty()) {
       std::string m = std::to_string(deg.size()) + " degenerate face(s) (faces " + list_elements(deg) + "):";
@@ -310,6 +338,12 @@ inline Mesh_validation_report make_report(const Soup_findings& f, const Mesh_val
         m += " " + std::to_string(f.collinear_faces.size()) + " with exactly collinear corners (zero area);";
       if(!f.small_area_faces.empty())
         m += " " + std::to_string(f.small_area_faces.size()) + " with an area below the tolerance;";
+      if(!f.needle_faces.empty())
+        m += " " + std::to_string(f.needle_faces.size()) + " with an angle whose sine is below the limit " +
+             short_number(o.min_angle_sine) + " (smallest: " + short_number(f.smallest_angle_sine) + " at face " +
+             std::to_string(f.smallest_angle_face) +
+             "; the cotangent weights of such a face differ by a factor of about 2/sine^2, beyond the 1/epsilon "
+             "of double precision: remesh the input, or undo an anisotropic scaling);";
       m.pop_back();
       add_issue(r, Mesh_problem::degenerate_face, E, m, first_elements(deg, mx), deg.size());
     }
@@ -415,8 +449,8 @@ Mesh_validation_report validate_polygon_soup(const PointRange& points, const Pol
   pts.reserve(static_cast<std::size_t>(std::distance(std::begin(points), std::end(points))));
   for(const auto& p : points)
     pts.push_back({{CGAL::to_double(p[0]), CGAL::to_double(p[1]), CGAL::to_double(p[2])}});
-  return internal::make_report(internal::analyze_soup(pts, polygons, options.degenerate_area_tolerance), options,
-                               true);
+  return internal::make_report(
+      internal::analyze_soup(pts, polygons, options.degenerate_area_tolerance, options.min_angle_sine), options, true);
 }
 
 /// \ingroup PkgManifoldSplinesRef
@@ -466,7 +500,8 @@ Mesh_validation_report validate_mesh(const TriangleMesh& tm, const Mesh_validati
     for(halfedge_descriptor h : halfedges_around_face(halfedge(f, tm), tm)) polys.back().push_back(get(vim, target(h, tm)));
   }
   Mesh_validation_report r =
-      internal::make_report(internal::analyze_soup(pts, polys, options.degenerate_area_tolerance), options, false);
+      internal::make_report(internal::analyze_soup(pts, polys, options.degenerate_area_tolerance, options.min_angle_sine),
+                            options, false);
   internal::check_self_intersections(tm, vpm, options, r);
   return r;
 }
@@ -520,6 +555,58 @@ struct Orientation_recorder : public CGAL::Polygon_mesh_processing::Default_orie
   throw Invalid_mesh(std::move(r));
 }
 
+// For each point of the repaired soup, the point of the file it stands for: itself, or for a copy made
+// by the non-manifold-vertex repair (appended after the file's points) the corner of the same polygon
+// at the same position in the polygon as read. Polygons keep their order through the repair.
+inline std::vector<std::size_t> soup_sources(std::size_t file_vertices,
+                                             const std::vector<std::vector<std::size_t> >& file_polygons,
+                                             const std::vector<std::array<double, 3> >& points,
+                                             const std::vector<std::vector<std::size_t> >& polygons)
+{
+  std::vector<std::size_t> source(points.size());
+  for(std::size_t i = 0; i < points.size(); ++i) source[i] = i;
+  if(points.size() == file_vertices || polygons.size() != file_polygons.size()) return source;
+  for(std::size_t f = 0; f < polygons.size(); ++f)
+    for(std::size_t q : polygons[f]) {
+      if(q < file_vertices || q >= points.size()) continue;
+      for(std::size_t o : file_polygons[f])
+        if(o < file_vertices && points[o] == points[q]) source[q] = o;
+    }
+  return source;
+}
+
+// Removes the points no polygon uses (they carry no surface and would be fitted as data), renumbering
+// the polygons and `source`; says so in `repairs`.
+inline void drop_unreferenced_vertices(std::vector<std::array<double, 3> >& points,
+                                       std::vector<std::vector<std::size_t> >& polygons,
+                                       std::vector<std::size_t>& source, std::vector<std::string>& repairs)
+{
+  const std::size_t none = static_cast<std::size_t>(-1);
+  std::vector<std::size_t> renumber(points.size(), none);
+  for(const auto& poly : polygons)
+    for(std::size_t v : poly)
+      if(v < points.size()) renumber[v] = 0;
+  std::size_t kept = 0;
+  for(std::size_t& r : renumber)
+    if(r != none) r = kept++;
+  if(kept == points.size()) return;
+  std::vector<std::array<double, 3> > p(kept);
+  std::vector<std::size_t> s(kept);
+  std::vector<std::size_t> dropped;
+  for(std::size_t i = 0; i < points.size(); ++i) {
+    if(renumber[i] == none) { dropped.push_back(source[i]); continue; }
+    p[renumber[i]] = points[i];
+    s[renumber[i]] = source[i];
+  }
+  for(auto& poly : polygons)
+    for(std::size_t& v : poly)
+      if(v < renumber.size()) v = renumber[v];
+  points.swap(p);
+  source.swap(s);
+  repairs.push_back("dropped " + std::to_string(dropped.size()) + " vertex(es) that no face uses (file vertices " +
+                    list_elements(dropped) + ")");
+}
+
 inline std::string lower_extension(const std::string& filename)
 {
   const std::size_t dot = filename.find_last_of('.');
@@ -530,65 +617,110 @@ inline std::string lower_extension(const std::string& filename)
   return e;
 }
 
-// Reads any supported file into a soup of double coordinates, or throws Invalid_mesh.
-inline void read_soup(const std::string& filename, std::vector<std::array<double, 3> >& points,
-                      std::vector<std::vector<std::size_t> >& polygons, std::vector<std::string>& notes)
+// Welds exactly equal finite coordinates of an STL soup (every triangle stores its own corners); a
+// non-finite corner stays on its own, for the validation to report (NaN has no order to key a map on).
+inline void weld_stl_soup(std::vector<std::array<double, 3> >& points, std::vector<std::vector<std::size_t> >& polygons,
+                          std::vector<std::string>& notes)
 {
-  {
-    std::ifstream probe(filename, std::ios::binary | std::ios::ate);
-    if(!probe) throw_file_problem(filename, Mesh_problem::unreadable_file, "cannot open file '" + filename + "'");
-    if(probe.tellg() == std::streampos(0))
-      throw_file_problem(filename, Mesh_problem::empty_input, "file '" + filename + "' is empty");
-  }
-  const std::string ext = lower_extension(filename);
-  if(ext == "off") {
-    // Our own strict parser: CGAL's may accept a malformed face record silently.
-    Off_read_result o = read_off_strict(filename);
-    if(o.empty_file) throw_file_problem(filename, Mesh_problem::empty_input, "file '" + filename + "' is empty");
-    if(!o.binary) {
-      if(!o.ok)
-        throw_file_problem(filename, Mesh_problem::unreadable_file,
-                           "'" + filename + "'" + (o.line ? ", line " + std::to_string(o.line) : std::string()) +
-                               ": " + o.error);
-      points = std::move(o.points);
-      polygons = std::move(o.polygons);
-      return;
+  std::map<std::array<double, 3>, std::size_t> index;
+  std::vector<std::size_t> remap(points.size());
+  std::vector<std::array<double, 3> > welded;
+  for(std::size_t k = 0; k < points.size(); ++k) {
+    const std::array<double, 3>& p = points[k];
+    if(!(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]))) {
+      remap[k] = welded.size();
+      welded.push_back(p);
+      continue;
     }
-    notes.push_back("binary OFF read by CGAL::IO::read_polygon_soup");
+    auto it = index.emplace(p, welded.size());
+    if(it.second) welded.push_back(p);
+    remap[k] = it.first->second;
   }
+  for(auto& poly : polygons)
+    for(auto& id : poly)
+      if(id < remap.size()) id = remap[id];
+  if(welded.size() != points.size())
+    notes.push_back("STL welded on exact coordinates: " + std::to_string(points.size()) + " -> " +
+                    std::to_string(welded.size()) + " vertices");
+  points.swap(welded);
+}
+
+// Turns the result of one of the strict readers into the soup, or throws Invalid_mesh naming the line.
+inline void take_strict_soup(const std::string& filename, Off_read_result& o, std::vector<std::array<double, 3> >& points,
+                             std::vector<std::vector<std::size_t> >& polygons)
+{
+  if(o.empty_file) throw_file_problem(filename, Mesh_problem::empty_input, "file '" + filename + "' is empty");
+  if(!o.ok)
+    throw_file_problem(filename, Mesh_problem::unreadable_file,
+                       "'" + filename + "'" + (o.line ? ", line " + std::to_string(o.line) : std::string()) + ": " +
+                           o.error);
+  points = std::move(o.points);
+  polygons = std::move(o.polygons);
+}
+
+// A PLY file goes to CGAL's reader only after our scanner accepted its header and whole body: CGAL's
+// reader crashes on a property before any element, and resizes to any list count the body holds.
+inline void read_ply_soup(const std::string& filename, std::size_t file_size, std::vector<std::array<double, 3> >& points,
+                          std::vector<std::vector<std::size_t> >& polygons)
+{
+  const Ply_scan_result scan = scan_ply(filename, file_size, [](Ply_scan_result& h) {
+    ply_check_mesh_header(h);
+    return Ply_capture();
+  });
+  if(!scan.ok)
+    throw_file_problem(filename, Mesh_problem::unreadable_file,
+                       "'" + filename + "'" + (scan.line ? ", line " + std::to_string(scan.line) : std::string()) +
+                           ": " + scan.error);
   typedef CGAL::Exact_predicates_inexact_constructions_kernel::Point_3 P;
   std::vector<P> pts;
   bool ok = false;
   std::string why;
   try {
-    ok = CGAL::IO::read_polygon_soup(filename, pts, polygons, CGAL::parameters::verbose(false));
+    ok = CGAL::IO::read_PLY(filename, pts, polygons, CGAL::parameters::verbose(false));
   } catch(const std::exception& e) {
     why = std::string(": ") + e.what();
   }
   if(!ok)
     throw_file_problem(filename, Mesh_problem::unreadable_file,
-                       "CGAL::IO::read_polygon_soup cannot read '" + filename + "'" + why +
-                           " (supported: OFF, OBJ, PLY, STL, by extension)");
+                       "CGAL::IO::read_PLY cannot read '" + filename + "'" + why);
   points.clear();
   points.reserve(pts.size());
   for(const P& p : pts) points.push_back({{p.x(), p.y(), p.z()}});
-  if(ext == "stl") {
-    // STL stores every triangle with its own corners: weld exactly equal coordinates.
-    std::map<std::array<double, 3>, std::size_t> index;
-    std::vector<std::size_t> remap(points.size());
-    std::vector<std::array<double, 3> > welded;
-    for(std::size_t k = 0; k < points.size(); ++k) {
-      auto it = index.emplace(points[k], welded.size());
-      if(it.second) welded.push_back(points[k]);
-      remap[k] = it.first->second;
-    }
-    for(auto& poly : polygons)
-      for(auto& id : poly)
-        if(id < remap.size()) id = remap[id];
-    if(welded.size() != points.size())
-      notes.push_back("STL welded on exact coordinates: " + std::to_string(points.size()) + " -> " +
-                      std::to_string(welded.size()) + " vertices");
-    points.swap(welded);
+}
+
+// Reads any supported file into a soup of double coordinates, or throws Invalid_mesh. No input makes
+// a reader allocate more than its file size explains: every announced count is checked against it.
+inline void read_soup(const std::string& filename, std::vector<std::array<double, 3> >& points,
+                      std::vector<std::vector<std::size_t> >& polygons, std::vector<std::string>& notes)
+{
+  std::size_t file_size = 0;
+  {
+    std::ifstream probe(filename, std::ios::binary | std::ios::ate);
+    if(!probe) throw_file_problem(filename, Mesh_problem::unreadable_file, "cannot open file '" + filename + "'");
+    const std::streamoff size = probe.tellg();
+    if(size < 0) throw_file_problem(filename, Mesh_problem::unreadable_file, "cannot read '" + filename + "'");
+    if(size == 0) throw_file_problem(filename, Mesh_problem::empty_input, "file '" + filename + "' is empty");
+    file_size = std::size_t(size);
+  }
+  const std::string ext = lower_extension(filename);
+  if(ext == "off") {
+    // Our own strict parser: CGAL's may accept a malformed face record silently.
+    Off_read_result o = read_off_strict(filename);
+    take_strict_soup(filename, o, points, polygons);
+    if(o.binary) notes.push_back("binary OFF");
+  } else if(ext == "obj") {
+    Off_read_result o = read_obj_strict(filename);
+    take_strict_soup(filename, o, points, polygons);
+  } else if(ext == "stl") {
+    Off_read_result o = read_stl_strict(filename, file_size);
+    take_strict_soup(filename, o, points, polygons);
+    weld_stl_soup(points, polygons, notes);
+  } else if(ext == "ply") {
+    read_ply_soup(filename, file_size, points, polygons);
+  } else {
+    throw_file_problem(filename, Mesh_problem::unreadable_file,
+                       "'" + filename + "': unsupported file extension '" + ext +
+                           "' (supported: OFF, OBJ, PLY, STL, by extension)");
   }
 }
 
@@ -625,7 +757,15 @@ Mesh_validation_report read_triangle_mesh(const std::string& filename, TriangleM
   std::vector<std::array<double, 3> > dpts;
   std::vector<std::vector<std::size_t> > polygons;
   std::vector<std::string> notes;
+  {
+    std::error_code ec;
+    if(std::filesystem::is_directory(filename, ec))
+      internal::throw_file_problem(filename, Mesh_problem::unreadable_file,
+                                   "'" + filename + "' is a folder, not a mesh file");
+  }
   internal::read_soup(filename, dpts, polygons, notes);
+  const std::size_t file_vertices = dpts.size();
+  const std::vector<std::vector<std::size_t> > file_polygons = polygons;
 
   Mesh_validation_report soup = validate_polygon_soup(dpts, polygons, vopt);
   soup.source = filename;
@@ -661,6 +801,8 @@ Mesh_validation_report read_triangle_mesh(const std::string& filename, TriangleM
     soup.notes = kept_notes;
   }
   if(!soup.is_valid()) throw Invalid_mesh(std::move(soup));
+  std::vector<std::size_t> source = internal::soup_sources(file_vertices, file_polygons, dpts, polygons);
+  internal::drop_unreferenced_vertices(dpts, polygons, source, soup.repairs);
 
   if(!PMP::is_polygon_soup_a_polygon_mesh(polygons)) {
     internal::add_issue(soup, Mesh_problem::non_manifold_vertex, Severity::error,
@@ -691,6 +833,8 @@ Mesh_validation_report read_triangle_mesh(const std::string& filename, TriangleM
   out.number_of_faces = mesh.number_of_faces;
   out.number_of_components = mesh.number_of_components;
   out.number_of_boundary_edges = mesh.number_of_boundary_edges;
+  out.number_of_source_vertices = file_vertices;
+  if(source.size() == num_vertices(tm)) out.source_vertex = std::move(source);
   if(!out.is_valid()) {
     CGAL::clear(tm);
     throw Invalid_mesh(std::move(out));

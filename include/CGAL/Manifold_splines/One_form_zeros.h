@@ -41,7 +41,7 @@ struct Zero_cluster
   std::vector<int> vertices;     ///< singular vertices (`w_v ≠ 1`, saddles, degenerate rings)
   std::vector<int> faces;        ///< flipped or degenerate image faces
   int multiplicity = 0;          ///< `Σ (w_v − 1) + #flipped faces` (the zero's order on a closed surface)
-  std::array<double, 3> position{{0., 0., 0.}}; ///< representative point
+  std::array<double, 3> position{{0., 0., 0.}}; ///< representative point, in the input's coordinates
   int representative_vertex = -1; ///< vertex of largest winding, or -1 when the point is a face barycentre
   bool on_boundary = false;      ///< touches a boundary vertex of the domain
   bool merged = false;           ///< grew by absorbing spurious clusters
@@ -312,7 +312,7 @@ struct Zero_analysis
         if(winding[v] > 1 && (best < 0 || winding[v] > winding[best])) best = v;
       if(best >= 0)
       {
-        z.position = m.point[best];
+        z.position = m.input_point(best);
         z.representative_vertex = best;
       }
       else
@@ -330,7 +330,7 @@ struct Zero_analysis
         if(n == 0)
           for(int v : z.vertices) { for(int d = 0; d < 3; ++d) s[d] += m.point[v][d]; ++n; }
         for(int d = 0; d < 3; ++d) s[d] /= std::max(n, 1);
-        z.position = s;
+        z.position = m.normalization.from_unit(s); // the mean is taken in the unit box
       }
       for(int f : z.faces)
         for(int k = 0; k < 3; ++k)

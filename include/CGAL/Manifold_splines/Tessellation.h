@@ -15,7 +15,13 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <functional>
+#include <iterator>
+#include <limits>
 #include <map>
+#include <string>
+#include <unordered_map>
+#include <utility>
 #include <vector>
 
 namespace CGAL {
@@ -35,29 +41,101 @@ struct Tessellation_samples
 };
 
 /// \ingroup PkgManifoldSplinesRef
+/// The default bound on the size of a tessellation (`uniform_tessellation_samples()`): \f$2^{22}\f$
+/// triangles, about 2.1 million vertices. The samples and triangles take about 64 bytes per vertex,
+/// and the callers' evaluated vertices and written meshes as much again: a few hundred MB in all
+/// (`manifold_splines planar-demo`, `fit`, `build`: measured in the user manual).
+constexpr std::size_t max_tessellation_triangles = std::size_t(1) << 22;
+
+/// \ingroup PkgManifoldSplinesRef
+/// The number of triangles of a uniform tessellation of `domain_triangles` triangles at `density`
+/// subdivisions per edge, \f$F\,d^2\f$ (saturated at the largest `std::size_t`).
+inline std::size_t tessellation_triangles(std::size_t domain_triangles, int density)
+{
+  const double t = double(domain_triangles) * double(density) * double(density);
+  return t >= double((std::numeric_limits<std::size_t>::max)()) ? (std::numeric_limits<std::size_t>::max)()
+                                                                 : domain_triangles * std::size_t(density) * std::size_t(density);
+}
+
+/// \ingroup PkgManifoldSplinesRef
+/// Throws `Invalid_input` when a tessellation of `domain_triangles` triangles at `density` would have
+/// more than `max_triangles` triangles; the message starts with `what` (the caller, or the options
+/// to lower) and gives the size and the limit. Lets a caller refuse before the work that precedes
+/// the tessellation.
+inline void require_tessellation_size(std::size_t domain_triangles, int density, const std::string& what,
+                                      std::size_t max_triangles = max_tessellation_triangles)
+{
+  const std::size_t n = tessellation_triangles(domain_triangles, density);
+  if(n > max_triangles)
+    throw Invalid_input(what + ": the tessellation of " + std::to_string(domain_triangles) + " domain triangles at " +
+                        std::to_string(density) + " subdivisions per edge would have " + std::to_string(n) +
+                        " triangles, above the limit of " + std::to_string(max_triangles) +
+                        " (memory: about 100 bytes per triangle)");
+}
+
+/// \ingroup PkgManifoldSplinesRef
 /// Lattice samples of the triangles `domain` (vertex index triples) at `density` subdivisions per edge.
+/// \throws Invalid_input when `density` is not in [1, 1024] or the tessellation would have more than
+///         `max_triangles` triangles (`require_tessellation_size()`)
 template <class TriangleRange>
-Tessellation_samples uniform_tessellation_samples(const TriangleRange& domain, int density)
+Tessellation_samples uniform_tessellation_samples(const TriangleRange& domain, int density,
+                                                  std::size_t max_triangles = max_tessellation_triangles)
 {
   if(density < 1 || density > 1024) throw Invalid_input("uniform_tessellation_samples: density must be in [1, 1024]");
+  const std::size_t nt = std::size_t(std::distance(std::begin(domain), std::end(domain)));
+  require_tessellation_size(nt, density, "uniform_tessellation_samples", max_triangles);
   Tessellation_samples out;
-  // key of a lattice point: its support vertices with integer weights, sorted by vertex id
-  typedef std::array<std::pair<std::size_t, int>, 3> Key;
-  std::map<Key, std::uint32_t> index;
+  const std::size_t d = std::size_t(density);
+  out.triangles.reserve(nt * d * d);
+  out.triangle_domain_face.reserve(nt * d * d);
+  out.samples.reserve(nt * d * d / 2 + nt * d + 3); // F d^2/2 + O(F d) on a surface
+  // Only the lattice points on the domain's vertices and edges are shared (looked up); the interior
+  // ones are new in every triangle. Samples are numbered in order of first appearance.
+  const std::uint32_t none = (std::numeric_limits<std::uint32_t>::max)();
+  std::unordered_map<std::size_t, std::uint32_t> at_vertex;
+  struct Edge_hash
+  {
+    std::size_t operator()(const std::pair<std::size_t, std::size_t>& e) const
+    {
+      return std::hash<std::size_t>()(e.first) ^ (std::hash<std::size_t>()(e.second) * 0x9e3779b97f4a7c15ull);
+    }
+  };
+  std::unordered_map<std::pair<std::size_t, std::size_t>, std::size_t, Edge_hash> edge_slots; // -> first of d-1 slots
+  std::vector<std::uint32_t> slots; // per edge, its interior points by the weight of its smaller vertex
+  std::vector<std::uint32_t> local;
   std::size_t t = 0;
   for(const auto& T : domain) {
-    std::vector<std::uint32_t> local;
+    local.clear();
     for(int i = density; i >= 0; --i)
       for(int j = density - i; j >= 0; --j) {
         const int k = density - i - j;
-        Key key{{{T[0], i}, {T[1], j}, {T[2], k}}};
-        for(auto& p : key)
-          if(p.second == 0) p.first = std::size_t(-1); // drop vertices of zero weight from the key
-        std::sort(key.begin(), key.end());
-        auto it = index.emplace(key, std::uint32_t(out.samples.size()));
-        if(it.second)
+        const std::array<std::pair<std::size_t, int>, 3> w{{{T[0], i}, {T[1], j}, {T[2], k}}};
+        const int zeros = (i == 0) + (j == 0) + (k == 0);
+        std::uint32_t* slot = nullptr;
+        std::uint32_t fresh = none;
+        if(zeros == 2) { // a domain vertex
+          for(const auto& x : w)
+            if(x.second == density) slot = &at_vertex.emplace(x.first, none).first->second;
+        } else if(zeros == 1) { // a point inside a domain edge
+          std::pair<std::size_t, int> a{0, 0}, b{0, 0};
+          bool first = true;
+          for(const auto& x : w)
+            if(x.second > 0) {
+              (first ? a : b) = x;
+              first = false;
+            }
+          if(b.first < a.first) std::swap(a, b);
+          auto e = edge_slots.emplace(std::make_pair(a.first, b.first), slots.size());
+          if(e.second) slots.resize(slots.size() + d - 1, none);
+          slot = &slots[e.first->second + std::size_t(a.second - 1)];
+        } else {
+          slot = &fresh; // interior: never shared
+        }
+        if(*slot == none) {
+          *slot = std::uint32_t(out.samples.size());
           out.samples.push_back({t, {{double(i) / density, double(j) / density, double(k) / density}}});
-        local.push_back(it.first->second);
+        }
+        local.push_back(*slot);
       }
     // local numbering: row r = density - i, position j within the row
     auto at = [&](int i, int j) {

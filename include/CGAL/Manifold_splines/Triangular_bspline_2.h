@@ -51,6 +51,13 @@ struct Knot_cloud_options
   std::uint64_t seed = 1;
   /// number of resampling rounds before giving up with `Invalid_knot_configuration`
   int max_attempts = 100;
+  /// Clouds of a triangle are also resampled when three of its knots are nearly collinear: when the
+  /// sine of the largest angle of some knot triple (`|det|` over the product of its two shortest
+  /// edges) is below this bound. The exact predicates accept such a triple, but evaluation near
+  /// the knot lines through it loses digits in proportion to 1/sine (planar-demo at resolution 60
+  /// missed linear precision by 3e-9 at a sine of 4e-5 before evaluation moved to extended
+  /// precision). About 1 % of the triangles of a jittered grid fall below 1e-4. 0 disables.
+  double min_knot_triple_sine = 1e-4;
   /// Also require the strong form of the edge condition (ALGORITHMS.md 4.3 (III)): for *all*
   /// \f$r, s \le n\f$ the line through \f$t_{i,r}, t_{j,s}\f$ separates the inner regions of the two
   /// triangles of an interior edge. Its restriction to \f$r + s \le n\f$ follows from (I)-(II); the
@@ -487,9 +494,10 @@ private:
   {
     using Manifold_splines::Invalid_input;
     if(!(opt.radius_factor > 0 && opt.radius_factor <= 0.5 && opt.min_radius_fraction >= 0 &&
-         opt.min_radius_fraction <= 1 && opt.max_attempts >= 1))
+         opt.min_radius_fraction <= 1 && opt.max_attempts >= 1 && opt.min_knot_triple_sine >= 0 &&
+         opt.min_knot_triple_sine < 0.1))
       throw Invalid_input("Knot_cloud_options: radius_factor must be in (0, 0.5], min_radius_fraction in [0, 1], "
-                          "max_attempts >= 1");
+                          "max_attempts >= 1, min_knot_triple_sine in [0, 0.1)");
     std::vector<double> rho(verts_.size(), std::numeric_limits<double>::infinity());
     double global_min = std::numeric_limits<double>::infinity();
     for(const Triangle& T : tris_) {
@@ -516,11 +524,24 @@ private:
     Failure last;
     std::size_t last_triangle = 0;
     for(int attempt = 0; attempt < opt.max_attempts; ++attempt) {
-      build_triangle_data();
+      // After the first round only the triangles around resampled vertices changed: their geometry
+      // is rebuilt alone (a full rebuild per round dominated the construction time). The strict
+      // edge condition compares the inner regions of neighbours, so it keeps the full rebuild.
+      const bool full = attempt == 0 || opt.strict_edge_condition;
+      std::vector<std::size_t> todo;
+      for(std::size_t t = 0; t < tris_.size(); ++t)
+        if(dirty_triangle[t]) todo.push_back(t);
+      Manifold_splines::internal::Dms_triangle_set changed(n_);
+      if(full)
+        build_triangle_data();
+      else
+        for(std::size_t t : todo) add_triangle(changed, t);
+      const Manifold_splines::internal::Dms_triangle_set& set = full ? dms_ : changed;
       std::set<std::size_t> resample;
-      for(std::size_t t = 0; t < tris_.size(); ++t) {
-        if(!dirty_triangle[t]) continue;
-        Failure f = check_triangle(t);
+      for(std::size_t i = 0; i < todo.size(); ++i) {
+        const std::size_t t = todo[i], in_set = full ? t : i;
+        Failure f = check_triangle(set, in_set, t);
+        if(!f.failed) f = check_conditioning(set, in_set, t, opt.min_knot_triple_sine);
         if(f.failed) {
           // resample one vertex of the triangle (rotating with the attempt), not all three
           resample.insert(tris_[t][attempt % 3]);
@@ -569,24 +590,50 @@ private:
   void build_triangle_data()
   {
     dms_ = Manifold_splines::internal::Dms_triangle_set(n_);
-    std::vector<Point2d> ref(K_);
-    for(const Triangle& T : tris_) {
-      const Point2d o{(verts_[T[0]].x + verts_[T[1]].x + verts_[T[2]].x) / 3, (verts_[T[0]].y + verts_[T[1]].y + verts_[T[2]].y) / 3};
-      for(int m = 0; m < 3; ++m)
-        for(int r = 0; r <= n_; ++r) ref[m * (n_ + 1) + r] = clouds_[T[m]][r];
-      dms_.add(ref.data(), o);
-    }
+    for(std::size_t t = 0; t < tris_.size(); ++t) add_triangle(dms_, t);
+  }
+
+  // appends the geometry of triangle t to `set`
+  void add_triangle(Manifold_splines::internal::Dms_triangle_set& set, std::size_t t) const
+  {
+    const Triangle& T = tris_[t];
+    const Point2d o{(verts_[T[0]].x + verts_[T[1]].x + verts_[T[2]].x) / 3, (verts_[T[0]].y + verts_[T[1]].y + verts_[T[2]].y) / 3};
+    Point2d ref[3 * (max_degree + 1)];
+    for(int m = 0; m < 3; ++m)
+      for(int r = 0; r <= n_; ++r) ref[m * (n_ + 1) + r] = clouds_[T[m]][r];
+    set.add(ref, o);
   }
 
   // Condition (I), non-empty inner region and generic position for one triangle, exact.
-  Failure check_triangle(std::size_t t) const
+  Failure check_triangle(std::size_t t) const { return check_triangle(dms_, t, t); }
+
+  // the same for triangle t stored at index `in_set` of `set`
+  Failure check_triangle(const Manifold_splines::internal::Dms_triangle_set& set, std::size_t in_set, std::size_t t) const
   {
     const Manifold_splines::internal::Dms_failure d =
-      dms_.check(t, "triangle " + std::to_string(t), [&](int k) { return knot_name(t, k); });
+      set.check(in_set, "triangle " + std::to_string(t), [&](int k) { return knot_name(t, k); });
     Failure f;
     f.failed = d.failed;
     f.message = d.message;
     f.beta = d.beta;
+    return f;
+  }
+
+  // Nearly collinear knot triples (valid, but ill-conditioned for evaluation), for automatic clouds.
+  Failure check_conditioning(const Manifold_splines::internal::Dms_triangle_set& set, std::size_t in_set, std::size_t t,
+                             double min_sine) const
+  {
+    Failure f;
+    if(min_sine <= 0) return f;
+    std::array<int, 3> k;
+    const double sine = set.knot_triple_sine(in_set, k);
+    if(sine >= min_sine) return f;
+    std::ostringstream m;
+    m << "knot configuration: knots (" << knot_name(t, k[0]) << "), (" << knot_name(t, k[1]) << "), ("
+      << knot_name(t, k[2]) << ") of triangle " << t << " are nearly collinear (sine " << sine << " < "
+      << min_sine << ")";
+    f.failed = true;
+    f.message = m.str();
     return f;
   }
 

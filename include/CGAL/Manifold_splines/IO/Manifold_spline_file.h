@@ -39,10 +39,13 @@
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <CGAL/Surface_mesh.h>
 
+#include <cerrno>
 #include <cmath>
 #include <complex>
+#include <cstdlib>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 #include <map>
 #include <memory>
 #include <sstream>
@@ -82,11 +85,14 @@ struct Manifold_spline_bundle
 namespace internal {
 inline void write_number(std::ostream& os, double v) { os << std::setprecision(17) << v; }
 
-// reads one line's numbers, naming the file and line in errors
+// Reads one record (line) at a time, naming the file and line in errors. Every value must be a whole
+// token (`1.5` is not an index, `1x` not a number), every record must end after its values, and every
+// announced count must be explained by the file size before anything is allocated for it.
 class Line_reader
 {
 public:
-  Line_reader(std::istream& is, const std::string& name) : is_(is), name_(name) {}
+  Line_reader(std::istream& is, const std::string& name, std::size_t file_size)
+    : is_(is), name_(name), file_size_(file_size) {}
   std::istringstream next(const char* what)
   {
     std::string line;
@@ -103,26 +109,65 @@ public:
   template <class T>
   T number(std::istringstream& s, const char* what)
   {
-    T v;
-    if(!(s >> v)) fail(std::string("cannot read ") + what);
-    if constexpr(std::is_floating_point<T>::value)
-      if(!std::isfinite(v)) fail(std::string(what) + " is not finite");
-    return v;
+    std::string t;
+    if(!(s >> t)) fail(std::string("missing ") + what);
+    const char* b = t.c_str();
+    char* e = nullptr;
+    errno = 0;
+    if constexpr(std::is_floating_point<T>::value) {
+      const double v = std::strtod(b, &e);
+      if(e == b || *e != '\0') fail(std::string(what) + " '" + t + "' is not a number");
+      // an overflow is infinite; an underflow (a tiny number) is read as such
+      if(!std::isfinite(v)) fail(std::string(what) + " '" + t + "' is not finite");
+      return T(v);
+    } else {
+      const long long v = std::strtoll(b, &e, 10);
+      if(e == b || *e != '\0') fail(std::string(what) + " '" + t + "' is not an integer");
+      if(errno == ERANGE || v < static_cast<long long>(std::numeric_limits<T>::min()) ||
+         v > static_cast<long long>(std::numeric_limits<T>::max()))
+        fail(std::string(what) + " '" + t + "' is out of range");
+      return T(v);
+    }
   }
-  std::size_t keyword_count(const std::string& keyword)
+  // The record must hold nothing after its values.
+  void end_of_record(std::istringstream& s, const char* what)
+  {
+    std::string t;
+    if(s >> t) fail(std::string("unexpected value '") + t + "' after " + what);
+  }
+  // `keyword <count>`; a record of the section takes at least `min_bytes` bytes of the file.
+  std::size_t keyword_count(const std::string& keyword, std::size_t min_bytes)
   {
     std::istringstream s = next(keyword.c_str());
     std::string k;
     s >> k;
     if(k != keyword) fail("expected '" + keyword + "', found '" + k + "'");
-    const long n = number<long>(s, "count");
-    if(n < 0 || n > 100000000) fail("implausible count " + std::to_string(n));
+    const long long n = number<long long>(s, "count");
+    end_of_record(s, "the count");
+    if(n < 0) fail("negative count " + std::to_string(n));
+    if(std::size_t(n) > file_size_ / min_bytes)
+      fail("'" + keyword + "' announces " + std::to_string(n) + " records (at least " + std::to_string(min_bytes) +
+           " bytes each) but the file has only " + std::to_string(file_size_) + " bytes");
     return std::size_t(n);
+  }
+  // `keyword <value>` for a small integer in [lo, hi].
+  int keyword_value(const std::string& keyword, int lo, int hi)
+  {
+    std::istringstream s = next(keyword.c_str());
+    std::string k;
+    s >> k;
+    if(k != keyword) fail("expected '" + keyword + "', found '" + k + "'");
+    const int v = number<int>(s, keyword.c_str());
+    end_of_record(s, keyword.c_str());
+    if(v < lo || v > hi)
+      fail(keyword + " " + std::to_string(v) + " out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    return v;
   }
 
 private:
   std::istream& is_;
   std::string name_;
+  std::size_t file_size_;
   std::size_t line_ = 0;
 };
 } // namespace internal
@@ -210,8 +255,9 @@ void write_manifold_spline(const std::string& filename, const Spline& spline, co
 }
 
 /// \ingroup PkgManifoldSplinesIO
-/// Reads a manifold spline written by `write_manifold_spline()` into `out`: validates every count,
-/// index and number, rebuilds the mesh, the atlas (with the stored options) and the spline (with the
+/// Reads a manifold spline written by `write_manifold_spline()` into `out`: validates every count
+/// (against the file size, before anything is allocated for it), index and number (whole tokens,
+/// finite, no value left over on a line), rebuilds the mesh, the atlas (with the stored options) and the spline (with the
 /// stored knots, validated exactly), and sets the control points.
 /// \throws Invalid_input naming the file and line of the first problem, or any exception of the
 ///         atlas and spline constructors for inconsistent contents
@@ -219,21 +265,26 @@ template <class Point_3, int Dimension>
 void read_manifold_spline(const std::string& filename, Manifold_spline_bundle<Point_3, Dimension>& out)
 {
   typedef Manifold_spline_bundle<Point_3, Dimension> Bundle;
-  std::ifstream is(filename);
+  std::ifstream is(filename, std::ios::binary);
   if(!is) throw Invalid_input("read_manifold_spline: cannot open '" + filename + "'");
-  internal::Line_reader in(is, filename);
+  is.seekg(0, std::ios::end);
+  const std::streamoff file_size = is.tellg();
+  is.seekg(0, std::ios::beg);
+  if(file_size < 0) throw Invalid_input("read_manifold_spline: cannot read '" + filename + "'");
+  internal::Line_reader in(is, filename, std::size_t(file_size));
   {
     std::istringstream s = in.next("header");
     std::string magic;
-    int version = 0;
-    s >> magic >> version;
+    s >> magic;
     if(magic != "MANIFOLD_SPLINE") in.fail("not a manifold spline file (header '" + magic + "')");
+    const int version = in.number<int>(s, "version");
+    in.end_of_record(s, "the version");
     if(version != 1) in.fail("unsupported version " + std::to_string(version) + " (this reader reads version 1)");
   }
-  const int degree = int(in.keyword_count("degree"));
-  const int dim = int(in.keyword_count("dimension"));
+  const int degree = in.keyword_value("degree", 1, 5);
+  const int dim = in.keyword_value("dimension", 1, 1000);
   if(dim != Dimension) in.fail("dimension " + std::to_string(dim) + " but the reader expects " + std::to_string(Dimension));
-  Control_point_layout layout;
+  Control_point_layout layout = Control_point_layout::SHARED_CONTROL_NET;
   {
     std::istringstream s = in.next("layout");
     std::string k, v;
@@ -242,33 +293,43 @@ void read_manifold_spline(const std::string& filename, Manifold_spline_bundle<Po
     if(v == "full") layout = Control_point_layout::FULL;
     else if(v == "shared_control_net") layout = Control_point_layout::SHARED_CONTROL_NET;
     else in.fail("unknown layout '" + v + "'");
+    in.end_of_record(s, "the layout");
   }
-  const std::size_t V = in.keyword_count("vertices");
+  // The least bytes a record of each section takes: "x y z\n", "a b c" and six numbers, "0 0\n", ...
+  const std::size_t V = in.keyword_count("vertices", 6);
   std::vector<Point_3> pts;
+  pts.reserve(V);
   for(std::size_t i = 0; i < V; ++i) {
     std::istringstream s = in.next("a vertex");
     const double x = in.number<double>(s, "x"), y = in.number<double>(s, "y"), z = in.number<double>(s, "z");
+    in.end_of_record(s, "a vertex");
     pts.emplace_back(x, y, z);
   }
-  const std::size_t F = in.keyword_count("faces");
+  const std::size_t F = in.keyword_count("faces", 18);
   std::vector<std::vector<std::size_t>> polys;
+  polys.reserve(F);
   std::map<std::pair<std::size_t, std::size_t>, std::complex<double>> corner_form;
   for(std::size_t i = 0; i < F; ++i) {
     std::istringstream s = in.next("a face");
     std::vector<std::size_t> p(3);
     for(auto& v : p) {
-      const long k = in.number<long>(s, "vertex index");
-      if(k < 0 || std::size_t(k) >= V) in.fail("vertex index " + std::to_string(k) + " out of range");
+      const long long k = in.number<long long>(s, "vertex index");
+      if(k < 0 || std::size_t(k) >= V) in.fail("vertex index " + std::to_string(k) + " out of range (" + std::to_string(V) + " vertices)");
       v = std::size_t(k);
     }
+    if(p[0] == p[1] || p[1] == p[2] || p[2] == p[0]) in.fail("face with a repeated vertex");
     for(int m = 0; m < 3; ++m) {
       const double re = in.number<double>(s, "form value"), im = in.number<double>(s, "form value");
       if(!corner_form.emplace(std::make_pair(p[m], p[(m + 1) % 3]), std::complex<double>(re, im)).second)
         in.fail("edge (" + std::to_string(p[m]) + "," + std::to_string(p[(m + 1) % 3]) + ") is used twice in the same direction");
     }
+    in.end_of_record(s, "a face");
     polys.push_back(p);
   }
   out.mesh.clear();
+  // CGAL's conversion assumes a soup that is a mesh (it asserts, or corrupts the mesh, otherwise).
+  if(!CGAL::Polygon_mesh_processing::is_polygon_soup_a_polygon_mesh(polys))
+    in.fail("the domain mesh is not a valid oriented triangle mesh (non-manifold edge or vertex)");
   CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh(pts, polys, out.mesh);
   if(num_faces(out.mesh) != F || num_vertices(out.mesh) != V)
     in.fail("the domain mesh is not a valid oriented triangle mesh");
@@ -285,22 +346,28 @@ void read_manifold_spline(const std::string& filename, Manifold_spline_bundle<Po
       if(jt != corner_form.end()) out.omega[std::size_t(h)] = -jt->second;
     }
   }
-  const std::size_t C = in.keyword_count("clusters");
+  const std::size_t C = in.keyword_count("clusters", 4);
   out.clusters.assign(C, {});
+  std::vector<std::size_t> seen_v(V, C), seen_f(F, C);  // the last cluster that listed it
   for(std::size_t c = 0; c < C; ++c) {
     std::istringstream s = in.next("a cluster");
-    const long nv = in.number<long>(s, "vertex count"), nf = in.number<long>(s, "face count");
+    const long long nv = in.number<long long>(s, "vertex count"), nf = in.number<long long>(s, "face count");
     if(nv < 0 || nf < 0 || std::size_t(nv) > V || std::size_t(nf) > F) in.fail("bad cluster sizes");
-    for(long i = 0; i < nv; ++i) {
-      const long k = in.number<long>(s, "cluster vertex");
-      if(k < 0 || std::size_t(k) >= V) in.fail("cluster vertex out of range");
+    for(long long i = 0; i < nv; ++i) {
+      const long long k = in.number<long long>(s, "cluster vertex");
+      if(k < 0 || std::size_t(k) >= V) in.fail("cluster vertex " + std::to_string(k) + " out of range");
+      if(seen_v[std::size_t(k)] == c) in.fail("cluster vertex " + std::to_string(k) + " listed twice");
+      seen_v[std::size_t(k)] = c;
       out.clusters[c].vertices.push_back(vs[std::size_t(k)]);
     }
-    for(long i = 0; i < nf; ++i) {
-      const long k = in.number<long>(s, "cluster face");
-      if(k < 0 || std::size_t(k) >= F) in.fail("cluster face out of range");
+    for(long long i = 0; i < nf; ++i) {
+      const long long k = in.number<long long>(s, "cluster face");
+      if(k < 0 || std::size_t(k) >= F) in.fail("cluster face " + std::to_string(k) + " out of range");
+      if(seen_f[std::size_t(k)] == c) in.fail("cluster face " + std::to_string(k) + " listed twice");
+      seen_f[std::size_t(k)] = c;
       out.clusters[c].faces.push_back(fs[std::size_t(k)]);
     }
+    in.end_of_record(s, "a cluster");
   }
   {
     std::istringstream s = in.next("atlas_options");
@@ -315,8 +382,18 @@ void read_manifold_spline(const std::string& filename, Manifold_spline_bundle<Po
     o.closedness_tolerance = in.number<double>(s, "closedness_tolerance");
     o.integration_tolerance = in.number<double>(s, "integration_tolerance");
     o.transition_tolerance = in.number<double>(s, "transition_tolerance");
+    in.end_of_record(s, "the atlas options");
+    // the ranges make_one_form_atlas() accepts, checked here to name the line
+    if(o.chart_rings < 1 || o.chart_rings > 7) in.fail("chart_rings " + std::to_string(o.chart_rings) + " out of range [1, 7]");
+    if(o.hole_rings < 1 || o.hole_rings > 3) in.fail("hole_rings " + std::to_string(o.hole_rings) + " out of range [1, 3]");
+    if(o.hole_separation < 1) in.fail("hole_separation " + std::to_string(o.hole_separation) + " below 1");
+    if(o.max_hole_rings < o.hole_rings || o.max_hole_rings > 64)
+      in.fail("max_hole_rings " + std::to_string(o.max_hole_rings) + " out of range [hole_rings, 64]");
+    if(o.hole_separation > 64) in.fail("hole_separation " + std::to_string(o.hole_separation) + " above 64");
+    if(!(o.closedness_tolerance > 0) || !(o.integration_tolerance > 0) || !(o.transition_tolerance > 0))
+      in.fail("the atlas tolerances must be positive");
   }
-  if(in.keyword_count("knots") != V) in.fail("knot clouds must be given for every vertex");
+  if(in.keyword_count("knots", 4 * std::size_t(degree + 1)) != V) in.fail("knot clouds must be given for every vertex");
   std::vector<std::vector<std::array<double, 2>>> offsets(V);
   for(std::size_t v = 0; v < V; ++v) {
     std::istringstream s = in.next("a knot cloud");
@@ -324,12 +401,14 @@ void read_manifold_spline(const std::string& filename, Manifold_spline_bundle<Po
       const double x = in.number<double>(s, "knot offset"), y = in.number<double>(s, "knot offset");
       offsets[v].push_back({x, y});
     }
+    in.end_of_record(s, "a knot cloud");
   }
-  const std::size_t N = in.keyword_count("control_points");
+  const std::size_t N = in.keyword_count("control_points", 2 * std::size_t(Dimension));
   std::vector<typename Bundle::Spline::Value> cps(N);
   for(std::size_t i = 0; i < N; ++i) {
     std::istringstream s = in.next("a control point");
     for(int k = 0; k < Dimension; ++k) cps[i](k) = in.number<double>(s, "control point coordinate");
+    in.end_of_record(s, "a control point");
   }
   out.ghost.assign(F, 0);
   {
@@ -337,11 +416,13 @@ void read_manifold_spline(const std::string& filename, Manifold_spline_bundle<Po
     std::string k;
     s >> k;
     if(k == "ghost_faces") {
-      const long G = in.number<long>(s, "count");
+      const long long G = in.number<long long>(s, "count");
+      in.end_of_record(s, "the count");
       if(G < 0 || std::size_t(G) > F) in.fail("implausible ghost face count " + std::to_string(G));
-      for(long i = 0; i < G; ++i) {
+      for(long long i = 0; i < G; ++i) {
         std::istringstream t = in.next("a ghost face");
-        const long f = in.number<long>(t, "ghost face");
+        const long long f = in.number<long long>(t, "ghost face");
+        in.end_of_record(t, "a ghost face");
         if(f < 0 || std::size_t(f) >= F) in.fail("ghost face " + std::to_string(f) + " out of range");
         out.ghost[std::size_t(fs[std::size_t(f)])] = 1;
       }
@@ -349,6 +430,11 @@ void read_manifold_spline(const std::string& filename, Manifold_spline_bundle<Po
       s >> k;
     }
     if(k != "end") in.fail("expected 'end', found '" + k + "'");
+    in.end_of_record(s, "'end'");
+  }
+  {
+    std::string rest;
+    if(is >> rest) in.fail("unexpected content after 'end'");
   }
   typename Bundle::Form form{&out};
   out.atlas = make_one_form_atlas(out.mesh, form, out.clusters, out.atlas_options);

@@ -11,8 +11,10 @@
 #include <CGAL/Manifold_splines/Exceptions.h>
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <fstream>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -31,7 +33,21 @@ struct Face_float_list_attribute
   std::string name;                 ///< PLY property name
   std::size_t values_per_face = 0;  ///< list length, at most 255
   std::vector<double> values;       ///< `values_per_face` values per face, face after face
+  /// written as `double` instead of `float`: for values beyond the range of `float` (a mesh in
+  /// units of 1e100 has texture coordinates of that size; see `fits_in_float()`)
+  bool double_precision = false;
 };
+
+/// \ingroup PkgManifoldSplinesIO
+/// `true` when every value is 0 or has a magnitude within the normal range of `float`.
+inline bool fits_in_float(const std::vector<double>& values)
+{
+  for(double v : values)
+    if(v != 0 && !(std::abs(v) >= double((std::numeric_limits<float>::min)()) &&
+                   std::abs(v) <= double((std::numeric_limits<float>::max)())))
+      return false;
+  return true;
+}
 
 /// \ingroup PkgManifoldSplinesIO
 /// A triangle mesh (or a point set when `faces` is empty) with named scalar attributes, ready to be
@@ -87,7 +103,8 @@ inline void write_PLY(const std::string& filename, const Attributed_mesh& m)
   if(!m.faces.empty()) {
     os << "element face " << m.faces.size() << "\nproperty list uchar int vertex_indices\n";
     for(const auto& a : m.face_int_attributes) os << "property int " << a.first << "\n";
-    for(const auto& a : m.face_float_list_attributes) os << "property list uchar float " << a.name << "\n";
+    for(const auto& a : m.face_float_list_attributes)
+      os << "property list uchar " << (a.double_precision ? "double " : "float ") << a.name << "\n";
   }
   os << "end_header\n";
   for(std::size_t i = 0; i < m.points.size(); ++i) {
@@ -102,7 +119,11 @@ inline void write_PLY(const std::string& filename, const Attributed_mesh& m)
     for(const auto& a : m.face_float_list_attributes)
     {
       internal::write_le(os, std::uint8_t(a.values_per_face));
-      for(std::size_t i = 0; i < a.values_per_face; ++i) internal::write_le(os, float(a.values[f * a.values_per_face + i]));
+      for(std::size_t i = 0; i < a.values_per_face; ++i) {
+        const double v = a.values[f * a.values_per_face + i];
+        if(a.double_precision) internal::write_le(os, v);
+        else internal::write_le(os, float(v));
+      }
     }
   }
   os.flush();

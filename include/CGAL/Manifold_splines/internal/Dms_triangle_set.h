@@ -18,6 +18,8 @@
 
 #include <CGAL/Exact_rational.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -222,6 +224,26 @@ public:
     return f;
   }
 
+  /// How far from collinear the knots of t are: the smallest, over all knot triples, sine of the
+  /// largest angle of their triangle, |det| / (product of its two shortest edges) (scale invariant;
+  /// 0 for collinear knots). Clouds make needles (two close knots and a far one) but not flat
+  /// triples; a flat one (a knot within a tiny angle of the line through two others) passes the exact
+  /// generic-position check, yet near that knot line the recurrence cancels a huge 1/|det| and loses
+  /// digits in proportion to 1/sine. `worst` receives the triple.
+  double knot_triple_sine(std::size_t t, std::array<int, 3>& worst) const
+  {
+    const Point2d* l = local_knots(t);
+    double best = 1;
+    worst = {0, 1, 2};
+    for(int a = 0; a < L_.K; ++a)
+      for(int b = a + 1; b < L_.K; ++b)
+        for(int c = b + 1; c < L_.K; ++c) {
+          const double s = flatness(l[a], l[b], l[c]);
+          if(s < best) { best = s; worst = {a, b, c}; }
+        }
+    return best;
+  }
+
   /// Side of the open inner region of t w.r.t. the line a->b (reference coordinates), exactly:
   /// +1 left, -1 right, 0 crossing or touching.
   int side_of_inner_region(std::size_t t, const Point2d& a, const Point2d& b) const
@@ -328,6 +350,17 @@ public:
   }
 
 private:
+  // sine of the largest angle of (a,b,c): the angle between its two shortest edges
+  static double flatness(const Point2d& a, const Point2d& b, const Point2d& c)
+  {
+    const Point2d u = b - a, v = c - b, w = a - c;
+    const double q[3] = {u.x * u.x + u.y * u.y, v.x * v.x + v.y * v.y, w.x * w.x + w.y * w.y};
+    const int l = q[0] >= q[1] ? (q[0] >= q[2] ? 0 : 2) : (q[1] >= q[2] ? 1 : 2); // longest edge
+    const double shorter = std::sqrt(q[(l + 1) % 3]) * std::sqrt(q[(l + 2) % 3]); // no over/underflow
+    if(!(shorter > 0)) return 0;
+    return (std::min)(1.0, std::abs(cross(u, v)) / shorter);
+  }
+
   static Simplex_spline_evaluator& evaluator()
   {
     thread_local Simplex_spline_evaluator ev;

@@ -7,7 +7,10 @@
 /// Contiguous-index copy of the connectivity of a triangle FaceGraph (halfedge `h = 2e` is the
 /// canonical orientation of edge `e`, `2e+1` its opposite), so that every numerical stage works on
 /// flat arrays whatever the user's mesh type is. Descriptors are kept to translate results back.
+/// The positions of a `Face_graph_index` are normalized into [-1,1]^3 (`Coordinate_normalization`),
+/// so that lengths, areas and cotangents neither overflow nor underflow whatever the input's units.
 
+#include <CGAL/Manifold_splines/Coordinate_normalization.h>
 #include <CGAL/Manifold_splines/Exceptions.h>
 
 #include <CGAL/boost/graph/helpers.h>
@@ -39,7 +42,8 @@ struct Indexed_mesh
   std::vector<int> he_face;                // 2ne; -1 on the border
   std::vector<std::array<int, 3>> face_he; // face_he[f][k] goes from corner k to corner k+1
   std::vector<int> vertex_out;             // an outgoing halfedge, the border one on the boundary; -1 if isolated
-  std::vector<std::array<double, 3>> point;
+  std::vector<std::array<double, 3>> point;  // normalized: `normalization.from_unit()` gives the input's
+  Coordinate_normalization normalization;     // identity unless built by `Face_graph_index`
   std::vector<int> vertex_component, face_component; // -1 for isolated vertices
   int number_of_components = 0;
 
@@ -59,6 +63,9 @@ struct Indexed_mesh
   int rotate_cw(int g) const { return he_next[g ^ 1]; }
   /// next outgoing halfedge of `source(g)` in counterclockwise order; `g` must not be a border halfedge
   int rotate_ccw(int g) const { return prev(g) ^ 1; }
+
+  /// the position of `v` in the input's coordinates
+  std::array<double, 3> input_point(int v) const { return normalization.from_unit(point[v]); }
 
   double edge_length(int e) const
   {
@@ -278,6 +285,9 @@ struct Face_graph_index
       if(!std::isfinite(mesh.point[v][0]) || !std::isfinite(mesh.point[v][1]) || !std::isfinite(mesh.point[v][2]))
         throw Invalid_input("vertex " + std::to_string(v) + " has a non-finite coordinate");
     }
+    require_coordinates_within_limit(mesh.point, "mesh indexing");
+    mesh.normalization = coordinate_normalization(mesh.point);
+    for(auto& q : mesh.point) q = mesh.normalization.to_unit(q);
   }
 
   int index(halfedge_descriptor h) const { return local_halfedge[get(himap, h)]; }

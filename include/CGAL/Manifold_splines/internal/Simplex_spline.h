@@ -158,7 +158,7 @@ private:
   }
 
   // bounding-box rejection and base case shared by both recursions; returns true when `out` is final
-  bool leaf_or_outside(std::uint32_t mask, double& out)
+  bool leaf_or_outside(std::uint32_t mask, long double& out)
   {
     out = 0;
     // the support is conv(S): strictly outside its bounding box the value is zero
@@ -173,9 +173,21 @@ private:
     const int o = orientation(a, b, c);
     if(o != 0) {
       const bool in = (o > 0) ? in_half_open_triangle(xg_, a, b, c) : in_half_open_triangle(xg_, a, c, b);
-      if(in) out = 1.0 / std::abs(det3(local_[ids[0]], local_[ids[1]], local_[ids[2]]));
+      if(in) out = 1 / std::abs(det3_extended(local_[ids[0]], local_[ids[1]], local_[ids[2]]));
     }
     return true;
+  }
+
+  // A knot triangle may be thin (a knot close to the line through two others: exact orientation
+  // nonzero, yet |det| ~1e-6 of its edge products), and then a tiny barycentric coordinate times
+  // its huge 1/|det| carries the whole value of the parent. In double its |det| is only good to
+  // eps / sin(largest angle) (7e-12 relative measured); in extended precision the differences of
+  // the double coordinates are exact and only the two products round.
+  static long double det3_extended(const Point2d& a, const Point2d& b, const Point2d& c)
+  {
+    const long double ux = (long double)(b.x) - a.x, uy = (long double)(b.y) - a.y;
+    const long double vx = (long double)(c.x) - a.x, vy = (long double)(c.y) - a.y;
+    return ux * vy - uy * vx;
   }
 
   // The value recursion runs in extended precision (x87 long double on x86-64: 64-bit mantissa):
@@ -193,7 +205,7 @@ private:
       if(e.mask == mask) return e.v;
     }
     ++count_;
-    double leaf;
+    long double leaf;
     Real r = 0;
     if(leaf_or_outside(mask, leaf))
       r = leaf;
@@ -220,43 +232,48 @@ private:
   }
 
 
+  // The jet recursion takes every value, its own and its children's, from the extended-precision
+  // value recursion: computing them in double here lost up to ~1e-9 (planar-demo, linear precision)
+  // at points on a triangle edge, where a child over a thin knot triangle (a knot close to the edge
+  // line) is ~1e9 and cancels against a well-shaped sibling. First derivatives combine those
+  // values in extended precision as well; second derivatives combine the children's double jets.
   const Simplex_jet& eval(std::uint32_t mask, int order)
   {
     Entry& e = slot(mask);
     if(e.stamp == stamp_ && e.mask == mask && e.order >= order) return e.jet;
     Simplex_jet r;
     ++count_;
-    if(!leaf_or_outside(mask, r.v)) {
+    long double leaf;
+    if(leaf_or_outside(mask, leaf))
+      r.v = double(leaf);
+    else {
+      r.v = double(value<long double>(mask));
       int W[3];
       {
         if(choose_W(mask, W)) {
           const Point2d& w0 = local_[W[0]];
           const Point2d e1 = local_[W[1]] - w0, e2 = local_[W[2]] - w0;
           const double det = cross(e1, e2);
-          const Point2d xr = xl_ - w0;
-          double lam[3];
-          lam[1] = cross(xr, e2) / det;
-          lam[2] = cross(e1, xr) / det;
-          lam[0] = 1.0 - lam[1] - lam[2];
           // barycentric coordinates of the unit vectors (they sum to zero)
           double mx[3], my[3];
           mx[1] = e2.y / det; mx[2] = -e1.y / det; mx[0] = -mx[1] - mx[2];
           my[1] = -e2.x / det; my[2] = e1.x / det; my[0] = -my[1] - my[2];
           const double deg = double(__builtin_popcount(mask) - 3);
-          const int child_order = order > 0 ? order - 1 : 0;
+          long double dx = 0, dy = 0;
           for(int j = 0; j < 3; ++j) {
-            const Simplex_jet c = eval(mask & ~(1u << W[j]), child_order); // copy: the table may be reused
-            r.v += lam[j] * c.v;
-            if(order >= 1) {
-              r.dx += deg * mx[j] * c.v;
-              r.dy += deg * my[j] * c.v;
-            }
+            const std::uint32_t child = mask & ~(1u << W[j]);
+            const long double cv = value<long double>(child);
+            dx += deg * mx[j] * cv;
+            dy += deg * my[j] * cv;
             if(order >= 2) {
+              const Simplex_jet c = eval(child, 1); // copy: the table may be reused
               r.dxx += deg * mx[j] * c.dx;
               r.dxy += deg * mx[j] * c.dy;
               r.dyy += deg * my[j] * c.dy;
             }
           }
+          r.dx = double(dx);
+          r.dy = double(dy);
         }
       }
     }

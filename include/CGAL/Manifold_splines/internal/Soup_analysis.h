@@ -7,7 +7,10 @@
 /// Combinatorial and geometric checks of an indexed polygon soup; shared by
 /// `validate_polygon_soup()` and `validate_mesh()` (a FaceGraph is turned into an index soup first, so
 /// both answer the same way). Every decision is exact: integer combinatorics plus `CGAL::collinear`
-/// on `Exact_predicates_inexact_constructions_kernel` points.
+/// on `Exact_predicates_inexact_constructions_kernel` points, except the optional area tolerance,
+/// which is relative to the bounding box and evaluated in the unit box (`Coordinate_normalization`).
+
+#include <CGAL/Manifold_splines/Coordinate_normalization.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
@@ -60,9 +63,14 @@ struct Soup_findings
   std::vector<std::size_t> non_triangle_faces;
   std::vector<std::size_t> bad_index_faces;
   std::vector<std::size_t> non_finite_vertices;
+  std::vector<std::size_t> out_of_range_vertices;  // finite, above `max_coordinate_magnitude`
+  std::array<double, 3> first_out_of_range_point{{0., 0., 0.}};
   std::vector<std::size_t> repeated_index_faces;
   std::vector<std::size_t> collinear_faces;
   std::vector<std::size_t> small_area_faces;   // positive area below the tolerance
+  std::vector<std::size_t> needle_faces;       // an angle whose sine is below the limit (not collinear)
+  double smallest_angle_sine = 1;              // over the needle faces
+  std::size_t smallest_angle_face = 0;
   std::vector<std::size_t> non_manifold_edges;  // flattened endpoint pairs (u0, v0, u1, v1, ...)
   std::size_t non_manifold_edge_count = 0;
   std::vector<std::size_t> non_manifold_vertices;
@@ -75,11 +83,31 @@ struct Soup_findings
   std::vector<std::size_t> unreferenced_vertices;
 };
 
+// The smallest sine of the three angles of the triangle (a, b, c), 0 for a repeated corner.
+inline double smallest_angle_sine(const std::array<double, 3>& a, const std::array<double, 3>& b,
+                                  const std::array<double, 3>& c)
+{
+  const std::array<const std::array<double, 3>*, 3> p{{&a, &b, &c}};
+  double m = 1;
+  for(int k = 0; k < 3; ++k) {
+    const auto& o = *p[k];
+    const auto& q = *p[(k + 1) % 3];
+    const auto& r = *p[(k + 2) % 3];
+    const double u[3] = {q[0] - o[0], q[1] - o[1], q[2] - o[2]}, v[3] = {r[0] - o[0], r[1] - o[1], r[2] - o[2]};
+    const double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+    const double uu = u[0] * u[0] + u[1] * u[1] + u[2] * u[2], vv = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+    if(!(uu > 0 && vv > 0)) return 0;
+    m = (std::min)(m, std::sqrt((n[0] * n[0] + n[1] * n[1] + n[2] * n[2]) / (uu * vv)));
+  }
+  return m;
+}
+
 /// Runs every soup check. `points` are double coordinates, `polygons` a range of ranges of indices,
-/// `area_tolerance` is relative to the squared bounding-box diagonal (0 = exact collinearity only).
+/// `area_tolerance` is relative to the squared bounding-box diagonal (0 = exact collinearity only),
+/// `min_angle_sine` the smallest sine of an angle of a triangle that is not degenerate (0 = no limit).
 template <class PolygonRange>
 Soup_findings analyze_soup(const std::vector<std::array<double, 3> >& points, const PolygonRange& polygons,
-                           double area_tolerance)
+                           double area_tolerance, double min_angle_sine = 0)
 {
   typedef CGAL::Exact_predicates_inexact_constructions_kernel EK;
   Soup_findings r;
@@ -87,9 +115,10 @@ Soup_findings analyze_soup(const std::vector<std::array<double, 3> >& points, co
   r.number_of_vertices = nv;
   r.number_of_faces = static_cast<std::size_t>(std::distance(std::begin(polygons), std::end(polygons)));
 
+  // `finite`: usable for geometry (finite and within the coordinate limit)
   std::vector<char> finite(nv, 1);
-  double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
-  bool any_finite = false;
+  std::vector<std::array<double, 3> > in_range;
+  in_range.reserve(nv);
   for(std::size_t i = 0; i < nv; ++i) {
     const auto& p = points[i];
     if(!(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]))) {
@@ -97,14 +126,29 @@ Soup_findings analyze_soup(const std::vector<std::array<double, 3> >& points, co
       r.non_finite_vertices.push_back(i);
       continue;
     }
-    for(int k = 0; k < 3; ++k) {
-      lo[k] = any_finite ? std::min(lo[k], p[k]) : p[k];
-      hi[k] = any_finite ? std::max(hi[k], p[k]) : p[k];
+    if((std::max)({std::abs(p[0]), std::abs(p[1]), std::abs(p[2])}) > max_coordinate_magnitude) {
+      finite[i] = 0;
+      if(r.out_of_range_vertices.empty()) r.first_out_of_range_point = p;
+      r.out_of_range_vertices.push_back(i);
+      continue;
     }
-    any_finite = true;
+    in_range.push_back(p);
   }
-  const double diag2 = (hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
-                       (hi[2] - lo[2]) * (hi[2] - lo[2]);
+  // the area tolerance is relative: evaluated in the unit box, where neither the squared diagonal
+  // nor the squared cross products can overflow or underflow
+  const Coordinate_normalization unit = coordinate_normalization(in_range);
+  double diag2 = 0;
+  {
+    std::array<double, 3> lo{{0., 0., 0.}}, hi{{0., 0., 0.}};
+    for(std::size_t i = 0; i < in_range.size(); ++i) {
+      const std::array<double, 3> q = unit.to_unit(in_range[i]);
+      for(int k = 0; k < 3; ++k) {
+        lo[k] = i ? (std::min)(lo[k], q[k]) : q[k];
+        hi[k] = i ? (std::max)(hi[k], q[k]) : q[k];
+      }
+    }
+    for(int k = 0; k < 3; ++k) diag2 += (hi[k] - lo[k]) * (hi[k] - lo[k]);
+  }
 
   // Face vertex lists in one flat array; `usable` faces (>= 3 valid indices) enter the topological
   // checks, the others are reported and ignored there. A face with a repeated index is degenerate but
@@ -146,12 +190,21 @@ Soup_findings analyze_soup(const std::vector<std::array<double, 3> >& points, co
           if(CGAL::collinear(EK::Point_3(a[0], a[1], a[2]), EK::Point_3(b[0], b[1], b[2]),
                              EK::Point_3(c[0], c[1], c[2])))
             r.collinear_faces.push_back(f);
-          else if(area_tolerance > 0) {
-            const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-            const double v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+          else {
+            const std::array<double, 3> ua = unit.to_unit(a), ub = unit.to_unit(b), uc = unit.to_unit(c);
+            const double u[3] = {ub[0] - ua[0], ub[1] - ua[1], ub[2] - ua[2]};
+            const double v[3] = {uc[0] - ua[0], uc[1] - ua[1], uc[2] - ua[2]};
             const double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
             const double area = 0.5 * std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-            if(area <= area_tolerance * diag2) r.small_area_faces.push_back(f);
+            const double sine = min_angle_sine > 0 ? smallest_angle_sine(ua, ub, uc) : 1.;
+            if(area_tolerance > 0 && area <= area_tolerance * diag2) r.small_area_faces.push_back(f);
+            else if(sine < min_angle_sine) {
+              if(r.needle_faces.empty() || sine < r.smallest_angle_sine) {
+                r.smallest_angle_sine = sine;
+                r.smallest_angle_face = f;
+              }
+              r.needle_faces.push_back(f);
+            }
           }
         }
       }
