@@ -142,7 +142,7 @@ public:
     if(n_ == 0)
       throw Unsupported_configuration("cotan Laplacian: no free vertex is left (" + std::to_string(m.nv) +
                                       " vertices, all fixed); the mesh is too coarse for this route");
-    A_ = std::make_unique<Matrix>(std::size_t(n_), std::size_t(n_));
+    A_ = std::make_unique<Matrix>(std::size_t(n_)); // square constructor: CGAL 5.5's rectangular one reads an unset bool
     std::vector<double> diag(n_, 0.);
     for(int e = 0; e < m.ne; ++e)
     {
