@@ -4,7 +4,7 @@
 #define CGAL_MANIFOLD_SPLINES_AFFINE_ATLAS_H
 
 /// \file Affine_atlas.h
-/// Affine atlases of a triangle mesh minus singular neighbourhoods (ALGORITHMS.md §3): charts that
+/// Affine atlases of a triangle mesh minus singular neighbourhoods (the user manual): charts that
 /// are topological disks with developed vertex coordinates, transitions in a group fixed by an
 /// `AffineAtlasTraits` model, the removed singular neighbourhoods, and the builder of atlases given
 /// by a closed complex 1-form (`make_one_form_atlas()`). Every combinatorial decision (disk tests,
@@ -142,7 +142,7 @@ inline bool on_collinear_segment(const std::array<double, 2>& a, const std::arra
 /// annulus around a hole, where the two overlap components may differ by a period) gets no
 /// transition and is listed by `non_disk_overlaps()`; points are then mapped through a chart that
 /// forms a disk with both. The cocycle condition `T_ac = T_bc ∘ T_ab` holds on triples whose union
-/// is a disk. For translations, the vector of `T_ab` is `φ_b − φ_a` (ALGORITHMS.md names it `t_ba`).
+/// is a disk. For translations, the vector of `T_ab` is `φ_b − φ_a` (the user manual names it `t_ba`).
 ///
 /// A *singular neighbourhood* is a removed disk of faces (a half-disk when it touches the surface
 /// boundary) with its ordered boundary loop.
@@ -1065,7 +1065,7 @@ build_one_form_atlas(std::shared_ptr<const typename Atlas::Index> index, const O
 
 /// \ingroup PkgManifoldSplinesRef
 /// Builds the affine atlas of a closed complex 1-form `omega` on `tm` minus singular
-/// neighbourhoods of `zero_clusters` (ALGORITHMS.md §3.2–3.4).
+/// neighbourhoods of `zero_clusters` (the user manual).
 ///
 /// 1. Every cluster gets a neighbourhood: the faces incident to the vertices at graph distance
 ///    `< options.hole_rings` from it, plus its faces. A neighbourhood that is not a disk grows by one

@@ -4,7 +4,7 @@
 #define CGAL_MANIFOLD_SPLINES_AFFINE_ATLAS_TRAITS_H
 
 /// \file Affine_atlas_traits.h
-/// The transition groups of affine atlases (ALGORITHMS.md §3.3 and §6.3): translations
+/// The transition groups of affine atlases (the user manual and §6.3): translations
 /// `x ↦ x + t` (atlases given by a holomorphic 1-form) and translations composed with quarter
 /// turns `x ↦ R^q x + t` (polycube atlases). Both are models of the concept `AffineAtlasTraits`.
 /// Chart coordinates are doubles; the orientation predicate is exact on them whatever kernel
@@ -62,7 +62,7 @@ double pair_scale(InputIterator first, InputIterator beyond)
 
 /// \ingroup PkgManifoldSplinesConcepts
 /// The translation group: transitions `x ↦ x + t`. This is the transition group of an affine
-/// atlas made by integrating a holomorphic 1-form (`d φ_a = d φ_b = ω`, ALGORITHMS.md §3.1).
+/// atlas made by integrating a holomorphic 1-form (`d φ_a = d φ_b = ω`, the user manual).
 ///
 /// \tparam K a CGAL kernel; it is only used to name the kernel of the input mesh (`Kernel`). Chart
 ///         coordinates are always `double` (they are developed values of a double-valued form) and
@@ -177,7 +177,7 @@ public:
 
 /// \ingroup PkgManifoldSplinesConcepts
 /// Translations composed with quarter turns: transitions `x ↦ R^q x + t`, `R` the
-/// counterclockwise rotation by 90°, `q ∈ ℤ/4` (the polycube atlas, ALGORITHMS.md §6.3).
+/// counterclockwise rotation by 90°, `q ∈ ℤ/4` (the polycube atlas, the user manual).
 /// Rotations by quarter turns are exact on doubles (swaps and negations).
 ///
 /// \tparam K a CGAL kernel (see `Affine_atlas_traits`)

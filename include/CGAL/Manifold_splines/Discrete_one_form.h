@@ -5,7 +5,7 @@
 
 /// \file Discrete_one_form.h
 /// Discrete 1-forms (one value per edge in its canonical orientation, `ω(opposite h) = −ω(h)`) and
-/// the DEC operators of ALGORITHMS.md §1.2: `d0`, `d1`, the per-face wedge product, the cotan
+/// the DEC operators of the user manual: `d0`, `d1`, the per-face wedge product, the cotan
 /// (diagonal Hodge star) inner product and the face vector of a closed form.
 
 #include <CGAL/Manifold_splines/Exceptions.h>
@@ -219,7 +219,7 @@ public:
     }
     return r;
   }
-  /// constant vector of a closed form on face `f` (ALGORITHMS.md §1.2): `g·e01 = ω(h01)`, `g·e02 = ω(h02)`,
+  /// constant vector of a closed form on face `f` (the user manual): `g·e01 = ω(h01)`, `g·e02 = ω(h02)`,
   /// with the edge vectors `e` in the input's units (the geometry is held in the unit box)
   std::array<double, 3> face_vector(const Form& w, face_descriptor fd) const
   {

@@ -4,7 +4,7 @@
 #define CGAL_MANIFOLD_SPLINES_HARMONIC_ONE_FORM_BASIS_H
 
 /// \file Harmonic_one_form_basis.h
-/// Closed cocycles dual to the tree–cotree generators (ALGORITHMS.md §1.4) and their harmonic
+/// Closed cocycles dual to the tree–cotree generators (the user manual) and their harmonic
 /// representatives `γ = ω − d0 α`, `(d0ᵀ⋆1 d0) α = d0ᵀ⋆1 ω` (§1.5), with the cotan Laplacian
 /// assembled once and factored once for all right-hand sides.
 

@@ -7,7 +7,7 @@
 /// Filling a hole of a manifold spline (a singular neighbourhood and the faces next to it where the
 /// basis is incomplete) by a cubic triangular B-spline patch that minimizes thin-plate energy, fits
 /// the data inside the hole and meets the spline with position and normal (G1) constraints along
-/// the hole boundary: a KKT system (ALGORITHMS.md 7.4).
+/// the hole boundary: a KKT system (the user manual).
 
 #include <CGAL/Manifold_splines/Exceptions.h>
 #include <CGAL/Manifold_splines/Spline_fitting.h>

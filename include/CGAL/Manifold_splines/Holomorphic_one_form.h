@@ -4,7 +4,7 @@
 #define CGAL_MANIFOLD_SPLINES_HOLOMORPHIC_ONE_FORM_H
 
 /// \file Holomorphic_one_form.h
-/// Holomorphic 1-forms on a closed triangle mesh of genus g ≥ 1 (ALGORITHMS.md §1.6–1.8): conjugate
+/// Holomorphic 1-forms on a closed triangle mesh of genus g ≥ 1 (the user manual): conjugate
 /// of the harmonic basis by the wedge/Galerkin projection `L = W⁻¹G`, holomorphic basis
 /// `φ_k = γ_k + i⋆γ_k`, canonical (symplectic) homology basis and period matrix τ, the choice of one
 /// form by a distortion energy (or user coefficients), and its zeros. Genus 0 has no holomorphic
@@ -65,7 +65,7 @@ private:
 /// How the holomorphic form is chosen among the `2g`-dimensional real space `ω_c = Σ c_k φ_k`.
 enum class Form_selection
 {
-  /// minimise the distortion energy of ALGORITHMS.md §1.8 (with §2.4b's exclusions), deterministic
+  /// minimise the distortion energy of the user manual (with §2.4b's exclusions), deterministic
   MINIMAL_DISTORTION,
   /// use `Holomorphic_one_form_options::coefficients`
   USER_COEFFICIENTS,
@@ -341,7 +341,7 @@ struct Distortion_energy
 /// The holomorphic 1-forms of a closed, connected triangle mesh of genus `g ≥ 1`, and one chosen
 /// form with its zeros.
 ///
-/// Construction (ALGORITHMS.md §1): tree–cotree generators, harmonic basis `γ_1..γ_2g` (one
+/// Construction (the user manual): tree–cotree generators, harmonic basis `γ_1..γ_2g` (one
 /// factorization), wedge matrix `W_ik = ∫γ_i∧γ_k` (integer, unimodular), Gram matrix
 /// `G_ij = ⟨γ_i,γ_j⟩`, conjugation `⋆γ_j = Σ_k L_kj γ_k` with `L = W⁻¹G`, holomorphic basis
 /// `φ_k = γ_k + i⋆γ_k` (every holomorphic form is `Σ c_k φ_k` with real `c`), canonical basis
@@ -718,7 +718,7 @@ private:
       throw No_holomorphic_one_form(
         "a closed genus-0 surface carries no non-zero holomorphic 1-form (H^1 = 0): use the two-pole "
         "route, CGAL::Two_pole_one_form, which removes two small disks and builds the zero-free form "
-        "du + i*du on the resulting annulus (ALGORITHMS.md 1.10b)", g, b);
+        "du + i*du on the resulting annulus (the user manual)", g, b);
     if(b == 1 && g == 0)
       throw No_holomorphic_one_form(
         "a topological disk needs no holomorphic 1-form: one planar chart covers it (a conformal "
@@ -730,7 +730,7 @@ private:
     if(b > 0)
       throw No_holomorphic_one_form(
         "surfaces with boundary (genus " + std::to_string(g) + ", " + std::to_string(b) +
-        " boundary loops): use CGAL::Double_cover_one_form (the double cover of ALGORITHMS.md 1.9)", g, b);
+        " boundary loops): use CGAL::Double_cover_one_form (the double cover of the user manual)", g, b);
   }
 
   Eigen::VectorXcd combine(const Eigen::VectorXd& c) const
@@ -988,7 +988,7 @@ struct Two_pole_options
 } // namespace Manifold_splines
 
 /// \ingroup PkgManifoldSplinesRef
-/// The two-pole route for closed genus-0 surfaces (ALGORITHMS.md §1.10b), also used for annuli.
+/// The two-pole route for closed genus-0 surfaces (the user manual), also used for annuli.
 ///
 /// Two small disks around two poles are removed (the input is not modified: a face mask marks the
 /// annulus that remains); `u` is the harmonic function (cotan Laplacian, Dirichlet) equal to 0 on the
@@ -1340,7 +1340,7 @@ private:
 
 /// \ingroup PkgManifoldSplinesRef
 /// A holomorphic 1-form on a connected surface with boundary (genus `g`, `b` boundary loops, not a disk
-/// nor an annulus) through the double cover of ALGORITHMS.md §1.9.
+/// nor an annulus) through the double cover of the user manual.
 ///
 /// The double cover `M̄ = M ∪ M'` (a mirror copy with reversed orientation glued along the boundary,
 /// genus `ḡ = 2g + b − 1`) is built as an internal `Surface_mesh`; its holomorphic forms are computed by
@@ -1830,7 +1830,7 @@ Locally_refined_one_form<Form> refine_until_valid(const TriangleMesh& tm, const 
 } // namespace Manifold_splines
 
 /// \ingroup PkgManifoldSplinesRef
-/// The third repair of spurious zero clusters (ALGORITHMS.md §2.4b), for closed surfaces of genus ≥ 1:
+/// The third repair of spurious zero clusters (the user manual), for closed surfaces of genus ≥ 1:
 /// computes `Holomorphic_one_form` on an internal copy of `tm` (`Locally_refined_mesh`, same vertex and
 /// face order); while clusters of multiplicity ≤ 0 remain after the other repairs (merging, other
 /// combinations, intrinsic Delaunay weights), the faces in and around them (`rings`) are split 1→4 at

@@ -454,7 +454,7 @@ struct Domain_fit_report
   double rms_error = 0;               ///< RMS distance spline - domain at the complete samples
   double max_error = 0;               ///< max distance at the complete samples
   /// max distance at the other samples, next to the surface boundary and the singular
-  /// neighbourhoods, where the basis functions do not sum to one (ALGORITHMS.md 4.6): there the
+  /// neighbourhoods, where the basis functions do not sum to one (the user manual): there the
   /// spline is extrapolated from the fitted control points; hole filling replaces it
   double incomplete_max_error = 0;
   double weights_per_sample = 0;      ///< stencil weights per sample

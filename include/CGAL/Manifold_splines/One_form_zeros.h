@@ -4,7 +4,7 @@
 #define CGAL_MANIFOLD_SPLINES_ONE_FORM_ZEROS_H
 
 /// \file One_form_zeros.h
-/// Zeros of a holomorphic 1-form (ALGORITHMS.md §2.2–2.4b). Every decision is an exact orientation
+/// Zeros of a holomorphic 1-form (the user manual). Every decision is an exact orientation
 /// predicate on the developed image points (doubles, through
 /// `Exact_predicates_inexact_constructions_kernel`): image orientation of every face, exact winding
 /// number `w_v` of every developed vertex 1-ring around the developed vertex, and the sign changes
@@ -446,7 +446,7 @@ public:
   int flipped_faces_outside_zeros() const { return a_.faces_outside_flipped; }
 
   /// Throws `Manifold_splines::Numerical_failure` unless the developing map is locally injective
-  /// outside the clusters and every cluster has multiplicity ≥ 1 (ALGORITHMS.md §2.4b).
+  /// outside the clusters and every cluster has multiplicity ≥ 1 (the user manual).
   void check() const
   {
     if(a_.faces_outside_flipped > 0 || a_.vertices_outside_irregular > 0)

@@ -5,7 +5,7 @@
 
 /// \file Spline_fitting.h
 /// Least-squares fitting of a manifold spline to data with thin-plate fairness and parameter
-/// correction (ALGORITHMS.md 7.1-7.2), assembled through evaluation stencils.
+/// correction (the user manual), assembled through evaluation stencils.
 
 #include <CGAL/Manifold_splines/Evaluation_stencils.h>
 #include <CGAL/Manifold_splines/Exceptions.h>
@@ -31,7 +31,7 @@ using Surface_parameter = std::pair<FaceDescriptor, std::array<double, 3>>;
 /// `spline.triangle_face()`) on which the basis is complete: the basis functions sum to one within
 /// 1e-9 at the lattice points of `density` subdivisions per edge. The other faces (singular
 /// neighbourhoods and the triangles next to them, where the supports of the removed triangles are
-/// missing, ALGORITHMS.md 4.6) form the holes that hole filling covers.
+/// missing, the user manual) form the holes that hole filling covers.
 template <class Spline>
 std::vector<char> complete_basis_triangles(const Spline& spline, int density = 3)
 {
@@ -139,7 +139,7 @@ struct Least_squares_options
   double fairness = 1e-9;
   /// area of the surface (\f$A\f$ in the objective); the fairness term is scaled by it
   double surface_area = 1;
-  /// Gauss-Newton parameter corrections after the first solve (ALGORITHMS.md 7.2); surfaces only
+  /// Gauss-Newton parameter corrections after the first solve (the user manual); surfaces only
   int parameter_corrections = 3;
   /// stop correcting when the RMS error decreases by less than this fraction
   double minimum_rms_decrease = 0.01;

@@ -58,7 +58,7 @@ struct Knot_cloud_options
   /// missed linear precision by 3e-9 at a sine of 4e-5 before evaluation moved to extended
   /// precision). About 1 % of the triangles of a jittered grid fall below 1e-4. 0 disables.
   double min_knot_triple_sine = 1e-4;
-  /// Also require the strong form of the edge condition (ALGORITHMS.md 4.3 (III)): for *all*
+  /// Also require the strong form of the edge condition (the user manual (III)): for *all*
   /// \f$r, s \le n\f$ the line through \f$t_{i,r}, t_{j,s}\f$ separates the inner regions of the two
   /// triangles of an interior edge. Its restriction to \f$r + s \le n\f$ follows from (I)-(II); the
   /// strong form is not necessary for partition of unity (the worked example of 4.7 violates it), so
@@ -76,7 +76,7 @@ struct Knot_cloud_options
 ///     N^I_\beta = |\det \Delta^I_\beta|\; M(x \mid V^I_\beta), \f]
 /// where every vertex \f$v_i\f$ carries a knot cloud \f$t_{i,0} = v_i, t_{i,1}, \dots, t_{i,n}\f$,
 /// \f$V^I_\beta\f$ collects the first \f$\beta_m + 1\f$ knots of the cloud of the m-th vertex of
-/// \f$I\f$ and \f$\Delta^I_\beta\f$ is the triangle of their last knots (ALGORITHMS.md 4.2).
+/// \f$I\f$ and \f$\Delta^I_\beta\f$ is the triangle of their last knots (the user manual).
 ///
 /// Evaluation uses the B-patch recurrence (a de Casteljau scheme with varying triangles) wherever
 /// the point lies in the inner region \f$\Omega_I = \bigcap_{|\beta| \le n} \Delta^I_\beta\f$ of its
@@ -140,7 +140,7 @@ public:
   /// builds the spline space with user-given knot clouds: `knot_clouds[v]` has `degree + 1` points
   /// and `knot_clouds[v][0]` equals `vertices[v]`.
   /// \throws Manifold_splines::Invalid_knot_configuration naming the triangle and multi-index that
-  ///         fail the conditions of ALGORITHMS.md 4.3
+  ///         fail the conditions of the user manual
   Triangular_bspline_2(const std::vector<Point_2>& vertices, const std::vector<Triangle>& triangles, int degree,
                        const std::vector<std::vector<Point_2>>& knot_clouds)
   {
@@ -206,7 +206,7 @@ public:
   }
   /// Whether a vertex of `triangle` lies on the boundary of the triangulation. The basis is complete
   /// (partition of unity, polynomial reproduction) on triangles that do not touch the boundary; near
-  /// the boundary the supports of the missing outside triangles are absent (ALGORITHMS.md 4.6), so
+  /// the boundary the supports of the missing outside triangles are absent (the user manual), so
   /// a spline meant to cover a region needs one ring of extra triangles around it.
   bool touches_boundary(std::size_t triangle) const
   {
@@ -251,7 +251,7 @@ public:
   }
 
   /// Sets \f$c_{I,\beta} = P(U^I_\beta)\f$ for a symmetric multi-affine blossom `P` of a polynomial
-  /// \f$p\f$ of degree \f$\le n\f$; the spline then reproduces \f$p\f$ exactly (ALGORITHMS.md 4.4).
+  /// \f$p\f$ of degree \f$\le n\f$; the spline then reproduces \f$p\f$ exactly (the user manual).
   /// \tparam Blossom callable as `P(const std::vector<Point_2>&)` (n arguments), returning `Value`
   ///         (or `double` when `Dimension == 1`)
   template <class Blossom>

@@ -3,7 +3,7 @@
 #ifndef CGAL_MANIFOLD_SPLINES_INTERNAL_DMS_TRIANGLE_SET_H
 #define CGAL_MANIFOLD_SPLINES_INTERNAL_DMS_TRIANGLE_SET_H
 
-// The geometry of a set of DMS triangles (ALGORITHMS.md 4.2-4.6), independent of how the triangles
+// The geometry of a set of DMS triangles (the user manual), independent of how the triangles
 // are arranged: a planar triangulation (Triangular_bspline_2) or triangles living in the charts of
 // an affine atlas (the manifold spline). Per triangle: its 3(n+1) knots in reference coordinates
 // (used for exact decisions) and in a local frame around an anchor point (used for arithmetic),

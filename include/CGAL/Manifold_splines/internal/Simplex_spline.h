@@ -3,7 +3,7 @@
 #ifndef CGAL_MANIFOLD_SPLINES_INTERNAL_SIMPLEX_SPLINE_H
 #define CGAL_MANIFOLD_SPLINES_INTERNAL_SIMPLEX_SPLINE_H
 
-// Bivariate simplex splines M(x | S) by the memoised Micchelli recurrence (ALGORITHMS.md 4.1, 4.5 E1).
+// Bivariate simplex splines M(x | S) by the memoised Micchelli recurrence (the user manual E1).
 //
 // The knots of one DMS triangle (its three clouds, 3(n+1) knots) are numbered
 // `cloud * (n+1) + r`; a knot subset is a bit mask. Values are memoised per evaluation point in a
