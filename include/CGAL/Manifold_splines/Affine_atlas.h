@@ -78,7 +78,7 @@ struct One_form_atlas_options
   /// `|Σ_{h∈f} ω(h)| ≤ closedness_tolerance · max_{h∈f} |ω(h)|` on every face outside the holes
   /// (and the same relative bound on `|ω(h) + ω(opposite h)|`), else `Invalid_input`
   double closedness_tolerance = 1e-9;
-  /// per-edge integration residual bound, relative to the chart's coordinate scale (§3.2 step 4)
+  /// per-edge integration residual bound, relative to the chart's coordinate scale
   double integration_tolerance = 1e-12;
   /// transition fit bound, relative to the coordinate scale of the overlap
   double transition_tolerance = 1e-10;

@@ -4,7 +4,7 @@
 #define CGAL_MANIFOLD_SPLINES_AFFINE_ATLAS_TRAITS_H
 
 /// \file Affine_atlas_traits.h
-/// The transition groups of affine atlases (the user manual and §6.3): translations
+/// The transition groups of affine atlases (see the user manual): translations
 /// `x ↦ x + t` (atlases given by a holomorphic 1-form) and translations composed with quarter
 /// turns `x ↦ R^q x + t` (polycube atlases). Both are models of the concept `AffineAtlasTraits`.
 /// Chart coordinates are doubles; the orientation predicate is exact on them whatever kernel

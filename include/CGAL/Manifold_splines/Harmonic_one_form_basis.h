@@ -5,7 +5,7 @@
 
 /// \file Harmonic_one_form_basis.h
 /// Closed cocycles dual to the tree–cotree generators (the user manual) and their harmonic
-/// representatives `γ = ω − d0 α`, `(d0ᵀ⋆1 d0) α = d0ᵀ⋆1 ω` (§1.5), with the cotan Laplacian
+/// representatives `γ = ω − d0 α`, `(d0ᵀ⋆1 d0) α = d0ᵀ⋆1 ω`, with the cotan Laplacian
 /// assembled once and factored once for all right-hand sides.
 
 #include <CGAL/Manifold_splines/Discrete_one_form.h>
@@ -214,7 +214,7 @@ inline Eigen::VectorXd codifferential(const Indexed_mesh& m, const std::vector<d
   return r;
 }
 
-/// The ±1 cochain of a dual loop: +1 on each crossed halfedge (closed on every face, §1.4).
+/// The ±1 cochain of a dual loop: +1 on each crossed halfedge (closed on every face).
 inline Eigen::VectorXd cocycle_of_dual_loop(const Indexed_mesh& m, const std::vector<int>& loop)
 {
   Eigen::VectorXd w = Eigen::VectorXd::Zero(m.ne);

@@ -8,7 +8,7 @@
 /// of the harmonic basis by the wedge/Galerkin projection `L = W⁻¹G`, holomorphic basis
 /// `φ_k = γ_k + i⋆γ_k`, canonical (symplectic) homology basis and period matrix τ, the choice of one
 /// form by a distortion energy (or user coefficients), and its zeros. Genus 0 has no holomorphic
-/// form: `CGAL::Two_pole_one_form` implements the two-pole route of §1.10b (also for annuli).
+/// form: `CGAL::Two_pole_one_form` implements the two-pole route of the user manual (also for annuli).
 
 #include <CGAL/Manifold_splines/Discrete_one_form.h>
 #include <CGAL/Manifold_splines/Exceptions.h>
@@ -65,7 +65,7 @@ private:
 /// How the holomorphic form is chosen among the `2g`-dimensional real space `ω_c = Σ c_k φ_k`.
 enum class Form_selection
 {
-  /// minimise the distortion energy of the user manual (with §2.4b's exclusions), deterministic
+  /// minimise the distortion energy of the user manual (zero clusters and flip pairs excluded), deterministic
   MINIMAL_DISTORTION,
   /// use `Holomorphic_one_form_options::coefficients`
   USER_COEFFICIENTS,
@@ -269,9 +269,9 @@ double nelder_mead(F&& f, Eigen::VectorXd& x, double step, int budget)
   return v[b];
 }
 
-/// Distortion energy of §1.8 on precomputed face data: `E = Σ A_f (log λ_f − μ)² / Σ A_f` over the
+/// Distortion energy on precomputed face data: `E = Σ A_f (log λ_f − μ)² / Σ A_f` over the
 /// faces whose image is positively oriented and none of whose edge neighbours is flipped (so the
-/// zero clusters and flip pairs are excluded, §2.4b). Scale invariant. During the search it is
+/// zero clusters and flip pairs are excluded). Scale invariant. During the search it is
 /// evaluated on a deterministic stride sample of the faces.
 struct Distortion_energy
 {
@@ -350,7 +350,7 @@ struct Distortion_energy
 ///
 /// The chosen form `ω = e^{iθ} Σ c_k φ_k` minimises the distortion energy
 /// `Σ_f A_f (log λ_f − μ)²/Σ A_f`, `λ_f = Â_f/A_f` (image area over area), over the faces outside
-/// flipped image faces and their edge neighbours (the zero clusters, §2.4b), by Nelder–Mead on
+/// flipped image faces and their edge neighbours (the zero clusters), by Nelder–Mead on
 /// `c ∈ ℝ^{2g}` from the `g` a-normalised forms (and, when the best result has spurious zero
 /// clusters, the next best candidates are tried: "another combination" repair). The rotation gauge is
 /// fixed by making the period of `ω` on `a_1` real and positive, the scale by `Σ Â_f = Σ A_f`.
@@ -512,7 +512,7 @@ public:
   std::complex<double> gauge() const { return gauge_; }
   /// the chosen holomorphic form
   Complex_form form() const { return Complex_form(index_, omega_); }
-  /// its energy (§1.8)
+  /// its distortion energy
   double selection_energy() const { return energy_; }
   /// number of candidate combinations tried by the spurious-cluster repair
   int candidates_tried() const { return candidates_tried_; }
@@ -537,7 +537,7 @@ public:
     Eigen::VectorXd coefficients;   ///< `c`
     Eigen::VectorXcd values;        ///< `ω_c` per edge (canonical orientation of the index)
     std::unique_ptr<Zeros> zeros;   ///< its zeros
-    double energy = 0;              ///< its distortion energy (§1.8)
+    double energy = 0;              ///< its distortion energy
     /// the form
     Complex_form form(const std::shared_ptr<const Index>& index) const { return Complex_form(index, values); }
   };
@@ -730,7 +730,7 @@ private:
     if(b > 0)
       throw No_holomorphic_one_form(
         "surfaces with boundary (genus " + std::to_string(g) + ", " + std::to_string(b) +
-        " boundary loops): use CGAL::Double_cover_one_form (the double cover of the user manual)", g, b);
+        " boundary loops): use CGAL::Double_cover_one_form (see the double cover in the user manual)", g, b);
   }
 
   Eigen::VectorXcd combine(const Eigen::VectorXd& c) const
@@ -855,7 +855,7 @@ private:
     zeros_ = std::move(zs[chosen]);
   }
 
-  /// the distortion energy of §1.8 over the forms `Σ c_k φ_k`, on all faces
+  /// the distortion energy over the forms `Σ c_k φ_k`, on all faces
   Manifold_splines::internal::Distortion_energy distortion_energy() const
   {
     const auto& m = index_->mesh;
@@ -1340,7 +1340,7 @@ private:
 
 /// \ingroup PkgManifoldSplinesRef
 /// A holomorphic 1-form on a connected surface with boundary (genus `g`, `b` boundary loops, not a disk
-/// nor an annulus) through the double cover of the user manual.
+/// nor an annulus) through its double cover (see the user manual).
 ///
 /// The double cover `M̄ = M ∪ M'` (a mirror copy with reversed orientation glued along the boundary,
 /// genus `ḡ = 2g + b − 1`) is built as an internal `Surface_mesh`; its holomorphic forms are computed by

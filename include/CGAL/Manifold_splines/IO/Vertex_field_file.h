@@ -9,9 +9,8 @@
 
 #include <CGAL/Manifold_splines/Exceptions.h>
 #include <CGAL/Manifold_splines/internal/Ply_scanner.h>
-#include <CGAL/Manifold_splines/internal/Strict_off_reader.h>
+#include <CGAL/Manifold_splines/internal/Text_tokens.h>
 
-#include <cctype>
 #include <cmath>
 #include <cstddef>
 #include <filesystem>
@@ -87,18 +86,10 @@ inline std::vector<double> read_text_vertex_field(const std::string& filename, s
   while(std::getline(in, line)) {
     ++ln;
     if(!line.empty() && line.back() == '\r') line.pop_back();
-    tok.clear();
-    std::size_t i = 0;
-    while(i < line.size()) {
-      while(i < line.size() && std::isspace(static_cast<unsigned char>(line[i]))) ++i;
-      std::size_t j = i;
-      while(j < line.size() && !std::isspace(static_cast<unsigned char>(line[j]))) ++j;
-      if(j > i) tok.emplace_back(line, i, j - i);
-      i = j;
-    }
+    CGAL::Manifold_splines::internal::split_tokens(line, tok);
     if(tok.empty()) continue;
     double x = 0;
-    if(tok.size() != 1 || !CGAL::Manifold_splines::internal::off_parse_double(tok[0], x))
+    if(tok.size() != 1 || !CGAL::Manifold_splines::internal::parse_whole_double(tok[0], x))
       throw Invalid_input("line " + std::to_string(ln) + " of '" + filename + "' is not one number: '" +
                           (line.size() > 40 ? line.substr(0, 40) + "..." : line) + "'");
     if(!std::isfinite(x))

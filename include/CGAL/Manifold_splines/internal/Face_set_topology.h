@@ -4,7 +4,7 @@
 #define CGAL_MANIFOLD_SPLINES_INTERNAL_FACE_SET_TOPOLOGY_H
 
 // Exact (integer) topology of a set of faces of an Indexed_mesh: the disk test of the user manual
-// §3.2 (connected, every vertex link a single path or cycle, χ = 1, one boundary loop) and the
+// (connected, every vertex link a single path or cycle, χ = 1, one boundary loop) and the
 // ordered boundary loop. Stamps instead of hash sets keep repeated tests (one per chart and per
 // chart pair) cheap.
 

@@ -5,7 +5,7 @@
 
 /// \file Local_refinement.h
 /// Local red–green refinement of a triangle soup (the third repair of spurious zero clusters,
-/// the user manual/§2.4b): marked faces are split 1→4 at their edge midpoints (red), faces with two
+/// see the user manual): marked faces are split 1→4 at their edge midpoints (red), faces with two
 /// or three split edges become red as well (closure), faces with one split edge are bisected (green),
 /// so the result is conforming. Every face remembers the face of the original soup it lies in and the
 /// barycentric coordinates of its corners there, so that a closed 1-form of the original mesh can be

@@ -11,6 +11,8 @@
 /// `property` line before any `element` line dereferences an empty vector, and a list count read from
 /// the body is handed to `std::vector::resize()` unchecked. A file this scanner accepts is safe for it.
 
+#include <CGAL/Manifold_splines/internal/Text_tokens.h>
+
 #include <cctype>
 #include <cerrno>
 #include <cmath>
@@ -96,33 +98,6 @@ struct Ply_capture
   std::size_t element = std::size_t(-1);
   std::size_t property = std::size_t(-1);
 };
-
-// Splits a line into whitespace-separated tokens.
-inline void ply_tokenize(const std::string& line, std::vector<std::string>& tokens)
-{
-  tokens.clear();
-  std::size_t i = 0;
-  const std::size_t n = line.size();
-  while(i < n) {
-    while(i < n && std::isspace(static_cast<unsigned char>(line[i]))) ++i;
-    std::size_t j = i;
-    while(j < n && !std::isspace(static_cast<unsigned char>(line[j]))) ++j;
-    if(j > i) tokens.emplace_back(line, i, j - i);
-    i = j;
-  }
-}
-
-// An element count: digits only, at most 15 of them (no count that large fits in a file anyway).
-inline bool ply_parse_count(const std::string& t, std::size_t& v)
-{
-  if(t.empty() || t.size() > 15) return false;
-  v = 0;
-  for(char c : t) {
-    if(c < '0' || c > '9') return false;
-    v = 10 * v + static_cast<std::size_t>(c - '0');
-  }
-  return true;
-}
 
 // One ASCII value of type `t` as a double; integers must be whole and within the type's range,
 // floating-point values finite and within the type's range (CGAL's stream extraction fails otherwise).
@@ -211,7 +186,7 @@ inline bool ply_read_header(std::istream& in, std::size_t file_size, Ply_scan_re
     if(!std::getline(in, line)) return false;
     ++lineno;
     if(!line.empty() && line.back() == '\r') line.pop_back();
-    ply_tokenize(line, tok);
+    split_tokens(line, tok);
     return true;
   };
   if(!next() || tok.size() != 1 || tok[0] != "ply") return fail("missing the magic line 'ply'");
@@ -233,7 +208,7 @@ inline bool ply_read_header(std::istream& in, std::size_t file_size, Ply_scan_re
     }
     if(k == "element") {
       Ply_element e;
-      if(tok.size() != 3 || !ply_parse_count(tok[2], e.count))
+      if(tok.size() != 3 || !parse_digits(tok[2], e.count, 15))
         return fail("malformed element line: expected 'element <name> <count>'");
       e.name = tok[1];
       e.line = lineno;
@@ -297,7 +272,7 @@ inline bool ply_walk_ascii(std::istream& in, std::size_t header_lines, const Ply
   auto next = [&]() -> bool {
     while(std::getline(in, line)) {
       ++lineno;
-      ply_tokenize(line, tok);
+      split_tokens(line, tok);
       if(!tok.empty()) return true;
     }
     return false;

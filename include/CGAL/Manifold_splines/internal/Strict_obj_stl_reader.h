@@ -12,6 +12,7 @@
 /// triangle, welded later) or a message.
 
 #include <CGAL/Manifold_splines/internal/Strict_off_reader.h>
+#include <CGAL/Manifold_splines/internal/Text_tokens.h>
 
 #include <algorithm>
 #include <array>
@@ -91,7 +92,7 @@ inline Off_read_result read_obj_strict(const std::string& filename)
   while(std::getline(in, line)) {
     ++lineno;
     if(!line.empty() && line.back() == '\r') line.pop_back();
-    off_tokenize(line, tok);  // also strips '#' comments
+    split_tokens(line, tok, '#');
     if(tok.empty()) continue;
     const std::string& k = tok[0];
     if(k == "v") {
@@ -99,7 +100,7 @@ inline Off_read_result read_obj_strict(const std::string& filename)
       std::array<double, 3> p;
       for(std::size_t m = 1; m < tok.size(); ++m) {
         double v;
-        if(!off_parse_double(tok[m], v)) return fail("vertex record: '" + tok[m] + "' is not a number");
+        if(!parse_whole_double(tok[m], v)) return fail("vertex record: '" + tok[m] + "' is not a number");
         if(m <= 3) p[m - 1] = v;
       }
       r.points.push_back(p);
@@ -204,21 +205,13 @@ inline Off_read_result read_ascii_stl(std::ifstream& in)
         return std::string();
       }
       ++lineno;
-      tok.clear();
       t = 0;
-      std::size_t i = 0;
-      while(i < line.size()) {
-        while(i < line.size() && std::isspace(static_cast<unsigned char>(line[i]))) ++i;
-        std::size_t j = i;
-        while(j < line.size() && !std::isspace(static_cast<unsigned char>(line[j]))) ++j;
-        if(j > i) tok.emplace_back(line, i, j - i);
-        i = j;
-      }
+      split_tokens(line, tok);
     }
     return tok[t++];
   };
   auto expect = [&](const char* word) -> bool { return next() == word; };
-  auto number = [&](double& v) -> bool { return off_parse_double(next(), v); };
+  auto number = [&](double& v) -> bool { return parse_whole_double(next(), v); };
   if(!expect("solid")) return fail("missing 'solid'");
   tok.clear();  // the rest of the 'solid' line is the name
   while(true) {

@@ -10,12 +10,11 @@
 /// reading anything (a header announcing 2e9 vertices is a `std::bad_alloc`), so OFF input is parsed
 /// here instead, with every announced count checked against the file size first.
 
+#include <CGAL/Manifold_splines/internal/Text_tokens.h>
+
 #include <array>
-#include <cctype>
-#include <cerrno>
 #include <cstddef>
 #include <cstdint>
-#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -38,44 +37,6 @@ struct Off_read_result
   std::vector<std::array<double, 3> > points;
   std::vector<std::vector<std::size_t> > polygons;
 };
-
-// Splits a line into whitespace-separated tokens after removing a '#' comment.
-inline void off_tokenize(const std::string& line, std::vector<std::string>& tokens)
-{
-  tokens.clear();
-  const std::size_t end = line.find('#');
-  const std::size_t n = (end == std::string::npos) ? line.size() : end;
-  std::size_t i = 0;
-  while(i < n) {
-    while(i < n && std::isspace(static_cast<unsigned char>(line[i]))) ++i;
-    std::size_t j = i;
-    while(j < n && !std::isspace(static_cast<unsigned char>(line[j]))) ++j;
-    if(j > i) tokens.emplace_back(line, i, j - i);
-    i = j;
-  }
-}
-
-// A whole token parsed as a double ("nan"/"inf" accepted: they are reported later as non-finite).
-inline bool off_parse_double(const std::string& t, double& v)
-{
-  const char* b = t.c_str();
-  char* e = nullptr;
-  errno = 0;
-  v = std::strtod(b, &e);
-  return e != b && *e == '\0';
-}
-
-// A whole token parsed as a non-negative integer: digits only, so "1.000" is not an index.
-inline bool off_parse_index(const std::string& t, std::size_t& v)
-{
-  if(t.empty() || t.size() > 18) return false;
-  v = 0;
-  for(char c : t) {
-    if(c < '0' || c > '9') return false;
-    v = 10 * v + static_cast<std::size_t>(c - '0');
-  }
-  return true;
-}
 
 // Big-endian 32-bit word at `p` (binary OFF stores every number so).
 inline std::uint32_t off_be32(const unsigned char* p)
@@ -185,7 +146,7 @@ inline Off_read_result read_off_strict(const std::string& filename)
     while(std::getline(in, line)) {
       ++lineno;
       if(!line.empty() && line.back() == '\r') line.pop_back();
-      off_tokenize(line, tok);
+      split_tokens(line, tok, '#');
       if(!tok.empty()) return true;
     }
     return false;
@@ -226,8 +187,8 @@ inline Off_read_result read_off_strict(const std::string& filename)
     first = 0;
   }
   std::size_t nv = 0, nf = 0, ne = 0;
-  if(tok.size() - first < 2 || tok.size() - first > 3 || !off_parse_index(tok[first], nv) ||
-     !off_parse_index(tok[first + 1], nf) || (tok.size() - first == 3 && !off_parse_index(tok[first + 2], ne)))
+  if(tok.size() - first < 2 || tok.size() - first > 3 || !parse_digits(tok[first], nv) ||
+     !parse_digits(tok[first + 1], nf) || (tok.size() - first == 3 && !parse_digits(tok[first + 2], ne)))
     return fail("malformed counts line: expected 'nv nf ne' (non-negative integers)");
   // An ASCII vertex takes at least 6 bytes ("0 0 0\n"), a face at least 4 ("1 0\n"; the last line
   // may lack its newline): refuse counts the file size cannot explain before reserving anything.
@@ -246,7 +207,7 @@ inline Off_read_result read_off_strict(const std::string& filename)
     std::array<double, 3> p;
     for(std::size_t k = 0; k < tok.size(); ++k) {
       double v;
-      if(!off_parse_double(tok[k], v))
+      if(!parse_whole_double(tok[k], v))
         return fail("vertex record " + std::to_string(i) + ": '" + tok[k] + "' is not a number");
       if(k < 3) p[k] = v;
     }
@@ -259,7 +220,7 @@ inline Off_read_result read_off_strict(const std::string& filename)
       return fail("unexpected end of file: " + std::to_string(nf) + " faces announced, " +
                   std::to_string(f) + " found");
     std::size_t k = 0;
-    if(!off_parse_index(tok[0], k) || k == 0)
+    if(!parse_digits(tok[0], k) || k == 0)
       return fail("face record " + std::to_string(f) + ": '" + tok[0] +
                   "' is not a vertex count (positive integer)");
     if(tok.size() < k + 1)
@@ -267,7 +228,7 @@ inline Off_read_result read_off_strict(const std::string& filename)
                   " vertices but lists " + std::to_string(tok.size() - 1) + " values");
     std::vector<std::size_t> poly(k);
     for(std::size_t j = 0; j < k; ++j) {
-      if(!off_parse_index(tok[j + 1], poly[j]))
+      if(!parse_digits(tok[j + 1], poly[j]))
         return fail("face record " + std::to_string(f) + " announces " + std::to_string(k) +
                     " vertices but value " + std::to_string(j + 1) + " ('" + tok[j + 1] +
                     "') is not a vertex index");
@@ -283,7 +244,7 @@ inline Off_read_result read_off_strict(const std::string& filename)
                   " extra values (a colour has 1, 3 or 4)");
     for(std::size_t j = k + 1; j < tok.size(); ++j) {
       double v;
-      if(!off_parse_double(tok[j], v))
+      if(!parse_whole_double(tok[j], v))
         return fail("face record " + std::to_string(f) + ": colour value '" + tok[j] + "' is not a number");
     }
     r.polygons.push_back(std::move(poly));
