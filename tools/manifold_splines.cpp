@@ -5,6 +5,7 @@
 #include "command_demo.h"
 #include "command_fit.h"
 #include "command_one_form.h"
+#include "command_polycube.h"
 
 #include <CLI/CLI.hpp>
 
@@ -30,6 +31,7 @@ int main(int argc, char** argv)
   ms_tool::register_fit_command(app, action);
   ms_tool::register_fit_demo_command(app, action);
   ms_tool::register_one_form_command(app, action);
+  ms_tool::register_polycube_command(app, action);
   try {
     app.parse(argc, argv);
   } catch(const CLI::ParseError& e) {

@@ -32,3 +32,9 @@ add_executable(bench_fitting bench_fitting.cpp)
 target_link_libraries(bench_fitting PRIVATE ms_project_options nlohmann_json::nlohmann_json)
 target_compile_definitions(bench_fitting PRIVATE MS_BENCH_DATA_DIR_DEFAULT="${MANIFOLD_SPLINES_DATA_DIR}")
 target_compile_options(bench_fitting PRIVATE -O3)
+
+# The polycube map stage on real meshes: time per stage, corners, distortion (plain driver, JSON).
+add_executable(bench_polycube bench_polycube.cpp)
+target_link_libraries(bench_polycube PRIVATE ms_project_options nlohmann_json::nlohmann_json)
+target_compile_definitions(bench_polycube PRIVATE MS_BENCH_DATA_DIR_DEFAULT="${MANIFOLD_SPLINES_DATA_DIR}")
+target_compile_options(bench_polycube PRIVATE -O3)

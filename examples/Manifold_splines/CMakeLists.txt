@@ -17,6 +17,9 @@ target_link_libraries(holomorphic_one_form PRIVATE ms_project_options)
 add_executable(fit_surface fit_surface.cpp)
 target_link_libraries(fit_surface PRIVATE ms_project_options)
 
+add_executable(polycube_map polycube_map.cpp)
+target_link_libraries(polycube_map PRIVATE ms_project_options)
+
 if(BUILD_TESTING)
   add_test(NAME example.planar_triangular_bspline COMMAND planar_triangular_bspline)
   add_test(NAME example.affine_atlas_flat_torus COMMAND affine_atlas_flat_torus)
@@ -24,6 +27,10 @@ if(BUILD_TESTING)
   # on its generated default, a torus of revolution
   add_test(NAME example.holomorphic_one_form COMMAND holomorphic_one_form)
   add_test(NAME example.fit_surface COMMAND fit_surface)
+  add_test(NAME example.polycube_map COMMAND polycube_map)
+  if(MANIFOLD_SPLINES_CGAL_DATA_DIR AND EXISTS "${MANIFOLD_SPLINES_CGAL_DATA_DIR}/joint.off")
+    add_test(NAME example.polycube_map_joint COMMAND polycube_map "${MANIFOLD_SPLINES_CGAL_DATA_DIR}/joint.off")
+  endif()
   # validate_mesh on one of CGAL's example meshes (Debian libcgal-demo); skipped when absent
   set(_ms_example_mesh "${MANIFOLD_SPLINES_CGAL_DATA_DIR}/elephant.off")
   if(MANIFOLD_SPLINES_CGAL_DATA_DIR AND EXISTS "${_ms_example_mesh}")

@@ -11,6 +11,7 @@
 /// which is relative to the bounding box and evaluated in the unit box (`Coordinate_normalization`).
 
 #include <CGAL/Manifold_splines/Coordinate_normalization.h>
+#include <CGAL/Manifold_splines/internal/Union_find.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
@@ -28,30 +29,6 @@
 namespace CGAL {
 namespace Manifold_splines {
 namespace internal {
-
-/// Union-find with path halving, on `std::size_t` ids.
-class Union_find
-{
-public:
-  explicit Union_find(std::size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), std::size_t(0)); }
-  std::size_t find(std::size_t x)
-  {
-    while(parent_[x] != x) {
-      parent_[x] = parent_[parent_[x]];
-      x = parent_[x];
-    }
-    return x;
-  }
-  void unite(std::size_t a, std::size_t b)
-  {
-    a = find(a);
-    b = find(b);
-    if(a != b) parent_[std::max(a, b)] = std::min(a, b);
-  }
-
-private:
-  std::vector<std::size_t> parent_;
-};
 
 /// What the soup analysis found, as raw lists (the caller turns them into `Mesh_issue`s).
 struct Soup_findings

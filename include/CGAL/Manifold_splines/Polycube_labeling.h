@@ -1,0 +1,721 @@
+// Copyright (c) 2026 Manifold_splines contributors.
+// SPDX-License-Identifier: LGPL-3.0-or-later OR LicenseRef-Commercial
+#ifndef CGAL_MANIFOLD_SPLINES_POLYCUBE_LABELING_H
+#define CGAL_MANIFOLD_SPLINES_POLYCUBE_LABELING_H
+
+/// \file Polycube_labeling.h
+/// Per-face axis labels of a closed triangle mesh, the first step of the automatic polycube map
+/// (see the user manual, "Polycube maps"). A label is one of the six directions
+/// `0..5 = +X, −X, +Y, −Y, +Z, −Z`; a *chart* is a connected set of faces with one label (a face of
+/// the polycube to be), a *boundary* the edges between two charts, a *corner* a vertex where three
+/// or more charts meet. Labels start from the face normals and are refined by α-expansion
+/// (Boykov–Veksler–Zabih) on a fidelity + compactness energy, each move a minimum cut computed with
+/// Boost.Graph's Boykov–Kolmogorov max-flow; then the labeling rules a polycube imposes are checked
+/// and simple violations repaired.
+
+#include <CGAL/Manifold_splines/Exceptions.h>
+#include <CGAL/Manifold_splines/internal/Indexed_mesh.h>
+
+#include <boost/graph/adjacency_list.hpp>
+#include <boost/graph/boykov_kolmogorov_max_flow.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <fstream>
+#include <limits>
+#include <numeric>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace CGAL {
+namespace Manifold_splines {
+
+/// \ingroup PkgManifoldSplinesPolycube
+/// The axis (0, 1, 2 for x, y, z) of the polycube label `l` in `0..5`.
+inline int polycube_label_axis(int l) { return l / 2; }
+/// \ingroup PkgManifoldSplinesPolycube
+/// The sign (+1 or −1) of the polycube label `l`: even labels point along `+axis`.
+inline int polycube_label_sign(int l) { return (l % 2 == 0) ? 1 : -1; }
+/// \ingroup PkgManifoldSplinesPolycube
+/// `"+X"`, `"-X"`, ..., `"-Z"`.
+inline std::string polycube_label_name(int l)
+{
+  return std::string(polycube_label_sign(l) > 0 ? "+" : "-") + char('X' + polycube_label_axis(l));
+}
+
+/// \ingroup PkgManifoldSplinesPolycube
+/// Options of the automatic labeling.
+struct Polycube_labeling_options
+{
+  /// weight of the agreement between a face's normal and its label
+  double fidelity = 1.0;
+  /// weight of short chart boundaries: larger values give fewer charts and corners and a polycube
+  /// further from the surface (more distortion)
+  double compactness = 1.0;
+  /// at most this many α-expansion sweeps over the six labels (a sweep that changes nothing ends it)
+  int max_sweeps = 6;
+  /// at most this many rounds of repairs of rule violations
+  int max_repair_rounds = 30;
+};
+
+/// \ingroup PkgManifoldSplinesPolycube
+/// The violations of the labeling rules found by `check_polycube_labeling()`: each one keeps the
+/// deformation from producing a valid polycube.
+struct Polycube_labeling_violations
+{
+  /// edges between opposite labels (+X next to −X)
+  std::vector<int> opposite_edges;
+  /// charts with fewer than four neighbouring charts
+  std::vector<int> charts_with_few_neighbours;
+  /// corners whose charts do not use all three axes
+  std::vector<int> corners_missing_an_axis;
+  /// boundaries (index into the label graph's boundaries) that double back along their axis
+  std::vector<int> turning_boundaries;
+  /// corners where two boundaries of one chart leave in the same direction (a sector of angle 0)
+  std::vector<int> corners_with_a_flat_sector;
+  /// faces with two edges on one boundary (their common vertex not a corner), whose three corners would
+  /// lie on one straight segment of the polycube, and single faces spanning a corner sector of angle π
+  /// or 3π/2
+  std::vector<int> ear_faces;
+  /// Σ(4 − k) over the corners minus 4χ: the corner angles the boundaries' directions give must add up
+  /// as on any closed surface (Gauss–Bonnet); 0 for a valid labeling
+  int gauss_bonnet_defect = 0;
+
+  bool empty() const
+  {
+    return opposite_edges.empty() && charts_with_few_neighbours.empty() && corners_missing_an_axis.empty() &&
+           turning_boundaries.empty() && corners_with_a_flat_sector.empty() && ear_faces.empty() &&
+           gauss_bonnet_defect == 0;
+  }
+  /// one line naming the counts, for messages
+  std::string summary() const
+  {
+    return std::to_string(opposite_edges.size()) + " edges between opposite labels, " +
+           std::to_string(charts_with_few_neighbours.size()) + " charts with fewer than 4 neighbours, " +
+           std::to_string(corners_missing_an_axis.size()) + " corners missing an axis, " +
+           std::to_string(turning_boundaries.size()) + " turning boundaries, " +
+           std::to_string(corners_with_a_flat_sector.size()) + " corners with a flat sector, " +
+           std::to_string(ear_faces.size()) + " faces with two edges on one boundary or spanning a wide corner, Gauss-Bonnet defect " +
+           std::to_string(gauss_bonnet_defect);
+  }
+};
+
+namespace internal {
+
+/// Unit normal and area of every face (normalized coordinates).
+inline void face_normals_and_areas(const Indexed_mesh& m, std::vector<std::array<double, 3>>& n,
+                                   std::vector<double>& area)
+{
+  n.resize(m.nf);
+  area.resize(m.nf);
+  for(int f = 0; f < m.nf; ++f) {
+    const auto& a = m.point[m.face_vertex(f, 0)];
+    const auto& b = m.point[m.face_vertex(f, 1)];
+    const auto& c = m.point[m.face_vertex(f, 2)];
+    const std::array<double, 3> u{b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v{c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    std::array<double, 3> x{u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+    const double l = std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+    area[f] = 0.5 * l;
+    for(double& t : x) t = (l > 0) ? t / l : 0.;
+    n[f] = x;
+  }
+}
+
+/// The label whose direction is closest to `n`.
+inline int closest_label(const std::array<double, 3>& n)
+{
+  int best = 0;
+  for(int l = 1; l < 6; ++l)
+    if(polycube_label_sign(l) * n[polycube_label_axis(l)] >
+       polycube_label_sign(best) * n[polycube_label_axis(best)])
+      best = l;
+  return best;
+}
+
+/// The energy minimized by the labeling: `Σ_f D_f(l_f) + Σ_e w_e V(l_f, l_g)`, with
+/// `D_f(l) = fidelity · A_f/Ā · (1 − exp(−½((n_f·e_l − 1)/0.2)²))` and
+/// `w_e = compactness · |e|/|ē| · exp(−½((n_f·n_g − 1)/0.25)²)` (both scale free), `V` = 0 for equal
+/// labels, 1 for perpendicular ones and 2 for opposite ones (a metric, as α-expansion requires).
+struct Labeling_energy
+{
+  std::vector<std::array<double, 6>> data;    // per face
+  std::vector<double> edge_weight;            // per edge (0 on the border)
+  const Indexed_mesh* mesh = nullptr;
+
+  static double label_distance(int a, int b) { return a == b ? 0. : ((a ^ 1) == b ? 2. : 1.); }
+
+  Labeling_energy(const Indexed_mesh& m, const Polycube_labeling_options& o) : mesh(&m)
+  {
+    std::vector<std::array<double, 3>> n;
+    std::vector<double> area;
+    face_normals_and_areas(m, n, area);
+    const double mean_area = std::accumulate(area.begin(), area.end(), 0.) / (std::max)(1, m.nf);
+    data.resize(m.nf);
+    for(int f = 0; f < m.nf; ++f)
+      for(int l = 0; l < 6; ++l) {
+        const double d = (polycube_label_sign(l) * n[f][polycube_label_axis(l)] - 1.) / 0.2;
+        data[f][l] = o.fidelity * (area[f] / mean_area) * (1. - std::exp(-0.5 * d * d));
+      }
+    double mean_length = 0;
+    for(int e = 0; e < m.ne; ++e) mean_length += m.edge_length(e);
+    mean_length /= (std::max)(1, m.ne);
+    edge_weight.assign(m.ne, 0.);
+    for(int e = 0; e < m.ne; ++e) {
+      const int f = m.face(2 * e), g = m.face(2 * e + 1);
+      if(f < 0 || g < 0) continue;
+      const double d = (n[f][0] * n[g][0] + n[f][1] * n[g][1] + n[f][2] * n[g][2] - 1.) / 0.25;
+      edge_weight[e] = o.compactness * (m.edge_length(e) / mean_length) * std::exp(-0.5 * d * d);
+    }
+  }
+
+  double operator()(const std::vector<int>& labels) const
+  {
+    double E = 0;
+    for(int f = 0; f < mesh->nf; ++f) E += data[f][labels[f]];
+    for(int e = 0; e < mesh->ne; ++e) {
+      const int f = mesh->face(2 * e), g = mesh->face(2 * e + 1);
+      if(f >= 0 && g >= 0) E += edge_weight[e] * label_distance(labels[f], labels[g]);
+    }
+    return E;
+  }
+};
+
+/// One α-expansion move: every face may keep its label or take `alpha`, whichever lowers the energy
+/// most, found as a minimum s–t cut (Kolmogorov–Zabih construction; source side = keep).
+inline std::vector<int> expansion_move(const Labeling_energy& E, const std::vector<int>& labels, int alpha)
+{
+  using Traits = boost::adjacency_list_traits<boost::vecS, boost::vecS, boost::directedS>;
+  using Graph = boost::adjacency_list<
+    boost::vecS, boost::vecS, boost::directedS,
+    boost::property<boost::vertex_index_t, long,
+      boost::property<boost::vertex_color_t, boost::default_color_type,
+        boost::property<boost::vertex_distance_t, long,
+          boost::property<boost::vertex_predecessor_t, Traits::edge_descriptor>>>>,
+    boost::property<boost::edge_capacity_t, double,
+      boost::property<boost::edge_residual_capacity_t, double,
+        boost::property<boost::edge_reverse_t, Traits::edge_descriptor>>>>;
+  const Indexed_mesh& m = *E.mesh;
+  std::vector<int> node(m.nf, -1);
+  int nn = 0;
+  for(int f = 0; f < m.nf; ++f)
+    if(labels[f] != alpha) node[f] = nn++;
+  if(nn == 0) return labels;
+  Graph g(nn + 2);
+  const int s = nn, t = nn + 1;
+  auto cap = boost::get(boost::edge_capacity, g);
+  auto rev = boost::get(boost::edge_reverse, g);
+  auto add = [&](int a, int b, double c_ab, double c_ba) {
+    auto e1 = boost::add_edge(a, b, g).first, e2 = boost::add_edge(b, a, g).first;
+    cap[e1] = c_ab;
+    cap[e2] = c_ba;
+    rev[e1] = e2;
+    rev[e2] = e1;
+  };
+  std::vector<double> keep_cost(nn, 0.), take_cost(nn, 0.);  // cut when kept / when taking alpha
+  for(int f = 0; f < m.nf; ++f)
+    if(node[f] >= 0) {
+      keep_cost[node[f]] += E.data[f][labels[f]];
+      take_cost[node[f]] += E.data[f][alpha];
+    }
+  for(int e = 0; e < m.ne; ++e) {
+    const int f = m.face(2 * e), h = m.face(2 * e + 1);
+    if(f < 0 || h < 0 || E.edge_weight[e] == 0) continue;
+    const double w = E.edge_weight[e];
+    const int p = node[f], q = node[h];
+    if(p < 0 && q < 0) continue;
+    if(p < 0 || q < 0) {  // the other face is alpha already: pays only if this one keeps its label
+      const int r = (p < 0) ? q : p, fr = (p < 0) ? h : f;
+      keep_cost[r] += w * Labeling_energy::label_distance(labels[fr], alpha);
+      continue;
+    }
+    const double A = w * Labeling_energy::label_distance(labels[f], labels[h]);
+    const double B = w * Labeling_energy::label_distance(labels[f], alpha);
+    const double C = w * Labeling_energy::label_distance(alpha, labels[h]);
+    // V(x_p, x_q) = A + (C − A) x_p − C x_q + (B + C − A)(1 − x_p) x_q, x = 1 taking alpha
+    if(C - A > 0) take_cost[p] += C - A; else keep_cost[p] += A - C;
+    keep_cost[q] += C;  // −C x_q = −C + C (1 − x_q)
+    add(p, q, B + C - A, 0.);
+  }
+  for(int i = 0; i < nn; ++i) {
+    const double lo = (std::min)(keep_cost[i], take_cost[i]);
+    if(take_cost[i] - lo > 0) add(s, i, take_cost[i] - lo, 0.);
+    if(keep_cost[i] - lo > 0) add(i, t, keep_cost[i] - lo, 0.);
+  }
+  boost::boykov_kolmogorov_max_flow(g, s, t);
+  auto color = boost::get(boost::vertex_color, g);
+  std::vector<int> out = labels;
+  for(int f = 0; f < m.nf; ++f)
+    if(node[f] >= 0 && boost::get(color, node[f]) != boost::black_color) out[f] = alpha;  // sink side
+  return out;
+}
+
+/// α-expansion sweeps from `labels`; a move is kept only when it lowers the energy, so the energy
+/// never increases. Returns the energy after each sweep (the first entry: before any sweep).
+inline std::vector<double> alpha_expansion(const Labeling_energy& E, std::vector<int>& labels, int max_sweeps)
+{
+  double current = E(labels);
+  std::vector<double> history{current};
+  for(int sweep = 0; sweep < max_sweeps; ++sweep) {
+    bool changed = false;
+    for(int alpha = 0; alpha < 6; ++alpha) {
+      std::vector<int> next = expansion_move(E, labels, alpha);
+      const double e = E(next);
+      if(e < current - 1e-12 * std::abs(current)) {
+        labels.swap(next);
+        current = e;
+        changed = true;
+      }
+    }
+    history.push_back(current);
+    if(!changed) break;
+  }
+  return history;
+}
+
+} // namespace internal
+
+/// \ingroup PkgManifoldSplinesPolycube
+/// The charts, boundaries and corners of a labeling of a closed triangle mesh.
+class Polycube_label_graph
+{
+public:
+  /// a maximal chain of edges between two charts, cut at corners
+  struct Boundary
+  {
+    int left_chart = -1, right_chart = -1;  ///< the charts on either side (left = of the halfedges)
+    std::vector<int> halfedges;             ///< in order, each with `left_chart` on its face
+    bool closed = false;                    ///< a loop with no corner on it
+  };
+
+  Polycube_label_graph() = default;
+
+  /// Builds the graph of `labels` (one per face of `m`, values 0..5).
+  Polycube_label_graph(const internal::Indexed_mesh& m, const std::vector<int>& labels) : mesh_(&m), labels_(labels)
+  {
+    build_charts();
+    build_corners();
+    build_boundaries();
+  }
+
+  int number_of_charts() const { return int(chart_label_.size()); }
+  int chart_of_face(int f) const { return face_chart_[f]; }
+  int chart_label(int c) const { return chart_label_[c]; }
+  const std::vector<int>& chart_faces(int c) const { return chart_faces_[c]; }
+  /// the distinct charts adjacent to chart `c`
+  const std::set<int>& chart_neighbours(int c) const { return chart_neighbours_[c]; }
+  const std::vector<Boundary>& boundaries() const { return boundaries_; }
+  /// vertices with three or more chart sectors around them
+  const std::vector<int>& corners() const { return corners_; }
+  bool is_corner(int v) const { return is_corner_[v] != 0; }
+  /// the charts of the sectors around `v` in counterclockwise order (consecutive faces of one chart
+  /// form one sector)
+  std::vector<int> vertex_sectors(int v) const
+  {
+    const internal::Indexed_mesh& m = *mesh_;
+    std::vector<int> s;
+    const int h0 = m.vertex_out[v];
+    int h = h0;
+    do {
+      const int c = face_chart_[m.face(h)];
+      if(s.empty() || s.back() != c) s.push_back(c);
+      h = m.rotate_ccw(h);
+    } while(h != h0);
+    if(s.size() > 1 && s.front() == s.back()) s.pop_back();
+    return s;
+  }
+  const std::vector<int>& labels() const { return labels_; }
+  const internal::Indexed_mesh& mesh() const { return *mesh_; }
+  /// the boundary that holds halfedge `h` or its opposite, -1 if none
+  int boundary_of_halfedge(int h) const { return boundary_of_[h]; }
+
+private:
+  void build_charts()
+  {
+    const internal::Indexed_mesh& m = *mesh_;
+    face_chart_.assign(m.nf, -1);
+    for(int f0 = 0; f0 < m.nf; ++f0) {
+      if(face_chart_[f0] >= 0) continue;
+      const int c = int(chart_label_.size());
+      chart_label_.push_back(labels_[f0]);
+      chart_faces_.emplace_back();
+      std::vector<int> stack{f0};
+      face_chart_[f0] = c;
+      while(!stack.empty()) {
+        const int f = stack.back();
+        stack.pop_back();
+        chart_faces_[c].push_back(f);
+        for(int k = 0; k < 3; ++k) {
+          const int g = m.face(m.face_he[f][k] ^ 1);
+          if(g >= 0 && face_chart_[g] < 0 && labels_[g] == labels_[f0]) {
+            face_chart_[g] = c;
+            stack.push_back(g);
+          }
+        }
+      }
+    }
+    chart_neighbours_.assign(chart_label_.size(), {});
+    for(int e = 0; e < m.ne; ++e) {
+      const int f = m.face(2 * e), g = m.face(2 * e + 1);
+      if(f < 0 || g < 0 || face_chart_[f] == face_chart_[g]) continue;
+      chart_neighbours_[face_chart_[f]].insert(face_chart_[g]);
+      chart_neighbours_[face_chart_[g]].insert(face_chart_[f]);
+    }
+  }
+
+  void build_corners()
+  {
+    const internal::Indexed_mesh& m = *mesh_;
+    is_corner_.assign(m.nv, 0);
+    for(int v = 0; v < m.nv; ++v)
+      if(m.vertex_out[v] >= 0 && vertex_sectors(v).size() >= 3) {
+        is_corner_[v] = 1;
+        corners_.push_back(v);
+      }
+  }
+
+  bool is_boundary_halfedge(int h) const
+  {
+    const int f = mesh_->face(h), g = mesh_->face(h ^ 1);
+    return f >= 0 && g >= 0 && face_chart_[f] != face_chart_[g];
+  }
+
+  // the boundary halfedge leaving target(h) with the same chart on its left, continuing h
+  int next_boundary_halfedge(int h) const
+  {
+    const internal::Indexed_mesh& m = *mesh_;
+    int g = m.next(h);  // leaves target(h), same face as h
+    while(!is_boundary_halfedge(g)) g = m.rotate_cw(g);
+    return g;
+  }
+
+  void build_boundaries()
+  {
+    const internal::Indexed_mesh& m = *mesh_;
+    std::vector<char> used(2 * m.ne, 0);
+    boundary_of_.assign(2 * m.ne, -1);
+    auto trace = [&](int h0) {
+      Boundary b;
+      b.left_chart = face_chart_[m.face(h0)];
+      b.right_chart = face_chart_[m.face(h0 ^ 1)];
+      int h = h0;
+      do {
+        used[h] = 1;
+        b.halfedges.push_back(h);
+        if(is_corner_[m.target(h)]) break;
+        h = next_boundary_halfedge(h);
+      } while(h != h0);
+      b.closed = !is_corner_[m.target(b.halfedges.back())];
+      for(int g : b.halfedges) boundary_of_[g] = boundary_of_[g ^ 1] = int(boundaries_.size());
+      boundaries_.push_back(std::move(b));
+    };
+    // chains start at corners; what is left are loops without corners
+    for(int v : corners_) {
+      const int h0 = m.vertex_out[v];
+      int h = h0;
+      do {
+        if(is_boundary_halfedge(h) && !used[h] && face_chart_[m.face(h)] < face_chart_[m.face(h ^ 1)]) trace(h);
+        h = m.rotate_cw(h);
+      } while(h != h0);
+    }
+    for(int h = 0; h < 2 * m.ne; ++h)
+      if(is_boundary_halfedge(h) && !used[h] && face_chart_[m.face(h)] < face_chart_[m.face(h ^ 1)]) trace(h);
+  }
+
+  const internal::Indexed_mesh* mesh_ = nullptr;
+  std::vector<int> labels_;
+  std::vector<int> face_chart_, chart_label_;
+  std::vector<std::vector<int>> chart_faces_;
+  std::vector<std::set<int>> chart_neighbours_;
+  std::vector<char> is_corner_;
+  std::vector<int> corners_;
+  std::vector<Boundary> boundaries_;
+  std::vector<int> boundary_of_;
+};
+
+namespace internal {
+
+/// The direction (±1 along the boundary's axis) in which the boundary leaving corner `v` through the
+/// outgoing halfedge `g` runs, from the input positions of its two corners; 0 if undetermined.
+inline int boundary_direction_from(const Polycube_label_graph& G, int v, int g, int& axis)
+{
+  const Indexed_mesh& m = G.mesh();
+  const auto& B = G.boundaries()[G.boundary_of_halfedge(g)];
+  const int a = polycube_label_axis(G.chart_label(B.left_chart)), b = polycube_label_axis(G.chart_label(B.right_chart));
+  axis = 3 - a - b;
+  if(a == b || B.closed) return 0;
+  const int p = m.source(B.halfedges.front()), q = m.target(B.halfedges.back());
+  const int far = (p == v) ? q : p;
+  const double d = m.point[far][axis] - m.point[v][axis];
+  return (p == q || d == 0) ? 0 : (d > 0 ? 1 : -1);
+}
+
+/// The corners' sector angles from the boundaries' directions (each a multiple of π/2 in the chart's
+/// plane), their k, and the Gauss–Bonnet count Σ(4 − k) = 4χ.
+inline void check_corner_angles(const Polycube_label_graph& G, Polycube_labeling_violations& out)
+{
+  const Indexed_mesh& m = G.mesh();
+  int defect = 0;
+  for(int v : G.corners()) {
+    std::vector<int> out_boundary;  // outgoing boundary halfedges, counterclockwise
+    const int h0 = m.vertex_out[v];
+    int h = h0;
+    do {
+      if(G.boundary_of_halfedge(h) >= 0) out_boundary.push_back(h);
+      h = m.rotate_ccw(h);
+    } while(h != h0);
+    int quarter_turns = 0;
+    bool flat = false;
+    for(std::size_t i = 0; i < out_boundary.size(); ++i) {
+      const int g1 = out_boundary[i], g2 = out_boundary[(i + 1) % out_boundary.size()];
+      int a1 = 0, a2 = 0;
+      const int s1 = boundary_direction_from(G, v, g1, a1), s2 = boundary_direction_from(G, v, g2, a2);
+      const int l = G.chart_label(G.chart_of_face(m.face(g1)));
+      if(s1 == 0 || s2 == 0 || polycube_label_axis(l) == a1 || polycube_label_axis(l) == a2) { flat = true; continue; }
+      if(a1 == a2) {
+        if(s1 == s2) flat = true; else quarter_turns += 2;
+        if(s1 != s2 && m.rotate_ccw(g1) == g2) out.ear_faces.push_back(m.face(g1));  // one triangle, angle π
+        continue;
+      }
+      // (d1 × d2)·n for axis directions: the sign of the permutation (a1, a2, axis of n)
+      const int cyclic = ((a2 - a1 + 3) % 3 == 1) ? 1 : -1;
+      const int turn = cyclic * s1 * s2 * polycube_label_sign(l);
+      quarter_turns += (turn > 0) ? 1 : 3;
+      if(turn < 0 && m.rotate_ccw(g1) == g2) out.ear_faces.push_back(m.face(g1));  // one triangle, 3π/2
+    }
+    if(flat) out.corners_with_a_flat_sector.push_back(v);
+    else defect += 4 - quarter_turns;
+  }
+  const int chi = m.nv - m.ne + m.nf;
+  out.gauss_bonnet_defect = out.corners_with_a_flat_sector.empty() ? defect - 4 * chi : 0;
+}
+
+} // namespace internal
+
+/// \ingroup PkgManifoldSplinesPolycube
+/// Checks the rules every labeling of a polycube obeys: no edge between opposite labels, every chart
+/// with at least four neighbouring charts, every corner surrounded by charts of all three axes, and
+/// every boundary between charts of axes `a` and `b` monotone along the third axis (on the input
+/// geometry: it may not double back by more than `turning_tolerance` times its extent along that
+/// axis, since the deformation would fold it), and the corner angles that the boundaries' directions
+/// give (no sector of angle 0; Σ(4 − k) = 4χ).
+inline Polycube_labeling_violations check_polycube_labeling(const Polycube_label_graph& G,
+                                                            double turning_tolerance = 0.25)
+{
+  const internal::Indexed_mesh& m = G.mesh();
+  const std::vector<int>& L = G.labels();
+  Polycube_labeling_violations out;
+  for(int e = 0; e < m.ne; ++e) {
+    const int f = m.face(2 * e), g = m.face(2 * e + 1);
+    if(f >= 0 && g >= 0 && (L[f] ^ 1) == L[g]) out.opposite_edges.push_back(e);
+  }
+  for(int c = 0; c < G.number_of_charts(); ++c)
+    if(G.chart_neighbours(c).size() < 4) out.charts_with_few_neighbours.push_back(c);
+  for(int v : G.corners()) {
+    int axes = 0;
+    for(int c : G.vertex_sectors(v)) axes |= 1 << polycube_label_axis(G.chart_label(c));
+    if(axes != 7) out.corners_missing_an_axis.push_back(v);
+  }
+  const auto& B = G.boundaries();
+  for(int i = 0; i < int(B.size()); ++i) {
+    const int a = polycube_label_axis(G.chart_label(B[i].left_chart));
+    const int b = polycube_label_axis(G.chart_label(B[i].right_chart));
+    if(a == b) continue;  // same-axis neighbours are opposite (reported above) or parallel (steps)
+    const int c = 3 - a - b;
+    // largest backtrack against the net direction, relative to the extent
+    std::vector<double> x{m.point[m.source(B[i].halfedges.front())][c]};
+    for(int h : B[i].halfedges) x.push_back(m.point[m.target(h)][c]);
+    const double dir = (x.back() >= x.front()) ? 1. : -1.;
+    double lo = x.front() * dir, hi = lo, back = 0;
+    for(double t : x) {
+      hi = (std::max)(hi, t * dir);
+      lo = (std::min)(lo, t * dir);
+      back = (std::max)(back, hi - t * dir);
+    }
+    if(B[i].closed || back > turning_tolerance * (std::max)(hi - lo, 1e-300)) out.turning_boundaries.push_back(i);
+  }
+  internal::check_corner_angles(G, out);
+  for(int f = 0; f < m.nf; ++f)
+    for(int k = 0; k < 3; ++k) {
+      const int h1 = m.face_he[f][k], h2 = m.face_he[f][(k + 1) % 3];
+      const int b1 = G.boundary_of_halfedge(h1);
+      if(b1 >= 0 && b1 == G.boundary_of_halfedge(h2) && !G.is_corner(m.target(h1))) {
+        out.ear_faces.push_back(f);
+        break;
+      }
+    }
+  return out;
+}
+
+namespace internal {
+
+/// Relabels each listed face to its cheapest label among `allowed` (a 6-bit mask per face).
+inline void relabel_faces(const Labeling_energy& E, const std::vector<int>& faces,
+                          const std::vector<int>& allowed, std::vector<int>& labels)
+{
+  for(std::size_t i = 0; i < faces.size(); ++i) {
+    int best = -1;
+    for(int l = 0; l < 6; ++l)
+      if((allowed[i] >> l & 1) && (best < 0 || E.data[faces[i]][l] < E.data[faces[i]][best])) best = l;
+    if(best >= 0) labels[faces[i]] = best;
+  }
+}
+
+/// One round of repairs; returns false when nothing could be changed.
+///  - a chart with fewer than 4 neighbours joins the neighbouring label its faces fit best;
+///  - across an opposite contact, the faces of the smaller chart along it take a perpendicular label;
+///  - the fan of a corner missing an axis takes the label of the vertex normal, or failing that the
+///    best label of the missing axis.
+inline bool repair_labeling_round(const Labeling_energy& E, const Polycube_label_graph& G,
+                                  const Polycube_labeling_violations& V, std::vector<int>& labels)
+{
+  const Indexed_mesh& m = G.mesh();
+  const std::vector<int> before = labels;
+  for(int c : V.charts_with_few_neighbours) {
+    int mask = 0;
+    for(int d : G.chart_neighbours(c)) mask |= 1 << G.chart_label(d);
+    if(mask == 0) continue;
+    int best = -1;
+    double best_cost = 0;
+    for(int l = 0; l < 6; ++l) {
+      if(!(mask >> l & 1)) continue;
+      double cost = 0;
+      for(int f : G.chart_faces(c)) cost += E.data[f][l];
+      if(best < 0 || cost < best_cost) { best = l; best_cost = cost; }
+    }
+    for(int f : G.chart_faces(c)) labels[f] = best;
+  }
+  std::vector<int> faces, allowed;
+  for(int e : V.opposite_edges) {
+    const int f = m.face(2 * e), g = m.face(2 * e + 1);
+    const int side = G.chart_faces(G.chart_of_face(f)).size() <= G.chart_faces(G.chart_of_face(g)).size() ? f : g;
+    faces.push_back(side);
+    allowed.push_back(63 & ~(3 << (2 * polycube_label_axis(before[side]))));
+  }
+  relabel_faces(E, faces, allowed, labels);
+  for(int v : V.corners_missing_an_axis) {
+    int axes = 0;
+    for(int c : G.vertex_sectors(v)) axes |= 1 << polycube_label_axis(G.chart_label(c));
+    const int missing = (7 & ~axes) == 1 ? 0 : ((7 & ~axes) == 2 ? 1 : 2);
+    std::vector<int> fan;
+    int h = m.vertex_out[v];
+    const int h0 = h;
+    do { fan.push_back(m.face(h)); h = m.rotate_ccw(h); } while(h != h0);
+    // the face of the fan that fits the missing axis best takes it
+    int best = fan.front(), bl = 2 * missing;
+    for(int f : fan)
+      for(int l = 2 * missing; l < 2 * missing + 2; ++l)
+        if(E.data[f][l] < E.data[best][bl]) { best = f; bl = l; }
+    labels[best] = bl;
+  }
+  for(int f : V.ear_faces)  // the face joins a chart across one of its boundary edges
+    for(int k = 0; k < 3; ++k) {
+      const int g = m.face(m.face_he[f][k] ^ 1);
+      if(G.boundary_of_halfedge(m.face_he[f][k]) >= 0) { labels[f] = before[g]; break; }
+    }
+  for(int v : V.corners_with_a_flat_sector) {
+    // the fan takes the label that fits its faces best
+    std::vector<int> fan;
+    int h = m.vertex_out[v];
+    const int h0 = h;
+    do {
+      const int f = m.face(h);
+      fan.push_back(f);
+      h = m.rotate_ccw(h);
+    } while(h != h0);
+    int best = 0;
+    double best_cost = 1e300;
+    for(int l = 0; l < 6; ++l) {
+      double c = 0;
+      for(int f : fan) c += E.data[f][l];
+      if(c < best_cost) { best_cost = c; best = l; }
+    }
+    for(int f : fan) labels[f] = best;
+  }
+  return labels != before;
+}
+
+} // namespace internal
+
+/// \ingroup PkgManifoldSplinesPolycube
+/// The result of `compute_polycube_labeling()`.
+struct Polycube_labeling_result
+{
+  std::vector<int> labels;                 ///< per face, 0..5
+  std::vector<double> energy_history;      ///< α-expansion energy before the first sweep and after each one
+  int repair_rounds = 0;                   ///< rounds of repairs needed
+  Polycube_labeling_violations violations; ///< what is left (empty for a valid labeling)
+};
+
+/// \ingroup PkgManifoldSplinesPolycube
+/// Labels the faces of the closed mesh `m`: closest label to the normal, α-expansion sweeps, then up
+/// to `options.max_repair_rounds` rounds of repairs, each followed by a short α-expansion that keeps
+/// the repaired faces fixed only through the energy (so repairs may be undone: the rounds stop as soon
+/// as the labeling is valid).
+inline Polycube_labeling_result compute_polycube_labeling(const internal::Indexed_mesh& m,
+                                                          const Polycube_labeling_options& options = {})
+{
+  internal::Labeling_energy E(m, options);
+  Polycube_labeling_result r;
+  r.labels.resize(m.nf);
+  std::vector<std::array<double, 3>> n;
+  std::vector<double> area;
+  internal::face_normals_and_areas(m, n, area);
+  for(int f = 0; f < m.nf; ++f) r.labels[f] = internal::closest_label(n[f]);
+  r.energy_history = internal::alpha_expansion(E, r.labels, options.max_sweeps);
+  for(;;) {
+    Polycube_label_graph G(m, r.labels);
+    r.violations = check_polycube_labeling(G);
+    if(r.violations.empty() || r.repair_rounds >= options.max_repair_rounds) break;
+    ++r.repair_rounds;
+    if(!internal::repair_labeling_round(E, G, r.violations, r.labels)) break;
+  }
+  return r;
+}
+
+/// \ingroup PkgManifoldSplinesPolycube
+/// Writes one label per line (0..5 = +X −X +Y −Y +Z −Z, the order of the mesh's faces).
+inline void write_polycube_labels(const std::string& filename, const std::vector<int>& labels)
+{
+  std::ofstream out(filename);
+  for(int l : labels) out << l << '\n';
+  if(!out) throw Invalid_input("cannot write the label file '" + filename + "'");
+}
+
+/// \ingroup PkgManifoldSplinesPolycube
+/// Reads a label file (one integer 0..5 per line, blank lines skipped) for a mesh of
+/// `number_of_faces` faces; throws `Invalid_input` naming the line for anything else, and for a file
+/// with another number of labels.
+inline std::vector<int> read_polycube_labels(const std::string& filename, std::size_t number_of_faces)
+{
+  std::ifstream in(filename);
+  if(!in) throw Invalid_input("cannot open the label file '" + filename + "'");
+  std::vector<int> labels;
+  std::string line;
+  std::size_t ln = 0;
+  while(std::getline(in, line)) {
+    ++ln;
+    std::size_t i = line.find_first_not_of(" \t\r");
+    if(i == std::string::npos) continue;
+    const std::size_t j = line.find_last_not_of(" \t\r");
+    if(j != i || line[i] < '0' || line[i] > '5')
+      throw Invalid_input("label file '" + filename + "' line " + std::to_string(ln) +
+                          ": expected one label 0..5 (+X -X +Y -Y +Z -Z), got '" + line.substr(0, 40) + "'");
+    if(labels.size() == number_of_faces)
+      throw Invalid_input("label file '" + filename + "' has more labels than the mesh's " +
+                          std::to_string(number_of_faces) + " faces (line " + std::to_string(ln) + ")");
+    labels.push_back(line[i] - '0');
+  }
+  if(labels.size() != number_of_faces)
+    throw Invalid_input("label file '" + filename + "' has " + std::to_string(labels.size()) +
+                        " labels for a mesh of " + std::to_string(number_of_faces) + " faces");
+  return labels;
+}
+
+} // namespace Manifold_splines
+} // namespace CGAL
+
+#endif // CGAL_MANIFOLD_SPLINES_POLYCUBE_LABELING_H

@@ -1,0 +1,463 @@
+// Copyright (c) 2026 Manifold_splines contributors.
+// SPDX-License-Identifier: LGPL-3.0-or-later OR LicenseRef-Commercial
+#ifndef CGAL_MANIFOLD_SPLINES_INTERNAL_POLYCUBE_DEFORMATION_H
+#define CGAL_MANIFOLD_SPLINES_INTERNAL_POLYCUBE_DEFORMATION_H
+
+// The deformation of a labeled mesh into its polycube, connectivity fixed: every face's coordinate
+// along its label axis is one variable per chart (union–find over (vertex, axis) pairs, so charts are
+// exactly planar and boundaries exactly axis-parallel); the other coordinates keep the input's edge
+// vectors in the least-squares sense, one sparse system per axis. The chart planes are then quantized
+// to the integer lattice (order kept, gap at least one), corners are lattice points, every boundary
+// is laid out monotonically between its two corners, and each chart's interior is re-solved with its
+// outline fixed (shape-preserving first, a Tutte embedding where that folds).
+
+#include <CGAL/Manifold_splines/Exceptions.h>
+#include <CGAL/Manifold_splines/Polycube_labeling.h>
+#include <CGAL/Manifold_splines/internal/Exact_predicates_2.h>
+#include <CGAL/Manifold_splines/internal/Indexed_mesh.h>
+#include <CGAL/Manifold_splines/internal/Union_find.h>
+
+#include <Eigen/Geometry>
+#include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numeric>
+#include <queue>
+#include <string>
+#include <vector>
+
+namespace CGAL {
+namespace Manifold_splines {
+namespace internal {
+
+/// The two chart coordinates of a point `p` of a face with label `l`: the two axes other than the
+/// label's, in the order that makes (u, v, outward normal) right-handed.
+inline std::array<double, 2> polycube_chart_coordinates(int l, const std::array<double, 3>& p)
+{
+  const int a = polycube_label_axis(l), b = (a + 1) % 3, c = (a + 2) % 3;
+  return polycube_label_sign(l) > 0 ? std::array<double, 2>{p[b], p[c]} : std::array<double, 2>{p[c], p[b]};
+}
+
+/// Options of the deformation.
+struct Polycube_deformation_options
+{
+  /// lattice units across the largest extent of the unquantized polycube
+  int lattice_resolution = 16;
+  /// rounds of the rotation-driven deformation that turns every face toward its label's direction
+  /// before the snap (0: snap the input directly)
+  int alignment_iterations = 20;
+};
+
+/// The polycube positions of the vertices of a labeled closed mesh, in lattice units.
+class Polycube_deformation
+{
+public:
+  Polycube_deformation(const Indexed_mesh& m, const Polycube_label_graph& G,
+                       const Polycube_deformation_options& o = {})
+    : m_(m), G_(G), uf_(3 * m.nv), ref_(m.point), pos_(m.nv, {0., 0., 0.})
+  {
+    align_faces_to_labels(o.alignment_iterations);
+    merge_chart_planes();
+    std::array<std::vector<double>, 3> x;
+    for(int d = 0; d < 3; ++d) x[d] = solve_axis(d, {}, {});
+    quantize_planes(x, o.lattice_resolution);
+    std::array<std::vector<char>, 3> fixed;
+    for(int d = 0; d < 3; ++d) {
+      fixed[d].assign(3 * m.nv, 0);
+      for(int v = 0; v < m.nv; ++v)
+        if(is_plane_[3 * v + d]) fixed[d][root(v, d)] = 1;
+    }
+    for(int d = 0; d < 3; ++d) x[d] = solve_axis(d, fixed[d], x[d]);  // planes fixed at the lattice
+    lay_out_boundaries(x, fixed);
+    for(int d = 0; d < 3; ++d) x[d] = solve_axis(d, fixed[d], x[d]);  // outlines fixed as well
+    for(int v = 0; v < m.nv; ++v)
+      for(int d = 0; d < 3; ++d) pos_[v][d] = x[d][root(v, d)];
+    untangle_folded_charts();
+  }
+
+  /// position of vertex `v` on the polycube (lattice units; exact integers on chart planes)
+  const std::array<double, 3>& position(int v) const { return pos_[v]; }
+  const std::vector<std::array<double, 3>>& positions() const { return pos_; }
+  /// the chart coordinates of corner `k` of face `f`
+  std::array<double, 2> chart_point(int f, int k) const
+  {
+    return polycube_chart_coordinates(G_.labels()[f], pos_[m_.face_vertex(f, k)]);
+  }
+  /// exact orientation of face `f` in its chart (+1 positive)
+  int face_orientation(int f) const
+  {
+    const auto a = chart_point(f, 0), b = chart_point(f, 1), c = chart_point(f, 2);
+    return orientation(Point2d{a[0], a[1]}, Point2d{b[0], b[1]}, Point2d{c[0], c[1]});
+  }
+  /// the number of charts re-embedded by Tutte's method because the shape-preserving layout folded
+  int number_of_untangled_charts() const { return untangled_; }
+
+private:
+  int root(int v, int d) { return int(uf_.find(std::size_t(3 * v + d))); }
+
+  // Local–global iterations (as-rigid-as-possible in spirit): each face's edges are rotated by the
+  // smallest rotation taking its current normal to its label's direction, then the positions that fit
+  // the rotated edges best are solved for (one factorization, the area-weighted graph Laplacian). The
+  // snap then starts from a shape whose chart planes are already ordered as the polycube's, which the
+  // input of a curved surface does not give.
+  void align_faces_to_labels(int iterations)
+  {
+    if(iterations <= 0) return;
+    std::vector<Eigen::Triplet<double>> T;
+    for(int f = 0; f < m_.nf; ++f) {
+      const double w = face_area(f);
+      for(int k = 0; k < 3; ++k) {
+        const int i = m_.face_vertex(f, k), j = m_.face_vertex(f, (k + 1) % 3);
+        if(i == 0 || j == 0) { if(i) T.emplace_back(i - 1, i - 1, w); if(j) T.emplace_back(j - 1, j - 1, w); continue; }
+        T.emplace_back(i - 1, i - 1, w);
+        T.emplace_back(j - 1, j - 1, w);
+        T.emplace_back(i - 1, j - 1, -w);
+        T.emplace_back(j - 1, i - 1, -w);
+      }
+    }
+    Eigen::SparseMatrix<double> A(m_.nv - 1, m_.nv - 1);  // vertex 0 pinned
+    A.setFromTriplets(T.begin(), T.end());
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(A);
+    if(solver.info() != Eigen::Success)
+      throw Numerical_failure("polycube deformation: the alignment system could not be factorized");
+    for(int it = 0; it < iterations; ++it) {
+      Eigen::MatrixXd b = Eigen::MatrixXd::Zero(m_.nv - 1, 3);
+      for(int f = 0; f < m_.nf; ++f) {
+        const double w = face_area(f);
+        const auto R = rotation_to_label(f);
+        for(int k = 0; k < 3; ++k) {
+          const int i = m_.face_vertex(f, k), j = m_.face_vertex(f, (k + 1) % 3);
+          Eigen::Vector3d e(ref_[i][0] - ref_[j][0], ref_[i][1] - ref_[j][1], ref_[i][2] - ref_[j][2]);
+          const Eigen::Vector3d g = R * e;
+          if(i) b.row(i - 1) += w * g.transpose();
+          if(j) b.row(j - 1) -= w * g.transpose();
+          if(!j && i) b.row(i - 1) += w * Eigen::RowVector3d(ref_[0][0], ref_[0][1], ref_[0][2]);
+          if(!i && j) b.row(j - 1) += w * Eigen::RowVector3d(ref_[0][0], ref_[0][1], ref_[0][2]);
+        }
+      }
+      const Eigen::MatrixXd X = solver.solve(b);
+      for(int v = 1; v < m_.nv; ++v)
+        for(int d = 0; d < 3; ++d) ref_[v][d] = X(v - 1, d);
+    }
+  }
+
+  // the smallest rotation taking the current normal of face f to its label's direction
+  Eigen::Matrix3d rotation_to_label(int f) const
+  {
+    const auto& a = ref_[m_.face_vertex(f, 0)];
+    const auto& b = ref_[m_.face_vertex(f, 1)];
+    const auto& c = ref_[m_.face_vertex(f, 2)];
+    const Eigen::Vector3d n = (Eigen::Vector3d(b[0] - a[0], b[1] - a[1], b[2] - a[2]))
+                                .cross(Eigen::Vector3d(c[0] - a[0], c[1] - a[1], c[2] - a[2]));
+    Eigen::Vector3d t = Eigen::Vector3d::Zero();
+    t[polycube_label_axis(G_.labels()[f])] = polycube_label_sign(G_.labels()[f]);
+    if(!(n.norm() > 0)) return Eigen::Matrix3d::Identity();
+    return Eigen::Quaterniond::FromTwoVectors(n.normalized(), t).toRotationMatrix();
+  }
+
+  void merge_chart_planes()
+  {
+    is_plane_.assign(3 * m_.nv, 0);
+    for(int f = 0; f < m_.nf; ++f) {
+      const int a = polycube_label_axis(G_.labels()[f]);
+      for(int k = 0; k < 3; ++k) is_plane_[3 * m_.face_vertex(f, k) + a] = 1;
+      uf_.unite(3 * m_.face_vertex(f, 0) + a, 3 * m_.face_vertex(f, 1) + a);
+      uf_.unite(3 * m_.face_vertex(f, 0) + a, 3 * m_.face_vertex(f, 2) + a);
+    }
+  }
+
+  // Least squares over the variables (roots) of axis d: per face not of axis d, each edge keeps its
+  // input vector, weighted by the square root of the face area. `fixed` variables keep `value`; one
+  // variable per otherwise free component is pinned to its input value.
+  std::vector<double> solve_axis(int d, const std::vector<char>& fixed, const std::vector<double>& value)
+  {
+    const int n = 3 * m_.nv;
+    std::vector<int> var(n, -1);
+    std::vector<double> out = value.empty() ? std::vector<double>(n, 0.) : value;
+    std::vector<double> input(n, 0.);
+    std::vector<int> count(n, 0);
+    for(int v = 0; v < m_.nv; ++v) {
+      const int r = root(v, d);
+      input[r] += ref_[v][d];
+      ++count[r];
+    }
+    int nvar = 0;
+    for(int v = 0; v < m_.nv; ++v) {
+      const int r = root(v, d);
+      if(var[r] == -1 && !(fixed.size() && fixed[r])) var[r] = nvar++;
+      if(count[r]) { input[r] /= count[r] * scale_; count[r] = 0; }
+    }
+    if(nvar == 0) return out;
+    std::vector<Eigen::Triplet<double>> T;
+    Eigen::VectorXd b = Eigen::VectorXd::Zero(nvar);
+    Union_find comp(nvar);
+    for(int f = 0; f < m_.nf; ++f) {
+      if(polycube_label_axis(G_.labels()[f]) == d) continue;
+      const double w = face_area(f);
+      for(int k = 0; k < 3; ++k) {
+        const int i = m_.face_vertex(f, k), j = m_.face_vertex(f, (k + 1) % 3);
+        const int ri = root(i, d), rj = root(j, d);
+        if(ri == rj) continue;
+        const double g = (ref_[i][d] - ref_[j][d]) / scale_;  // x_i − x_j should be g
+        const int a = var[ri], c = var[rj];
+        if(a >= 0) { T.emplace_back(a, a, w); b[a] += w * g; }
+        if(c >= 0) { T.emplace_back(c, c, w); b[c] -= w * g; }
+        if(a >= 0 && c >= 0) { T.emplace_back(a, c, -w); T.emplace_back(c, a, -w); comp.unite(a, c); }
+        if(a >= 0 && c < 0) b[a] += w * out[rj];
+        if(c >= 0 && a < 0) b[c] += w * out[ri];
+      }
+    }
+    // a component with no fixed neighbour is pinned at its first variable (translation freedom)
+    std::vector<char> anchored(nvar, 0);
+    for(int f = 0; f < m_.nf; ++f) {
+      if(polycube_label_axis(G_.labels()[f]) == d) continue;
+      for(int k = 0; k < 3; ++k) {
+        const int ri = root(m_.face_vertex(f, k), d), rj = root(m_.face_vertex(f, (k + 1) % 3), d);
+        if(var[ri] >= 0 && var[rj] < 0) anchored[comp.find(var[ri])] = 1;
+        if(var[rj] >= 0 && var[ri] < 0) anchored[comp.find(var[rj])] = 1;
+      }
+    }
+    std::vector<int> pinned_root(nvar, -1);
+    for(int r = 0; r < n; ++r)
+      if(var[r] >= 0 && !anchored[comp.find(var[r])] && pinned_root[comp.find(var[r])] < 0) {
+        pinned_root[comp.find(var[r])] = r;
+        T.emplace_back(var[r], var[r], 1.0);  // soft pin: x_r ≈ input
+        b[var[r]] += input[r];
+      }
+    Eigen::SparseMatrix<double> A(nvar, nvar);
+    A.setFromTriplets(T.begin(), T.end());
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(A);
+    if(solver.info() != Eigen::Success)
+      throw Numerical_failure("polycube deformation: the least-squares system of axis " + std::to_string(d) +
+                              " could not be factorized");
+    const Eigen::VectorXd x = solver.solve(b);
+    for(int r = 0; r < n; ++r)
+      if(var[r] >= 0) out[r] = x[var[r]];
+    return out;
+  }
+
+  double face_area(int f) const
+  {
+    const auto& a = m_.point[m_.face_vertex(f, 0)];
+    const auto& b = m_.point[m_.face_vertex(f, 1)];
+    const auto& c = m_.point[m_.face_vertex(f, 2)];
+    const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    const double x = u[1] * v[2] - u[2] * v[1], y = u[2] * v[0] - u[0] * v[2], z = u[0] * v[1] - u[1] * v[0];
+    return 0.5 * std::sqrt(x * x + y * y + z * z);
+  }
+
+  // Plane values to integers, order kept: unit = extent / n for the fewest divisions n that put every
+  // plane within 5% of a lattice value and keep apart the planes that must differ (a polycube input
+  // comes back exactly), else n = `resolution`; then divided by the common divisor of all the values.
+  void quantize_planes(std::array<std::vector<double>, 3>& x, int resolution)
+  {
+    Plane_order P;
+    double extent = 0;
+    for(int d = 0; d < 3; ++d) {
+      for(int v = 0; v < m_.nv; ++v)
+        if(is_plane_[3 * v + d] && root(v, d) == 3 * v + d) P.planes[d].push_back(3 * v + d);
+      std::sort(P.planes[d].begin(), P.planes[d].end(), [&](int a, int b) { return x[d][a] < x[d][b]; });
+      if(!P.planes[d].empty()) extent = (std::max)(extent, x[d][P.planes[d].back()] - x[d][P.planes[d].front()]);
+    }
+    if(!(extent > 0)) throw Unsupported_configuration("polycube deformation: all chart planes coincide");
+    separation_pairs(x, P);
+    resolution = (std::max)(1, resolution);
+    std::array<std::vector<long long>, 3> q;
+    double unit = extent / resolution;
+    for(int n = 1; n <= resolution; ++n) {
+      unit = extent / n;
+      if(round_planes(x, P, unit, q) || n == resolution) break;
+    }
+    long long g = 0;
+    for(int d = 0; d < 3; ++d)
+      for(long long t : q[d]) g = std::gcd(g, t);
+    if(g <= 0) g = 1;
+    scale_ = unit * double(g);
+    for(int d = 0; d < 3; ++d) {
+      const double origin = std::round(x[d][P.planes[d].front()] / scale_);
+      for(int r = 0; r < 3 * m_.nv; ++r) x[d][r] /= scale_;  // everything in lattice units
+      for(std::size_t i = 0; i < P.planes[d].size(); ++i) x[d][P.planes[d][i]] = origin + double(q[d][i] / g);
+    }
+  }
+
+  struct Plane_order
+  {
+    std::array<std::vector<int>, 3> planes;              // plane roots per axis, increasing values
+    std::array<std::vector<std::vector<int>>, 3> below;  // per axis and plane rank: ranks that must be lower
+    std::array<std::vector<int>, 3> order;               // ranks in an order where `below` comes first
+  };
+
+  // Along its axis, every boundary runs from one corner to the other in the direction it has on the
+  // input (the direction the labeling's corner angles were checked with): the plane through its far
+  // corner must be above (or below) the plane through its near one. A cycle of such constraints means
+  // no polycube realizes the labeling.
+  void separation_pairs(const std::array<std::vector<double>, 3>& x, Plane_order& P)
+  {
+    std::array<std::vector<int>, 3> rank;
+    for(int d = 0; d < 3; ++d) {
+      rank[d].assign(3 * m_.nv, -1);
+      for(std::size_t i = 0; i < P.planes[d].size(); ++i) rank[d][P.planes[d][i]] = int(i);
+      P.below[d].assign(P.planes[d].size(), {});
+    }
+    for(const auto& B : G_.boundaries()) {
+      const int a = polycube_label_axis(G_.chart_label(B.left_chart));
+      const int b = polycube_label_axis(G_.chart_label(B.right_chart));
+      if(B.closed || a == b) continue;  // reported by the layout
+      const int c = 3 - a - b;
+      const int p = m_.source(B.halfedges.front()), q = m_.target(B.halfedges.back());
+      int i = rank[c][root(p, c)], j = rank[c][root(q, c)];
+      if(i < 0 || j < 0 || i == j) continue;  // reported by the layout
+      if(m_.point[q][c] < m_.point[p][c]) std::swap(i, j);
+      P.below[c][j].push_back(i);
+    }
+    for(int d = 0; d < 3; ++d) P.order[d] = constraint_order(x, P, d);
+  }
+
+  // Kahn's topological order of the ranks of axis d, lowest value first among the ready ones.
+  std::vector<int> constraint_order(const std::array<std::vector<double>, 3>& x, const Plane_order& P, int d) const
+  {
+    const int n = int(P.planes[d].size());
+    std::vector<int> indegree(n, 0);
+    std::vector<std::vector<int>> above(n);
+    for(int j = 0; j < n; ++j)
+      for(int i : P.below[d][j]) { ++indegree[j]; above[i].push_back(j); }
+    auto later = [&](int a, int b) { return x[d][P.planes[d][a]] > x[d][P.planes[d][b]]; };
+    std::priority_queue<int, std::vector<int>, decltype(later)> ready(later);
+    for(int i = 0; i < n; ++i)
+      if(indegree[i] == 0) ready.push(i);
+    std::vector<int> order;
+    while(!ready.empty()) {
+      const int i = ready.top();
+      ready.pop();
+      order.push_back(i);
+      for(int j : above[i])
+        if(--indegree[j] == 0) ready.push(j);
+    }
+    if(int(order.size()) != n)
+      throw Unsupported_configuration("polycube deformation: the directions of the chart boundaries along the " +
+                                      std::string(1, char('x' + d)) + " axis contradict each other (no polycube "
+                                      "realizes this labeling)");
+    return order;
+  }
+
+  // Rounds the planes of every axis to multiples of `unit` from the lowest one, raising a plane above
+  // those that must be lower; true when no plane had to be raised and every one was within 5%.
+  bool round_planes(const std::array<std::vector<double>, 3>& x, const Plane_order& P, double unit,
+                    std::array<std::vector<long long>, 3>& q) const
+  {
+    bool fits = true;
+    for(int d = 0; d < 3; ++d) {
+      q[d].assign(P.planes[d].size(), 0);
+      for(int i : P.order[d]) {
+        const double t = (x[d][P.planes[d][i]] - x[d][P.planes[d].front()]) / unit;
+        long long r = std::llround(t);
+        fits = fits && std::abs(t - double(r)) <= 0.05;
+        for(int j : P.below[d][i])
+          if(q[d][j] >= r) { r = q[d][j] + 1; fits = false; }
+        q[d][i] = r;
+      }
+    }
+    return fits;
+  }
+
+  // Every boundary vertex (two plane coordinates) gets its third coordinate by arc length between the
+  // two corners of its boundary, so boundaries are monotone and inside their segments.
+  void lay_out_boundaries(std::array<std::vector<double>, 3>& x, std::array<std::vector<char>, 3>& fixed)
+  {
+    for(const auto& B : G_.boundaries()) {
+      const int a = polycube_label_axis(G_.chart_label(B.left_chart));
+      const int b = polycube_label_axis(G_.chart_label(B.right_chart));
+      const int c = 3 - a - b;
+      if(B.closed || a == b)
+        throw Unsupported_configuration("polycube deformation: a chart boundary without two corners");
+      const int p = m_.source(B.halfedges.front()), q = m_.target(B.halfedges.back());
+      const double cp = x[c][root(p, c)], cq = x[c][root(q, c)];
+      if(cp == cq)
+        throw Unsupported_configuration("polycube deformation: a chart boundary collapses to a point at the "
+                                        "lattice (its two corners have the same coordinate along its axis)");
+      double total = 0;
+      for(int h : B.halfedges) total += m_.edge_length(Indexed_mesh::edge(h));
+      double run = 0;
+      for(std::size_t i = 0; i + 1 < B.halfedges.size(); ++i) {
+        run += m_.edge_length(Indexed_mesh::edge(B.halfedges[i]));
+        const int v = m_.target(B.halfedges[i]);
+        x[c][root(v, c)] = cp + (cq - cp) * (run / total);
+        fixed[c][root(v, c)] = 1;
+      }
+    }
+  }
+
+  // Charts with a face of non-positive orientation are re-embedded with uniform (Tutte) weights, the
+  // outline kept: bijective when the chart is a convex polygon, and in practice far more robust than
+  // the shape-preserving solve near reflex corners.
+  void untangle_folded_charts()
+  {
+    for(int c = 0; c < G_.number_of_charts(); ++c) {
+      bool folded = false;
+      for(int f : G_.chart_faces(c)) folded = folded || face_orientation(f) <= 0;
+      if(!folded) continue;
+      ++untangled_;
+      tutte_chart(c);
+    }
+  }
+
+  void tutte_chart(int c)
+  {
+    const int l = G_.chart_label(c), a = polycube_label_axis(l);
+    std::vector<int> local(m_.nv, -1), interior;
+    for(int f : G_.chart_faces(c))
+      for(int k = 0; k < 3; ++k) {
+        const int v = m_.face_vertex(f, k);
+        if(local[v] != -1) continue;
+        bool inside = true;  // all faces around v belong to the chart
+        int h = m_.vertex_out[v];
+        const int h0 = h;
+        do { inside = inside && G_.chart_of_face(m_.face(h)) == c; h = m_.rotate_cw(h); } while(h != h0);
+        local[v] = inside ? int(interior.size()) : -2;
+        if(inside) interior.push_back(v);
+      }
+    if(interior.empty()) return;
+    const int n = int(interior.size());
+    std::vector<Eigen::Triplet<double>> T;
+    Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n, 3);
+    for(int i = 0; i < n; ++i) {
+      const int v = interior[i];
+      int h = m_.vertex_out[v], deg = 0;
+      const int h0 = h;
+      do {
+        const int u = m_.target(h);
+        ++deg;
+        if(local[u] >= 0) T.emplace_back(i, local[u], -1.);
+        else for(int d = 0; d < 3; ++d) rhs(i, d) += pos_[u][d];
+        h = m_.rotate_cw(h);
+      } while(h != h0);
+      T.emplace_back(i, i, double(deg));
+    }
+    Eigen::SparseMatrix<double> A(n, n);
+    A.setFromTriplets(T.begin(), T.end());
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(A);
+    if(solver.info() != Eigen::Success) throw Numerical_failure("polycube deformation: Tutte system failed");
+    const Eigen::MatrixXd X = solver.solve(rhs);
+    for(int i = 0; i < n; ++i)
+      for(int d = 0; d < 3; ++d)
+        if(d != a) pos_[interior[i]][d] = X(i, d);
+  }
+
+  const Indexed_mesh& m_;
+  const Polycube_label_graph& G_;
+  Union_find uf_;
+  std::vector<char> is_plane_;
+  std::vector<std::array<double, 3>> ref_;  // the shape the snap starts from
+  std::vector<std::array<double, 3>> pos_;
+  double scale_ = 1;
+  int untangled_ = 0;
+};
+
+} // namespace internal
+} // namespace Manifold_splines
+} // namespace CGAL
+
+#endif // CGAL_MANIFOLD_SPLINES_INTERNAL_POLYCUBE_DEFORMATION_H

@@ -1,0 +1,445 @@
+// Tests of the polycube maps: labeling (graph cut, label graph, validity rules, label files), the
+// deformation with exact snapping and lattice quantization, the bijectivity checks and the inverse
+// query, on generated polycubes (exact answers known) and on real meshes (skipped without data).
+#include "polycube_shapes.h"
+#include "test_support.h"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Manifold_splines/Affine_atlas_traits.h>
+#include <CGAL/Manifold_splines/Mesh_validation.h>
+#include <CGAL/Manifold_splines/Polycube_map.h>
+#include <CGAL/Polyhedron_3.h>
+#include <CGAL/Surface_mesh.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <random>
+#include <set>
+
+namespace MS = CGAL::Manifold_splines;
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Mesh = CGAL::Surface_mesh<K::Point_3>;
+using Polyhedron = CGAL::Polyhedron_3<K>;
+
+namespace {
+
+MS::internal::Indexed_mesh indexed(const ms_test::Triangle_soup& s)
+{
+  MS::internal::Indexed_mesh m;
+  MS::internal::build_indexed_mesh(m, int(s.points.size()), s.triangles);
+  m.point = s.points;
+  return m;
+}
+
+// labels of the faces of an axis-aligned soup from their exact normals
+std::vector<int> exact_labels(const ms_test::Triangle_soup& s)
+{
+  const MS::internal::Indexed_mesh m = indexed(s);
+  std::vector<std::array<double, 3>> n;
+  std::vector<double> a;
+  MS::internal::face_normals_and_areas(m, n, a);
+  std::vector<int> l(m.nf);
+  for(int f = 0; f < m.nf; ++f) l[f] = MS::internal::closest_label(n[f]);
+  return l;
+}
+
+template <class M>
+CGAL::Polycube_map<M> map_of(const ms_test::Triangle_soup& s, M& mesh, MS::Polycube_map_options o = {})
+{
+  ms_test::soup_to_mesh(s, mesh);
+  return CGAL::Polycube_map<M>(mesh, o);
+}
+
+// max over vertices of |image − (λ·input + t)| for the best λ > 0 and t (least squares), relative to
+// the image's extent: 0 when P is the input up to translation and scale
+double distance_up_to_similarity(const Mesh& mesh, const CGAL::Polycube_map<Mesh>& pm)
+{
+  std::array<double, 3> ci{0, 0, 0}, co{0, 0, 0};
+  const double n = double(num_vertices(mesh));
+  for(auto v : vertices(mesh))
+    for(int d = 0; d < 3; ++d) {
+      ci[d] += mesh.point(v)[d] / n;
+      co[d] += pm.image(v)[d] / n;
+    }
+  double num = 0, den = 0, extent = 0;
+  for(auto v : vertices(mesh))
+    for(int d = 0; d < 3; ++d) {
+      num += (mesh.point(v)[d] - ci[d]) * (pm.image(v)[d] - co[d]);
+      den += (mesh.point(v)[d] - ci[d]) * (mesh.point(v)[d] - ci[d]);
+      extent = (std::max)(extent, std::abs(pm.image(v)[d] - co[d]));
+    }
+  const double lambda = num / den;
+  double err = 0;
+  for(auto v : vertices(mesh))
+    for(int d = 0; d < 3; ++d)
+      err = (std::max)(err, std::abs(pm.image(v)[d] - co[d] - lambda * (mesh.point(v)[d] - ci[d])));
+  return lambda > 0 ? err / extent : 1e300;
+}
+
+struct Expected_shape
+{
+  const char* name;
+  ms_test::Triangle_soup soup;
+  int genus, faces, edges, squares;
+  std::map<int, int> corners;
+};
+
+std::vector<Expected_shape> generated_polycubes()
+{
+  return {{"box", ms_test::box(1, 1, 1, 3), 0, 6, 12, 6, {{3, 8}}},
+          {"box 2x3x4", ms_test::box(2, 3, 4, 2), 0, 6, 12, 52, {{3, 8}}},
+          {"L-shape", ms_test::l_shape(3), 0, 8, 18, 14, {{3, 10}, {5, 2}}},
+          {"square ring", ms_test::square_ring(3), 1, 10, 24, 32, {{3, 8}, {5, 8}}},
+          {"double ring", ms_test::double_ring(2), 2, 14, 36, 50, {{3, 8}, {5, 16}}},
+          {"stairs", ms_test::stairs(2), 0, 21, 48, 36, {{3, 20}, {5, 6}, {6, 3}}}};
+}
+
+} // namespace
+
+// An axis-aligned box is labeled exactly: 6 charts, 12 boundaries, 8 corners of 3 charts each.
+TEST(GeneratedLabeling, BoxLabeledExactly)
+{
+  const auto s = ms_test::box(2, 1, 1, 4);
+  const auto m = indexed(s);
+  const MS::Polycube_labeling_result r = MS::compute_polycube_labeling(m);
+  EXPECT_EQ(r.labels, exact_labels(s));
+  const MS::Polycube_label_graph G(m, r.labels);
+  EXPECT_EQ(G.number_of_charts(), 6);
+  EXPECT_EQ(G.boundaries().size(), 12u);
+  ASSERT_EQ(G.corners().size(), 8u);
+  for(int v : G.corners()) EXPECT_EQ(G.vertex_sectors(v).size(), 3u);
+  for(int c = 0; c < 6; ++c) EXPECT_EQ(G.chart_neighbours(c).size(), 4u);
+  EXPECT_TRUE(r.violations.empty()) << r.violations.summary();
+}
+
+// The α-expansion energy never increases over sweeps, and an expansion move is the exact minimum
+// over all keep/take choices (brute force on a 12-face box).
+TEST(GeneratedLabeling, GraphCutEnergyAndOptimality)
+{
+  auto s = ms_test::box(1, 1, 1, 6);
+  ms_test::perturb(s, 0.06, 7);
+  const auto m = indexed(s);
+  MS::internal::Labeling_energy E(m, MS::Polycube_labeling_options{});
+  std::vector<int> labels(m.nf);
+  std::mt19937 rng(3);
+  for(int& l : labels) l = int(rng() % 6);  // a bad start: many moves to make
+  const std::vector<double> h = MS::internal::alpha_expansion(E, labels, 10);
+  ASSERT_GE(h.size(), 2u);
+  for(std::size_t i = 1; i < h.size(); ++i) EXPECT_LE(h[i], h[i - 1]);
+  EXPECT_LT(h.back(), 0.5 * h.front());
+
+  const auto small = indexed(ms_test::box(1, 1, 1, 1));
+  MS::internal::Labeling_energy Es(small, MS::Polycube_labeling_options{});
+  std::vector<int> start(small.nf);
+  for(int f = 0; f < small.nf; ++f) start[f] = int(rng() % 6);
+  for(int alpha = 0; alpha < 6; ++alpha) {
+    const double cut = Es(MS::internal::expansion_move(Es, start, alpha));
+    double best = 1e300;
+    for(int mask = 0; mask < (1 << small.nf); ++mask) {
+      std::vector<int> l = start;
+      for(int f = 0; f < small.nf; ++f)
+        if(mask >> f & 1) l[f] = alpha;
+      best = (std::min)(best, Es(l));
+    }
+    EXPECT_NEAR(cut, best, 1e-9 * best) << "alpha " << alpha;
+  }
+}
+
+// Hand-made invalid labelings are flagged: an opposite contact, an island chart (fewer than four
+// neighbours), a boundary that doubles back along its axis, a corner missing an axis.
+TEST(GeneratedLabeling, InvalidLabelingsFlagged)
+{
+  const auto s = ms_test::box(1, 1, 1, 10);
+  const auto m = indexed(s);
+  const std::vector<int> good = exact_labels(s);
+  auto inside = [&](int f, double x0, double x1, double y0, double y1) {  // all corners in the rectangle
+    for(int k = 0; k < 3; ++k) {
+      const auto& p = m.point[m.face_vertex(f, k)];
+      if(p[0] < x0 - 1e-9 || p[0] > x1 + 1e-9 || p[1] < y0 - 1e-9 || p[1] > y1 + 1e-9) return false;
+    }
+    return true;
+  };
+  ASSERT_TRUE(MS::check_polycube_labeling(MS::Polycube_label_graph(m, good)).empty());
+  {  // a strip of the top face along the +X side labeled −X: contact +X/−X
+    std::vector<int> l = good;
+    for(int f = 0; f < m.nf; ++f)
+      if(good[f] == 4 && inside(f, 0.9, 1, 0, 1)) l[f] = 1;
+    EXPECT_FALSE(MS::check_polycube_labeling(MS::Polycube_label_graph(m, l)).opposite_edges.empty());
+  }
+  {  // an island of +X in the middle of the top face
+    std::vector<int> l = good;
+    for(int f = 0; f < m.nf; ++f)
+      if(good[f] == 4 && inside(f, 0.3, 0.7, 0.3, 0.7)) l[f] = 0;
+    const auto V = MS::check_polycube_labeling(MS::Polycube_label_graph(m, l));
+    EXPECT_EQ(V.charts_with_few_neighbours.size(), 1u);
+  }
+  {  // a hook of −Y into the top face: the +Z/−Y boundary runs along x, back, and on again
+    std::vector<int> l = good;
+    for(int f = 0; f < m.nf; ++f) {
+      if(good[f] == 4 && (inside(f, 0.5, 0.8, 0, 0.6) || inside(f, 0.1, 0.8, 0.4, 0.6))) l[f] = 3;
+    }
+    const auto V = MS::check_polycube_labeling(MS::Polycube_label_graph(m, l));
+    EXPECT_TRUE(V.opposite_edges.empty());
+    EXPECT_EQ(V.turning_boundaries.size(), 1u);
+  }
+  {  // two opposite faces of the fan of an inner vertex of the top face labeled +X: sectors +Z +X +Z +X
+    int v = -1;
+    for(int u = 0; u < m.nv && v < 0; ++u)
+      if(std::abs(m.point[u][2] - 1) < 1e-12 && std::abs(m.point[u][0] - 0.5) < 1e-12 && std::abs(m.point[u][1] - 0.5) < 1e-12) v = u;
+    ASSERT_GE(v, 0);
+    std::vector<int> fan;
+    int h = m.vertex_out[v];
+    do { fan.push_back(m.face(h)); h = m.rotate_ccw(h); } while(h != m.vertex_out[v]);
+    ASSERT_GE(fan.size(), 4u);
+    std::vector<int> l = good;
+    l[fan[0]] = 0;
+    l[fan[fan.size() / 2]] = 0;
+    const auto V = MS::check_polycube_labeling(MS::Polycube_label_graph(m, l));
+    EXPECT_EQ(V.corners_missing_an_axis, std::vector<int>{v});
+  }
+}
+
+TEST(GeneratedLabeling, LabelFileRoundTrip)
+{
+  const std::string dir = (std::filesystem::temp_directory_path() / "ms_test_polycube_labels").string();
+  std::filesystem::create_directories(dir);
+  const std::vector<int> labels{0, 1, 2, 3, 4, 5, 5, 0};
+  MS::write_polycube_labels(dir + "/l.txt", labels);
+  EXPECT_EQ(MS::read_polycube_labels(dir + "/l.txt", labels.size()), labels);
+  EXPECT_THROW(MS::read_polycube_labels(dir + "/l.txt", labels.size() + 1), MS::Invalid_input);
+  EXPECT_THROW(MS::read_polycube_labels(dir + "/l.txt", labels.size() - 1), MS::Invalid_input);
+  for(const char* bad : {"6\n", "1 2\n", "-1\n", "x\n", "1.0\n"}) {
+    std::ofstream(dir + "/bad.txt") << bad;
+    EXPECT_THROW(MS::read_polycube_labels(dir + "/bad.txt", 1), MS::Invalid_input) << bad;
+  }
+  std::filesystem::remove_all(dir);
+}
+
+// Generated polycubes come back as themselves up to translation and scale, with their exact face,
+// edge, square and corner counts; the map is bijective on Surface_mesh and Polyhedron_3 alike.
+TEST(GeneratedPolycubeMap, PolycubesReproduced)
+{
+  for(const auto& e : generated_polycubes()) {
+    SCOPED_TRACE(e.name);
+    Mesh mesh;
+    const auto pm = map_of(e.soup, mesh);
+    const auto& r = pm.report();
+    EXPECT_TRUE(r.bijective());
+    EXPECT_EQ(r.genus, e.genus);
+    EXPECT_EQ(r.polycube_faces, e.faces);
+    EXPECT_EQ(r.polycube_edges, e.edges);
+    EXPECT_EQ(r.polycube_squares, e.squares);
+    EXPECT_EQ(r.corners, e.corners);
+    EXPECT_EQ(r.flipped_triangles, 0);
+    EXPECT_EQ(r.gauss_bonnet_defect, 0);
+    EXPECT_LT(distance_up_to_similarity(mesh, pm), 1e-9);
+    EXPECT_NEAR(r.angle_distortion_max, 1.0, 1e-9);
+    Polyhedron poly;
+    const auto pp = map_of(e.soup, poly);
+    EXPECT_EQ(pp.report().polycube_squares, e.squares);
+    EXPECT_EQ(pp.report().corners, e.corners);
+    EXPECT_EQ(pp.report().flipped_triangles, 0);
+  }
+}
+
+// The same polycube scaled by 1e-3 and 1e6 and translated far away gives the same P.
+TEST(GeneratedPolycubeMap, UnitsDoNotMatter)
+{
+  auto base = ms_test::square_ring(2);
+  Mesh m0;
+  const auto p0 = map_of(base, m0);
+  for(double scale : {1e-3, 1e6}) {
+    auto s = base;
+    ms_test::transform(s, scale, {12345.0 * scale, -3.0 * scale, 7.0});
+    Mesh m;
+    const auto p = map_of(s, m);
+    EXPECT_EQ(p.report().polycube_squares, p0.report().polycube_squares) << scale;
+    EXPECT_EQ(p.report().corners, p0.report().corners) << scale;
+    EXPECT_EQ(p.labels(), p0.labels()) << scale;
+  }
+}
+
+// A noisy cube maps to a cube; after the snap every chart's normal coordinate is one value and every
+// boundary vertex's two plane coordinates are the planes'; corners are lattice points.
+TEST(GeneratedPolycubeMap, NoisyCubeSnapsExactly)
+{
+  auto s = ms_test::box(1, 1, 1, 8);
+  ms_test::perturb(s, 0.02, 11);
+  ms_test::rotate(s, 0.1, {1, 2, 3});
+  Mesh mesh;
+  const auto pm = map_of(s, mesh);
+  const auto& r = pm.report();
+  EXPECT_TRUE(r.bijective());
+  EXPECT_EQ(r.polycube_faces, 6);
+  EXPECT_EQ(r.polycube_squares, 6);
+  EXPECT_EQ(r.corners, (std::map<int, int>{{3, 8}}));
+  std::map<int, std::set<double>> plane;  // per polycube face, the values of its normal coordinate
+  for(auto f : faces(mesh)) {
+    const int c = pm.polycube_face(f), a = MS::polycube_label_axis(pm.polycube_face_label(c));
+    for(auto v : vertices_around_face(halfedge(f, mesh), mesh)) plane[c].insert(pm.image(v)[a]);
+  }
+  for(const auto& [c, values] : plane) {
+    EXPECT_EQ(values.size(), 1u) << "face " << c;
+    EXPECT_EQ(*values.begin(), std::round(*values.begin()));
+  }
+  for(const auto& c : pm.corners())
+    for(int d = 0; d < 3; ++d) EXPECT_EQ(c.point[d], std::round(c.point[d]));
+  EXPECT_GT(r.angle_distortion_mean, 1.0);
+  EXPECT_LT(r.angle_distortion_mean, 1.3);
+}
+
+// Given labels are used as they are; labels of the wrong size or range are refused.
+TEST(GeneratedPolycubeMap, GivenLabels)
+{
+  const auto s = ms_test::l_shape(2);
+  MS::Polycube_map_options o;
+  o.labels = exact_labels(s);
+  Mesh mesh;
+  const auto pm = map_of(s, mesh, o);
+  EXPECT_EQ(pm.report().route, "labels");
+  EXPECT_EQ(pm.labels(), o.labels);
+  o.labels.pop_back();
+  Mesh m2;
+  EXPECT_THROW(map_of(s, m2, o), MS::Invalid_input);
+  o.labels = exact_labels(s);
+  o.labels[3] = 6;
+  Mesh m3;
+  EXPECT_THROW(map_of(s, m3, o), MS::Invalid_input);
+  o.labels = exact_labels(s);
+  for(int& l : o.labels) if(l == 0) l = 1;  // +X faces become −X: no opposite contact, but the corner angles
+  Mesh m4;                                  // the boundaries' directions give break Gauss–Bonnet
+  try {
+    map_of(s, m4, o);
+    ADD_FAILURE() << "labels accepted";
+  } catch(const MS::Invalid_input& e) {
+    EXPECT_NE(std::string(e.what()).find("Gauss-Bonnet defect"), std::string::npos) << e.what();
+  }
+  o.labels = exact_labels(s);
+  o.labels[0] ^= 1;  // one face takes the opposite of its chart's label: opposite contacts
+  Mesh m6;
+  EXPECT_THROW(map_of(s, m6, o), MS::Invalid_input);
+}
+
+// What the quarter-turn atlas needs: across every edge of P, the chart coordinates of the shared
+// vertices of M differ by a quarter turn and a translation (`Quarter_turn_affine_atlas_traits`), which
+// unfolds the two triangles of the edge to either side of it.
+TEST(GeneratedPolycubeMap, AtlasTransitionsAreQuarterTurns)
+{
+  using Traits = CGAL::Quarter_turn_affine_atlas_traits<K>;
+  const Traits tr;
+  for(auto s : {ms_test::stairs(2), ms_test::square_ring(2)}) {
+    ms_test::perturb(s, 0.01, 2);
+    Mesh mesh;
+    const auto pm = map_of(s, mesh);
+    ASSERT_TRUE(pm.report().bijective());
+    // chart coordinates of each vertex in each chart of its faces
+    std::map<std::pair<int, int>, std::array<double, 2>> in_chart;  // (vertex, chart) → point
+    for(auto f : faces(mesh)) {
+      const auto q = pm.chart_coordinates(f);
+      int k = 0;
+      for(auto h : halfedges_around_face(halfedge(f, mesh), mesh)) in_chart[{int(source(h, mesh)), pm.polycube_face(f)}] = q[k++];
+    }
+    int checked = 0;
+    for(auto e : edges(mesh)) {  // each edge of M on an edge of P: its two vertices in both charts
+      const auto h = halfedge(e, mesh);
+      const int A = pm.polycube_face(face(h, mesh)), B = pm.polycube_face(face(opposite(h, mesh), mesh));
+      if(A == B) continue;
+      std::vector<std::pair<std::array<double, 2>, std::array<double, 2>>> P;
+      for(auto v : {source(h, mesh), target(h, mesh)}) P.push_back({in_chart.at({int(v), A}), in_chart.at({int(v), B})});
+      const auto T = tr.compute_transition_2_object()(P.begin(), P.end(), 1e-12);
+      ASSERT_TRUE(T.has_value()) << "charts " << A << " " << B;
+      // unfolded by T, the two triangles of the edge lie on either side of it: no overlap
+      const auto apex = [&](auto hh) { return in_chart.at({int(target(next(hh, mesh), mesh)), pm.polycube_face(face(hh, mesh))}); };
+      const auto a = tr.apply_transition_2_object()(*T, apex(h));
+      const auto b = apex(opposite(h, mesh));
+      const auto o1 = tr.orientation_2_object()(P[0].second, P[1].second, a);
+      const auto o2 = tr.orientation_2_object()(P[0].second, P[1].second, b);
+      EXPECT_EQ(int(o1), -int(o2)) << "charts " << A << " " << B;
+      EXPECT_NE(int(o1), 0);
+      ++checked;
+    }
+    EXPECT_GT(checked, 0);
+  }
+}
+
+// The inverse query finds the face and barycentric coordinates of points of P.
+TEST(GeneratedPolycubeMap, InverseQuery)
+{
+  auto s = ms_test::square_ring(3);
+  ms_test::perturb(s, 0.01, 5);
+  Mesh mesh;
+  const auto pm = map_of(s, mesh);
+  ASSERT_TRUE(pm.report().bijective());
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> U(0.05, 0.95);
+  int found = 0, tried = 0;
+  for(auto f : faces(mesh)) {
+    if(tried++ == 300) break;
+    const auto q = pm.chart_coordinates(f);
+    double b0 = U(rng), b1 = U(rng) * (1 - b0);
+    const double b2 = 1 - b0 - b1;
+    const std::array<double, 2> p{b0 * q[0][0] + b1 * q[1][0] + b2 * q[2][0], b0 * q[0][1] + b1 * q[1][1] + b2 * q[2][1]};
+    const auto hit = pm.locate(pm.polycube_face(f), p);
+    ASSERT_TRUE(hit.has_value());
+    if(hit->first == f) {
+      ++found;
+      EXPECT_NEAR(hit->second[0], b0, 1e-9);
+      EXPECT_NEAR(hit->second[1], b1, 1e-9);
+    }
+  }
+  EXPECT_EQ(found, 300);
+  EXPECT_FALSE(pm.locate(0, {1e6, 1e6}).has_value());
+}
+
+// Open meshes and several components are refused with a typed error.
+TEST(GeneratedPolycubeMap, BadInputRefused)
+{
+  auto s = ms_test::box(1, 1, 1, 2);
+  s.triangles.pop_back();
+  Mesh open;
+  ms_test::soup_to_mesh(s, open);
+  EXPECT_THROW(CGAL::Polycube_map<Mesh>(open, MS::Polycube_map_options{}), MS::Invalid_input);
+}
+
+// Real meshes of genus 0 to 4: the automatic route either proves its map bijective (then checked
+// again here, independently) or refuses with a typed error; the figures are printed.
+TEST(RealMeshPolycube, AutomaticRoute)
+{
+  const char* files[] = {"closed_g1/cgal_pipe.off", "closed_g2/cgal_joint.off", "closed_g0/cgal_cactus.off", "closed_g0/spot.off", "closed_g0/npm_bunny_lowres.off",
+                         "closed_g1/cgal_knot1.off", "closed_g1/c3d_rocker-arm.off", "closed_g2/cgal_eight.off",
+                         "closed_g3plus/igl_3holes.off", "closed_g3plus/igl_fertility.off"};
+  int ran = 0;
+  for(const char* rel : files) {
+    const std::string path = ms_test::data_file(rel);
+    if(path.empty()) continue;
+    ++ran;
+    Mesh mesh;
+    MS::read_triangle_mesh(path, mesh, MS::Mesh_reading_options());
+    MS::Polycube_map_options o;
+    o.require_bijective = false;
+    try {
+      const CGAL::Polycube_map<Mesh> pm(mesh, o);
+      const auto& r = pm.report();
+      std::printf("POLYCUBE %s genus=%d faces=%d edges=%d squares=%d flipped=%d bijective=%d angle=%.3f time=%.2f\n",
+                  rel, r.genus, r.polycube_faces, r.polycube_edges, r.polycube_squares, r.flipped_triangles,
+                  int(r.bijective()), r.angle_distortion_mean, r.timings_s.at("total"));
+      int negative = 0;
+      for(auto f : faces(mesh)) {
+        const auto q = pm.chart_coordinates(f);
+        negative += MS::internal::orientation({q[0][0], q[0][1]}, {q[1][0], q[1][1]}, {q[2][0], q[2][1]}) <= 0;
+      }
+      EXPECT_EQ(negative, r.flipped_triangles) << rel;
+      EXPECT_EQ(r.bijective(), r.flipped_triangles == 0 && r.gauss_bonnet_defect == 0 && r.failures.empty()) << rel;
+      if(!r.bijective()) {  // the same map with the default option throws
+        Mesh again;
+        MS::read_triangle_mesh(path, again, MS::Mesh_reading_options());
+        EXPECT_THROW(CGAL::Polycube_map<Mesh>(again, MS::Polycube_map_options{}), MS::Polycube_map_failure) << rel;
+      }
+    } catch(const MS::Unsupported_configuration& e) {
+      std::printf("POLYCUBE %s refused: %s\n", rel, e.what());
+    }
+  }
+  if(ran == 0) GTEST_SKIP() << "no real mesh found under '" << ms_test::data_dir() << "'";
+}
