@@ -1,6 +1,7 @@
 // The polycube map stage on real meshes: time per stage (validation, labeling, deformation, checks),
 // polycube faces, edges, squares, corners by k, flipped triangles, distortion, or the reason of a
-// refusal. Single thread; medians over the repetitions.
+// refusal (`wall`: the time of the whole construction, also when it is refused). Single thread;
+// medians over the repetitions.
 //
 // Run: bench_polycube [--data DIR] [--json FILE] [--repetitions N] [--meshes a,b,...]
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -11,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -44,6 +46,8 @@ nlohmann::json run(const std::string& path, int repetitions)
   for(int r = 0; r < repetitions; ++r) {
     MS::Polycube_map_options o;
     o.require_bijective = false;
+    const auto start = std::chrono::steady_clock::now();
+    auto wall = [&] { times["wall"].push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()); };
     try {
       const CGAL::Polycube_map<Mesh> pm(mesh, o);
       const auto& R = pm.report();
@@ -60,9 +64,10 @@ nlohmann::json run(const std::string& path, int repetitions)
       j["angle_distortion_mean"] = R.angle_distortion_mean;
       j["area_distortion_mean"] = R.area_distortion_mean;
       j["labeling_repair_rounds"] = R.labeling_repair_rounds;
+      wall();
     } catch(const MS::Unsupported_configuration& e) {
+      wall();  // the time until the refusal
       j["refused"] = e.what();
-      break;
     }
   }
   nlohmann::json t = nlohmann::json::object();

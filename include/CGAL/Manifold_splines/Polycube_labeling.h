@@ -16,8 +16,16 @@
 #include <CGAL/Manifold_splines/Exceptions.h>
 #include <CGAL/Manifold_splines/internal/Indexed_mesh.h>
 
+// GCC 12 takes an edge iterator of Boost's max-flow setup for maybe uninitialized (a false positive)
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <boost/graph/adjacency_list.hpp>
 #include <boost/graph/boykov_kolmogorov_max_flow.hpp>
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
 #include <algorithm>
 #include <array>

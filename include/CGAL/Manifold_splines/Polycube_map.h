@@ -54,7 +54,8 @@ struct Polycube_map_options
 };
 
 /// \ingroup PkgManifoldSplinesPolycube
-/// A check of `Polycube_map` failed: the map is not proven bijective. The report is attached.
+/// A check of `Polycube_map` failed: the map is not proven bijective (the message lists the failed
+/// checks; construct with `require_bijective = false` to get the report instead).
 class Polycube_map_failure : public Numerical_failure
 {
 public:
@@ -74,9 +75,11 @@ struct Polycube_map_report
   int gauss_bonnet_defect = 0;          ///< Σ(4 − k) − 4χ over all vertices (0 when consistent)
   int polycube_squares = 0;             ///< unit squares of P
   bool polycube_embedded = true;        ///< P's squares meet in space only along its own edges
-  double angle_distortion_mean = 0;     ///< mean over faces of σ₁/σ₂ of the map's Jacobian (1 = conformal)
+  /// mean over the positively oriented faces of σ₁/σ₂ of the map's Jacobian (1 = conformal)
+  double angle_distortion_mean = 0;
   double angle_distortion_max = 0;
-  double area_distortion_mean = 0;      ///< mean over faces of |log(area ratio)| after global scaling
+  /// mean over the positively oriented faces of |log(area ratio)| after global scaling
+  double area_distortion_mean = 0;
   double area_distortion_max = 0;
   int labeling_repair_rounds = 0;
   int untangled_charts = 0;             ///< charts re-embedded because the first layout folded
@@ -467,13 +470,19 @@ private:
       sum_out += area_out[f];
     }
     const double k = sum_out / sum_in;
+    int counted = 0;
     for(int f = 0; f < m.nf; ++f) {
-      report_.angle_distortion_mean += conformal[f] / m.nf;
+      if(!(area_out[f] > 0) || !std::isfinite(conformal[f])) continue;  // flipped: counted as such
+      ++counted;
+      report_.angle_distortion_mean += conformal[f];
       report_.angle_distortion_max = (std::max)(report_.angle_distortion_max, conformal[f]);
-      const double r = (area_out[f] > 0) ? std::abs(std::log(area_out[f] / (k * area_in[f])))
-                                         : std::numeric_limits<double>::infinity();
-      report_.area_distortion_mean += r / m.nf;
+      const double r = std::abs(std::log(area_out[f] / (k * area_in[f])));
+      report_.area_distortion_mean += r;
       report_.area_distortion_max = (std::max)(report_.area_distortion_max, r);
+    }
+    if(counted > 0) {
+      report_.angle_distortion_mean /= counted;
+      report_.area_distortion_mean /= counted;
     }
   }
 
