@@ -660,9 +660,9 @@ struct Polycube_labeling_result
 
 /// \ingroup PkgManifoldSplinesPolycube
 /// Labels the faces of the closed mesh `m`: closest label to the normal, α-expansion sweeps, then up
-/// to `options.max_repair_rounds` rounds of repairs, each followed by a short α-expansion that keeps
-/// the repaired faces fixed only through the energy (so repairs may be undone: the rounds stop as soon
-/// as the labeling is valid).
+/// to `options.max_repair_rounds` rounds of repairs of the violations `check_polycube_labeling()`
+/// finds; the rounds stop as soon as the labeling is valid or a round changes nothing (the result's
+/// `violations` then says what is left).
 inline Polycube_labeling_result compute_polycube_labeling(const internal::Indexed_mesh& m,
                                                           const Polycube_labeling_options& options = {})
 {

@@ -9,10 +9,12 @@
 // vectors in the least-squares sense, one sparse system per axis. The chart planes are then quantized
 // to the integer lattice (order kept, gap at least one), corners are lattice points, every boundary
 // is laid out monotonically between its two corners, and each chart's interior is re-solved with its
-// outline fixed (shape-preserving first, a Tutte embedding where that folds).
+// outline fixed (shape-preserving first, a Tutte embedding where that folds, then vertices still
+// folding a triangle moved into the kernel of their link).
 
 #include <CGAL/Manifold_splines/Exceptions.h>
 #include <CGAL/Manifold_splines/Polycube_labeling.h>
+#include <CGAL/Manifold_splines/internal/Convex_clipping.h>
 #include <CGAL/Manifold_splines/internal/Exact_predicates_2.h>
 #include <CGAL/Manifold_splines/internal/Indexed_mesh.h>
 #include <CGAL/Manifold_splines/internal/Union_find.h>
@@ -76,6 +78,7 @@ public:
     for(int v = 0; v < m.nv; ++v)
       for(int d = 0; d < 3; ++d) pos_[v][d] = x[d][root(v, d)];
     untangle_folded_charts();
+    untangle_vertices(50);
   }
 
   /// position of vertex `v` on the polycube (lattice units; exact integers on chart planes)
@@ -402,6 +405,51 @@ private:
       ++untangled_;
       tutte_chart(c);
     }
+  }
+
+  // Vertices inside a chart that still fold a triangle move into the kernel of their link (the
+  // intersection of the half-planes left of its edges, where every triangle around them is positive),
+  // to the centroid of its corners; a few rounds, since a move changes the neighbours' links.
+  void untangle_vertices(int rounds)
+  {
+    for(int r = 0; r < rounds; ++r) {
+      std::vector<int> candidates;
+      for(int f = 0; f < m_.nf; ++f)
+        if(face_orientation(f) <= 0)
+          for(int k = 0; k < 3; ++k) candidates.push_back(m_.face_vertex(f, k));
+      std::sort(candidates.begin(), candidates.end());
+      candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+      bool moved = false;
+      for(int v : candidates) moved = move_into_link_kernel(v) || moved;
+      if(!moved) return;
+    }
+  }
+
+  bool move_into_link_kernel(int v)
+  {
+    const int h0 = m_.vertex_out[v];
+    const int c = G_.chart_of_face(m_.face(h0)), l = G_.chart_label(c);
+    std::vector<std::pair<Point2d, Point2d>> link;
+    double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
+    int h = h0;
+    do {
+      if(G_.chart_of_face(m_.face(h)) != c) return false;  // on the outline: fixed
+      const auto a = polycube_chart_coordinates(l, pos_[m_.target(h)]);
+      const auto b = polycube_chart_coordinates(l, pos_[m_.target(m_.next(h))]);
+      link.push_back({Point2d{a[0], a[1]}, Point2d{b[0], b[1]}});
+      for(int d = 0; d < 2; ++d) { lo[d] = (std::min)(lo[d], a[d]); hi[d] = (std::max)(hi[d], a[d]); }
+      h = m_.rotate_cw(h);
+    } while(h != h0);
+    const double w = 10 * (std::max)(hi[0] - lo[0], hi[1] - lo[1]) + 1;
+    Convex_polygon<double> K(Point2d{lo[0] - w, lo[1] - w}, Point2d{hi[0] + 2 * w, lo[1] - w},
+                             Point2d{lo[0] - w, hi[1] + 2 * w});
+    for(const auto& e : link) K.clip(Half_plane<double>(e.first, e.second));
+    if(K.empty()) return false;
+    const auto p = K.vertex_centroid();
+    const int a = polycube_label_axis(l), b = (a + 1) % 3, cc = (a + 2) % 3;
+    pos_[v][polycube_label_sign(l) > 0 ? b : cc] = p.x;
+    pos_[v][polycube_label_sign(l) > 0 ? cc : b] = p.y;
+    return true;
   }
 
   void tutte_chart(int c)
