@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <random>
 #include <set>
 
@@ -362,6 +363,115 @@ TEST(GeneratedPolycubeMap, AtlasTransitionsAreQuarterTurns)
     }
     EXPECT_GT(checked, 0);
   }
+}
+
+namespace {
+
+// The requirements of the concept PolycubeMap that hold for every model, checked through the concept's
+// interface only: chart triangles counterclockwise, chart coordinates the image's coordinates on the
+// face's two axes, corners adding up to 4χ, and the inverse query finding each face's centroid.
+template <class PolycubeMap>
+void check_polycube_map_concept(const PolycubeMap& pm, const Mesh& mesh)
+{
+  int faces_checked = 0;
+  for(auto f : faces(mesh)) {
+    const auto q = pm.chart_coordinates(f);
+    EXPECT_GT(MS::internal::orientation({q[0][0], q[0][1]}, {q[1][0], q[1][1]}, {q[2][0], q[2][1]}), 0);
+    const int c = pm.polycube_face(f), l = pm.polycube_face_label(c);
+    ASSERT_GE(c, 0);
+    ASSERT_LT(c, pm.number_of_polycube_faces());
+    int k = 0;
+    for(auto h : halfedges_around_face(halfedge(f, mesh), mesh)) {
+      const auto p = MS::internal::polycube_chart_coordinates(l, pm.image(source(h, mesh)));
+      EXPECT_EQ(p[0], q[k][0]);
+      EXPECT_EQ(p[1], q[k][1]);
+      ++k;
+    }
+    const std::array<double, 2> centre{(q[0][0] + q[1][0] + q[2][0]) / 3, (q[0][1] + q[1][1] + q[2][1]) / 3};
+    const auto hit = pm.locate(c, centre);
+    ASSERT_TRUE(hit.has_value());
+    EXPECT_EQ(hit->first, f);
+    ++faces_checked;
+  }
+  int defect = 0;
+  for(const auto& corner : pm.corners()) defect += 4 - corner.k;
+  const int chi = int(num_vertices(mesh)) - int(num_edges(mesh)) + int(num_faces(mesh));
+  EXPECT_EQ(defect, 4 * chi);
+  EXPECT_EQ(faces_checked, int(num_faces(mesh)));
+}
+
+// A minimal stand-in model of PolycubeMap: the identity map of an axis-aligned unit cube mesh onto
+// itself (labels from the exact normals, the corners of the cube with k = 3), written against the
+// concept's documentation only.
+class Cube_identity_map
+{
+public:
+  using face_descriptor = Mesh::Face_index;
+  using vertex_descriptor = Mesh::Vertex_index;
+  using Chart_point = std::array<double, 2>;
+  using Lattice_point = std::array<double, 3>;
+  struct Corner { vertex_descriptor vertex; Lattice_point point; int k; };
+
+  explicit Cube_identity_map(const Mesh& m) : m_(m)
+  {
+    for(auto v : vertices(m)) {
+      const auto p = image(v);
+      if((p[0] == 0 || p[0] == 1) && (p[1] == 0 || p[1] == 1) && (p[2] == 0 || p[2] == 1)) corners_.push_back({v, p, 3});
+    }
+  }
+  int number_of_polycube_faces() const { return 6; }
+  int polycube_face_label(int c) const { return c; }
+  int polycube_face(face_descriptor f) const
+  {
+    const auto h = halfedge(f, m_);
+    const auto a = m_.point(source(h, m_)), b = m_.point(target(h, m_)), c = m_.point(target(next(h, m_), m_));
+    const auto n = CGAL::cross_product(b - a, c - a);
+    return MS::internal::closest_label({n.x(), n.y(), n.z()});
+  }
+  Lattice_point image(vertex_descriptor v) const { return {m_.point(v).x(), m_.point(v).y(), m_.point(v).z()}; }
+  std::array<Chart_point, 3> chart_coordinates(face_descriptor f) const
+  {
+    std::array<Chart_point, 3> q;
+    int k = 0;
+    for(auto h : halfedges_around_face(halfedge(f, m_), m_))
+      q[k++] = MS::internal::polycube_chart_coordinates(polycube_face(f), image(source(h, m_)));
+    return q;
+  }
+  const std::vector<Corner>& corners() const { return corners_; }
+  std::optional<std::pair<face_descriptor, std::array<double, 3>>> locate(int c, const Chart_point& p) const
+  {
+    for(auto f : faces(m_)) {
+      if(polycube_face(f) != c) continue;
+      const auto q = chart_coordinates(f);
+      const MS::internal::Point2d A{q[0][0], q[0][1]}, B{q[1][0], q[1][1]}, C{q[2][0], q[2][1]}, P{p[0], p[1]};
+      if(MS::internal::orientation(A, B, P) >= 0 && MS::internal::orientation(B, C, P) >= 0 &&
+         MS::internal::orientation(C, A, P) >= 0) {
+        const double s = MS::internal::det3(A, B, C);
+        return std::make_pair(f, std::array<double, 3>{MS::internal::det3(B, C, P) / s, MS::internal::det3(C, A, P) / s,
+                                                       MS::internal::det3(A, B, P) / s});
+      }
+    }
+    return std::nullopt;
+  }
+
+private:
+  const Mesh& m_;
+  std::vector<Corner> corners_;
+};
+
+} // namespace
+
+// The concept's requirements hold for the stand-in model and for CGAL::Polycube_map alike.
+TEST(GeneratedPolycubeMap, ConceptRequirements)
+{
+  Mesh cube;
+  ms_test::soup_to_mesh(ms_test::box(1, 1, 1, 3), cube);
+  check_polycube_map_concept(Cube_identity_map(cube), cube);
+  Mesh ring;
+  auto s = ms_test::square_ring(2);
+  ms_test::perturb(s, 0.01, 9);
+  const auto pm = map_of(s, ring);
+  check_polycube_map_concept(pm, ring);
 }
 
 // The inverse query finds the face and barycentric coordinates of points of P.
