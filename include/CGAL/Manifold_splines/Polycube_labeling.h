@@ -619,11 +619,21 @@ inline bool repair_labeling_round(const Labeling_energy& E, const Polycube_label
         if(E.data[f][l] < E.data[best][bl]) { best = f; bl = l; }
     labels[best] = bl;
   }
-  for(int f : V.ear_faces)  // the face joins a chart across one of its boundary edges
-    for(int k = 0; k < 3; ++k) {
-      const int g = m.face(m.face_he[f][k] ^ 1);
-      if(G.boundary_of_halfedge(m.face_he[f][k]) >= 0) { labels[f] = before[g]; break; }
-    }
+  // an ear face joins a chart across one of its boundary edges; one at a time, next to no face changed
+  // in this round (two neighbouring ears swapping labels would only make two new charts)
+  std::vector<char> changed(m.nf, 0);
+  for(int f = 0; f < m.nf; ++f) changed[f] = labels[f] != before[f];
+  for(int f : V.ear_faces) {
+    bool near_change = changed[f] != 0;
+    for(int k = 0; k < 3; ++k) near_change = near_change || changed[m.face(m.face_he[f][k] ^ 1)];
+    if(near_change) continue;
+    for(int k = 0; k < 3; ++k)
+      if(G.boundary_of_halfedge(m.face_he[f][k]) >= 0) {
+        labels[f] = labels[m.face(m.face_he[f][k] ^ 1)];
+        changed[f] = 1;
+        break;
+      }
+  }
   for(int v : V.corners_with_a_flat_sector) {
     // the fan takes the label that fits its faces best
     std::vector<int> fan;
