@@ -12,6 +12,7 @@
 #include <CGAL/Manifold_splines/Manifold_spline_fitting.h>
 #include <CGAL/Manifold_splines/Mesh_validation.h>
 #include <CGAL/Manifold_splines/Spline_fitting.h>
+#include <CGAL/Manifold_splines/Tessellation.h>
 #include <CGAL/Manifold_splines/Triangular_bspline_3.h>
 #include <CGAL/Polyhedron_3.h>
 #include <CGAL/Surface_mesh.h>
@@ -372,6 +373,15 @@ TEST(Generated, ScalarFieldFit)
   measure("scalar field: max error / range", fit->max_error);
   measure("scalar field: RMS error / range", fit->rms_error);
   EXPECT_TRUE(fit->tolerance_met);
+  // the control net of a scalar spline: its value on the x axis (the net used to read coordinates 1
+  // and 2 of a one-component control point, out of bounds)
+  const auto net = MS::control_net(*fit->spline);
+  ASSERT_EQ(net.points.size(), fit->spline->control_points().size());
+  for(std::size_t i = 0; i < net.points.size(); ++i) {
+    EXPECT_EQ(net.points[i][0], fit->spline->control_points()[i](0));
+    EXPECT_EQ(net.points[i][1], 0.);
+    EXPECT_EQ(net.points[i][2], 0.);
+  }
 }
 
 // A tilted planar grid (a topological disk, jittered inside) over [-1, 1]^2.

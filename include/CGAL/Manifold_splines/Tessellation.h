@@ -210,12 +210,17 @@ void tessellate(const ManifoldSpline& spline, int density, CGAL::Surface_mesh<Po
 /// The control net of a surface spline as an attributed triangle soup: one point per control point
 /// and, per domain triangle, the triangles of its lattice of multi-indices
 /// (\f$\beta, \beta - e_0 + e_1, \beta - e_0 + e_2\f$ and the reversed ones). With the shared layout the
-/// lattices of adjacent triangles share their boundary points.
+/// lattices of adjacent triangles share their boundary points. The points are the control points'
+/// first three coordinates, zero beyond the spline's dimension (a scalar spline's net lies on the x axis).
 template <class ManifoldSpline>
 IO::Attributed_mesh control_net(const ManifoldSpline& spline)
 {
   IO::Attributed_mesh m;
-  for(const auto& c : spline.control_points()) m.points.push_back({c(0), c(1), c(2)});
+  for(const auto& c : spline.control_points()) {
+    std::array<double, 3> p{0., 0., 0.};
+    for(Eigen::Index k = 0; k < (std::min)(Eigen::Index(3), Eigen::Index(c.size())); ++k) p[std::size_t(k)] = c(k);
+    m.points.push_back(p);
+  }
   const auto& betas = spline.multi_indices();
   std::map<std::array<int, 3>, std::size_t> local;
   for(std::size_t b = 0; b < betas.size(); ++b) local[betas[b]] = b;
