@@ -311,7 +311,6 @@ private:
   // corners): with no flipped triangle, this is degree one on every face.
   void check_chart_areas()
   {
-    const internal::Indexed_mesh& m = index_->mesh;
     const Polycube_label_graph& G = *graph_;
     for(int c = 0; c < G.number_of_charts(); ++c) {
       double sum = 0;
@@ -321,11 +320,7 @@ private:
         sum += 0.5 * ((b[0] - a[0]) * (d[1] - a[1]) - (b[1] - a[1]) * (d[0] - a[0]));
       }
       double face_area = 0;
-      const int l = G.chart_label(c);
-      for(const auto& loop : internal::chart_outline(m, G, c)) {
-        std::vector<Chart_point> q;
-        for(int v : loop)
-          if(G.is_corner(v)) q.push_back(internal::polycube_chart_coordinates(l, deformation_->position(v)));
+      for(const auto& q : corner_loops(c)) {
         for(std::size_t i = 0; i < q.size(); ++i) {
           const auto& a = q[i];
           const auto& b = q[(i + 1) % q.size()];
@@ -369,6 +364,20 @@ private:
                                  std::to_string(4 * chi));
   }
 
+  // The outline loops of face `c` of P reduced to its corners, in chart coordinates.
+  std::vector<std::vector<Chart_point>> corner_loops(int c) const
+  {
+    const Polycube_label_graph& G = *graph_;
+    std::vector<std::vector<Chart_point>> loops;
+    for(const auto& loop : internal::chart_outline(index_->mesh, G, c)) {
+      loops.emplace_back();
+      for(int v : loop)
+        if(G.is_corner(v))
+          loops.back().push_back(internal::polycube_chart_coordinates(G.chart_label(c), deformation_->position(v)));
+    }
+    return loops;
+  }
+
   // The unit squares of every face of P (cells whose centre lies inside the face's outline), then the
   // Euler characteristic of the squares welded at lattice points: P has M's genus.
   void rasterize_polycube()
@@ -378,12 +387,9 @@ private:
     for(int c = 0; c < G.number_of_charts(); ++c) {
       const int l = G.chart_label(c), a = polycube_label_axis(l);
       std::vector<std::pair<Chart_point, Chart_point>> edges;
-      double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300}, plane = 0;
-      for(const auto& loop : internal::chart_outline(m, G, c)) {
-        std::vector<Chart_point> q;
-        for(int v : loop)
-          if(G.is_corner(v)) q.push_back(internal::polycube_chart_coordinates(l, deformation_->position(v)));
-        plane = deformation_->position(loop.front())[a];
+      double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
+      const double plane = deformation_->position(m.face_vertex(G.chart_faces(c).front(), 0))[a];
+      for(const auto& q : corner_loops(c)) {
         for(std::size_t i = 0; i < q.size(); ++i) {
           edges.push_back({q[i], q[(i + 1) % q.size()]});
           for(int d = 0; d < 2; ++d) { lo[d] = (std::min)(lo[d], q[i][d]); hi[d] = (std::max)(hi[d], q[i][d]); }
