@@ -8,6 +8,7 @@
 #include <CGAL/Manifold_splines/Affine_atlas_traits.h>
 #include <CGAL/Manifold_splines/Mesh_validation.h>
 #include <CGAL/Manifold_splines/Polycube_map.h>
+#include <CGAL/Manifold_splines/internal/Foldover_free_untangling.h>
 #include <CGAL/Polyhedron_3.h>
 #include <CGAL/Surface_mesh.h>
 
@@ -515,11 +516,62 @@ TEST(GeneratedPolycubeMap, BadInputRefused)
 
 // Real meshes of genus 0 to 4: the automatic route either proves its map bijective (then checked
 // again here, independently) or refuses with a typed error; the figures are printed.
+// An L-shaped region (non-convex: Tutte's theorem does not apply) triangulated on a grid, its inner
+// vertices thrown at random inside the bounding box: the barrier untangling makes every triangle
+// positive (exact orientation), with the outline untouched.
+TEST(GeneratedPolycubeMap, BarrierUntanglingOfANonConvexChart)
+{
+  const int n = 6;  // grid steps per unit; the L is [0,2]^2 minus (1,2]^2
+  auto inside = [&](int i, int j) { return i <= 2 * n && j <= 2 * n && (i <= n || j <= n); };
+  MS::internal::Untangling_problem p;
+  std::map<std::pair<int, int>, int> id;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> U(0., 2.);
+  for(int i = 0; i <= 2 * n; ++i)
+    for(int j = 0; j <= 2 * n; ++j) {
+      if(!inside(i, j)) continue;
+      const bool outline = i == 0 || j == 0 || i == 2 * n || j == 2 * n || (i >= n && j == n) || (j >= n && i == n);
+      id[{i, j}] = int(p.position.size());
+      p.position.push_back(outline ? std::array<double, 2>{double(i) / n, double(j) / n}
+                                   : std::array<double, 2>{U(rng), U(rng)});
+      p.fixed.push_back(outline ? 1 : 0);
+    }
+  const std::vector<std::array<double, 2>> start = p.position;
+  const double h = 1.0 / n;
+  for(int i = 0; i < 2 * n; ++i)
+    for(int j = 0; j < 2 * n; ++j) {
+      if(!(inside(i, j) && inside(i + 1, j + 1) && (i < n || j < n))) continue;
+      const int a = id[{i, j}], b = id[{i + 1, j}], c = id[{i + 1, j + 1}], d = id[{i, j + 1}];
+      p.triangles.push_back({a, b, c});
+      p.triangles.push_back({a, c, d});
+      p.reference.push_back({{{0., 0.}, {h, 0.}, {h, h}}});
+      p.reference.push_back({{{0., 0.}, {h, h}, {0., h}}});
+    }
+  auto negative = [&] {
+    int k = 0;
+    for(const auto& t : p.triangles) {
+      const auto &a = p.position[t[0]], &b = p.position[t[1]], &c = p.position[t[2]];
+      k += MS::internal::orientation({a[0], a[1]}, {b[0], b[1]}, {c[0], c[1]}) <= 0;
+    }
+    return k;
+  };
+  ASSERT_GT(negative(), 10);  // the start is tangled
+  EXPECT_TRUE(MS::internal::untangle_triangulation_2(p));
+  EXPECT_EQ(negative(), 0);
+  for(std::size_t v = 0; v < start.size(); ++v)
+    if(p.fixed[v]) { EXPECT_EQ(p.position[v], start[v]); }
+}
+
 TEST(RealMeshPolycube, AutomaticRoute)
 {
   const char* files[] = {"closed_g1/cgal_pipe.off", "closed_g2/cgal_joint.off", "closed_g0/cgal_cactus.off", "closed_g0/spot.off", "closed_g0/npm_bunny_lowres.off",
                          "closed_g1/cgal_knot1.off", "closed_g1/c3d_rocker-arm.off", "closed_g2/cgal_eight.off",
                          "closed_g3plus/igl_3holes.off", "closed_g3plus/igl_fertility.off"};
+  // the meshes whose automatic labeling is valid today: their maps must be bijective
+  const std::set<std::string> must_be_bijective = {"closed_g1/cgal_pipe.off", "closed_g2/cgal_joint.off",
+                                                   "closed_g0/cgal_cactus.off", "closed_g0/spot.off",
+                                                   "closed_g0/npm_bunny_lowres.off", "closed_g2/cgal_eight.off",
+                                                   "closed_g3plus/igl_3holes.off"};
   int ran = 0;
   for(const char* rel : files) {
     const std::string path = ms_test::data_file(rel);
@@ -542,6 +594,7 @@ TEST(RealMeshPolycube, AutomaticRoute)
       }
       EXPECT_EQ(negative, r.flipped_triangles) << rel;
       EXPECT_EQ(r.bijective(), r.flipped_triangles == 0 && r.gauss_bonnet_defect == 0 && r.failures.empty()) << rel;
+      if(must_be_bijective.count(rel)) EXPECT_TRUE(r.bijective()) << rel;
       if(!r.bijective()) {  // the same map with the default option throws
         Mesh again;
         MS::read_triangle_mesh(path, again, MS::Mesh_reading_options());
@@ -549,6 +602,7 @@ TEST(RealMeshPolycube, AutomaticRoute)
       }
     } catch(const MS::Unsupported_configuration& e) {
       std::printf("POLYCUBE %s refused: %s\n", rel, e.what());
+      EXPECT_EQ(must_be_bijective.count(rel), 0u) << rel;
     }
   }
   if(ran == 0) GTEST_SKIP() << "no real mesh found under '" << ms_test::data_dir() << "'";

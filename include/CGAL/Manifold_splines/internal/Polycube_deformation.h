@@ -16,6 +16,7 @@
 #include <CGAL/Manifold_splines/Polycube_labeling.h>
 #include <CGAL/Manifold_splines/internal/Convex_clipping.h>
 #include <CGAL/Manifold_splines/internal/Exact_predicates_2.h>
+#include <CGAL/Manifold_splines/internal/Foldover_free_untangling.h>
 #include <CGAL/Manifold_splines/internal/Indexed_mesh.h>
 #include <CGAL/Manifold_splines/internal/Union_find.h>
 
@@ -79,6 +80,8 @@ public:
       for(int d = 0; d < 3; ++d) pos_[v][d] = x[d][root(v, d)];
     untangle_folded_charts();
     untangle_vertices(50);
+    for(int c = 0; c < G_.number_of_charts(); ++c)
+      if(chart_is_folded(c)) untangle_chart_by_barrier(c);
   }
 
   /// position of vertex `v` on the polycube (lattice units; exact integers on chart planes)
@@ -450,6 +453,72 @@ private:
     pos_[v][polycube_label_sign(l) > 0 ? b : cc] = p.x;
     pos_[v][polycube_label_sign(l) > 0 ? cc : b] = p.y;
     return true;
+  }
+
+  bool chart_is_folded(int c) const
+  {
+    for(int f : G_.chart_faces(c))
+      if(face_orientation(f) <= 0) return true;
+    return false;
+  }
+
+  // The chart's inner vertices minimize a barrier energy that keeps each triangle close to its input
+  // shape (scaled to the chart's area) and goes to infinity as a triangle degenerates; it does not
+  // need the convex outline Tutte's theorem does, so it unfolds charts with reflex corners.
+  void untangle_chart_by_barrier(int c)
+  {
+    const int l = G_.chart_label(c);
+    Untangling_problem p;
+    std::vector<int> local(m_.nv, -1), global;
+    double input_area = 0, chart_area = 0;
+    for(int f : G_.chart_faces(c)) {
+      std::array<int, 3> t;
+      for(int k = 0; k < 3; ++k) {
+        const int v = m_.face_vertex(f, k);
+        if(local[v] < 0) {
+          local[v] = int(global.size());
+          global.push_back(v);
+          p.position.push_back(polycube_chart_coordinates(l, pos_[v]));
+          bool inside = true;
+          int h = m_.vertex_out[v];
+          const int h0 = h;
+          do { inside = inside && G_.chart_of_face(m_.face(h)) == c; h = m_.rotate_cw(h); } while(h != h0);
+          p.fixed.push_back(inside ? 0 : 1);
+        }
+        t[k] = local[v];
+      }
+      p.triangles.push_back(t);
+      p.reference.push_back(flattened_input_triangle(f));
+      const auto& r = p.reference.back();
+      input_area += 0.5 * ((r[1][0] - r[0][0]) * (r[2][1] - r[0][1]) - (r[1][1] - r[0][1]) * (r[2][0] - r[0][0]));
+      const auto a = chart_point(f, 0), b = chart_point(f, 1), d = chart_point(f, 2);
+      chart_area += 0.5 * ((b[0] - a[0]) * (d[1] - a[1]) - (b[1] - a[1]) * (d[0] - a[0]));
+    }
+    if(!(input_area > 0) || !(chart_area > 0)) return;
+    const double s = std::sqrt(chart_area / input_area);
+    for(auto& r : p.reference)
+      for(auto& q : r) { q[0] *= s; q[1] *= s; }
+    untangle_triangulation_2(p);
+    const int a = polycube_label_axis(l), b = (a + 1) % 3, cc = (a + 2) % 3;
+    for(std::size_t i = 0; i < global.size(); ++i) {
+      if(p.fixed[i]) continue;
+      pos_[global[i]][polycube_label_sign(l) > 0 ? b : cc] = p.position[i][0];
+      pos_[global[i]][polycube_label_sign(l) > 0 ? cc : b] = p.position[i][1];
+    }
+  }
+
+  // face f of the input laid flat, counterclockwise, with its edge lengths
+  std::array<std::array<double, 2>, 3> flattened_input_triangle(int f) const
+  {
+    const auto& A = m_.point[m_.face_vertex(f, 0)];
+    const auto& B = m_.point[m_.face_vertex(f, 1)];
+    const auto& C = m_.point[m_.face_vertex(f, 2)];
+    const double u[3] = {B[0] - A[0], B[1] - A[1], B[2] - A[2]}, v[3] = {C[0] - A[0], C[1] - A[1], C[2] - A[2]};
+    const double lu = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+    const double dot = u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
+    const double x = lu > 0 ? dot / lu : 0;
+    const double y = lu > 0 ? 2 * face_area(f) / lu : 0;
+    return {{{0., 0.}, {lu, 0.}, {x, y}}};
   }
 
   void tutte_chart(int c)
