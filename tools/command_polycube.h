@@ -169,6 +169,8 @@ inline nlohmann::json report_json(const MS::Polycube_map_report& r)
   j["area_distortion_mean"] = r.area_distortion_mean;
   j["area_distortion_max"] = r.area_distortion_max;
   j["labeling_repair_rounds"] = r.labeling_repair_rounds;
+  j["labeling_compactness"] = r.labeling_compactness;
+  j["labeling_attempts"] = r.labeling_attempts;
   j["labeling_energy"] = r.labeling_energy;
   j["untangled_charts"] = r.untangled_charts;
   j["bijective"] = r.bijective();

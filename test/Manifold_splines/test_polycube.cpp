@@ -571,7 +571,7 @@ TEST(RealMeshPolycube, AutomaticRoute)
   const std::set<std::string> must_be_bijective = {"closed_g1/cgal_pipe.off", "closed_g2/cgal_joint.off",
                                                    "closed_g0/cgal_cactus.off", "closed_g0/spot.off",
                                                    "closed_g0/npm_bunny_lowres.off", "closed_g2/cgal_eight.off",
-                                                   "closed_g3plus/igl_3holes.off"};
+                                                   "closed_g3plus/igl_3holes.off", "closed_g1/c3d_rocker-arm.off"};
   int ran = 0;
   for(const char* rel : files) {
     const std::string path = ms_test::data_file(rel);
@@ -584,9 +584,9 @@ TEST(RealMeshPolycube, AutomaticRoute)
     try {
       const CGAL::Polycube_map<Mesh> pm(mesh, o);
       const auto& r = pm.report();
-      std::printf("POLYCUBE %s genus=%d faces=%d edges=%d squares=%d flipped=%d bijective=%d angle=%.3f time=%.2f\n",
+      std::printf("POLYCUBE %s genus=%d faces=%d edges=%d squares=%d flipped=%d bijective=%d angle=%.3f time=%.2f compactness=%.2f\n",
                   rel, r.genus, r.polycube_faces, r.polycube_edges, r.polycube_squares, r.flipped_triangles,
-                  int(r.bijective()), r.angle_distortion_mean, r.timings_s.at("total"));
+                  int(r.bijective()), r.angle_distortion_mean, r.timings_s.at("total"), r.labeling_compactness);
       int negative = 0;
       for(auto f : faces(mesh)) {
         const auto q = pm.chart_coordinates(f);
@@ -595,6 +595,11 @@ TEST(RealMeshPolycube, AutomaticRoute)
       EXPECT_EQ(negative, r.flipped_triangles) << rel;
       EXPECT_EQ(r.bijective(), r.flipped_triangles == 0 && r.gauss_bonnet_defect == 0 && r.failures.empty()) << rel;
       if(must_be_bijective.count(rel)) EXPECT_TRUE(r.bijective()) << rel;
+      // the compactness kept is the given one or one of its retry multiples
+      bool tried = r.labeling_compactness == o.labeling.compactness;
+      for(double f : o.compactness_retry_factors) tried = tried || r.labeling_compactness == f * o.labeling.compactness;
+      EXPECT_TRUE(tried && r.labeling_attempts >= 1 &&
+                  r.labeling_attempts <= int(o.compactness_retry_factors.size()) + 1) << rel;
       if(!r.bijective()) {  // the same map with the default option throws
         Mesh again;
         MS::read_triangle_mesh(path, again, MS::Mesh_reading_options());

@@ -45,6 +45,11 @@ struct Polycube_map_options
   Polycube_labeling_options labeling;
   /// one label 0..5 per face, in the order of `faces(tm)`; empty: automatic labeling
   std::vector<int> labels;
+  /// when the automatic route fails at `labeling.compactness` (a labeling the repairs cannot make
+  /// valid, boundary directions no polycube realizes, or a map that is not bijective), it is run
+  /// again with the compactness multiplied by each factor in turn; the first bijective map is kept
+  /// (empty: no retry)
+  std::vector<double> compactness_retry_factors = {2., 4., 8., 0.5};
   /// lattice units across the largest extent of the polycube before quantization
   int lattice_resolution = 16;
   /// validate the mesh first (closed, manifold, no degenerate face)
@@ -82,6 +87,8 @@ struct Polycube_map_report
   double area_distortion_mean = 0;
   double area_distortion_max = 0;
   int labeling_repair_rounds = 0;
+  double labeling_compactness = 0;      ///< the compactness of the labeling kept (automatic route)
+  int labeling_attempts = 0;            ///< runs of the automatic route (1 + retries)
   int untangled_charts = 0;             ///< charts re-embedded because the first layout folded
   std::vector<double> labeling_energy;  ///< α-expansion energy history
   std::string route = "automatic";
@@ -160,7 +167,7 @@ public:
     auto t = t0;
     auto lap = [&](const char* stage) {
       const auto now = std::chrono::steady_clock::now();
-      report_.timings_s[stage] = std::chrono::duration<double>(now - t).count();
+      report_.timings_s[stage] += std::chrono::duration<double>(now - t).count();
       t = now;
     };
     if(options.validate_input) {
@@ -172,24 +179,27 @@ public:
     const internal::Indexed_mesh& m = index_->mesh;
     require_closed_connected(m);
     lap("validation");
-    label(m, options);
-    lap("labeling");
-    graph_ = std::make_unique<Polycube_label_graph>(m, labels_);
-    const Polycube_labeling_violations V = check_polycube_labeling(*graph_);
-    if(!V.empty() && !options.labels.empty())
-      throw Invalid_input("polycube map: the given labels break the rules of a polycube labeling (" + V.summary() + ")");
-    if(!V.empty())
-      throw Unsupported_configuration("polycube map: the automatic labeling could not be made valid for a polycube (" +
-                                      V.summary() + "); another compactness may help");
-    internal::Polycube_deformation_options dopt;
-    dopt.lattice_resolution = options.lattice_resolution;
-    deformation_ = std::make_unique<internal::Polycube_deformation>(m, *graph_, dopt);
-    report_.untangled_charts = deformation_->number_of_untangled_charts();
-    lap("deformation");
-    check_bijectivity();
-    measure_distortion();
-    build_locator();
-    lap("checks");
+    std::vector<double> compactness{options.labeling.compactness};
+    if(options.labels.empty())
+      for(double f : options.compactness_retry_factors) compactness.push_back(f * options.labeling.compactness);
+    std::string first_failure;
+    int mapped = -1;  // the first attempt that gave a map, bijective or not
+    for(std::size_t i = 0; i < compactness.size(); ++i) {
+      try {
+        if(build(m, options, compactness[i], lap)) { mapped = -1; break; }
+        if(mapped < 0) mapped = int(i);
+        if(i + 1 == compactness.size() && mapped == int(i)) mapped = -1;  // the state is that map already
+      } catch(const Unsupported_configuration& e) {
+        if(first_failure.empty()) first_failure = e.what();
+        if(i + 1 == compactness.size() && mapped < 0)
+          throw Unsupported_configuration(compactness.size() == 1 ? first_failure
+                                                                  : first_failure + " (compactness " +
+                                                                      std::to_string(compactness[0]) + "; " +
+                                                                      std::to_string(compactness.size() - 1) +
+                                                                      " other compactness values failed too)");
+      }
+    }
+    if(mapped >= 0) build(m, options, compactness[std::size_t(mapped)], lap);  // report the first map found
     report_.timings_s["total"] = std::chrono::duration<double>(t - t0).count();
     if(options.require_bijective && !report_.bijective()) {
       std::string s;
@@ -265,6 +275,41 @@ private:
                           " connected components; map each one on its own");
   }
 
+  // One run of the route at the given compactness; false when the map is not bijective (the report
+  // says why). Throws Unsupported_configuration when no polycube comes out at all.
+  template <class Lap>
+  bool build(const internal::Indexed_mesh& m, const Polycube_map_options& options, double compactness, Lap& lap)
+  {
+    const int attempts = report_.labeling_attempts + 1;
+    const auto timings = report_.timings_s;
+    report_ = Polycube_map_report();
+    report_.timings_s = timings;
+    report_.labeling_attempts = attempts;
+    corners_.clear();
+    squares_.clear();
+    Polycube_map_options o = options;
+    o.labeling.compactness = compactness;
+    label(m, o);
+    lap("labeling");
+    graph_ = std::make_unique<Polycube_label_graph>(m, labels_);
+    const Polycube_labeling_violations V = check_polycube_labeling(*graph_);
+    if(!V.empty() && !options.labels.empty())
+      throw Invalid_input("polycube map: the given labels break the rules of a polycube labeling (" + V.summary() + ")");
+    if(!V.empty())
+      throw Unsupported_configuration("polycube map: the automatic labeling could not be made valid for a polycube (" +
+                                      V.summary() + "); another compactness may help");
+    internal::Polycube_deformation_options dopt;
+    dopt.lattice_resolution = options.lattice_resolution;
+    deformation_ = std::make_unique<internal::Polycube_deformation>(m, *graph_, dopt);
+    report_.untangled_charts = deformation_->number_of_untangled_charts();
+    lap("deformation");
+    check_bijectivity();
+    measure_distortion();
+    build_locator();
+    lap("checks");
+    return report_.bijective();
+  }
+
   void label(const internal::Indexed_mesh& m, const Polycube_map_options& o)
   {
     if(!o.labels.empty()) {
@@ -280,6 +325,7 @@ private:
       return;
     }
     Polycube_labeling_result r = compute_polycube_labeling(m, o.labeling);
+    report_.labeling_compactness = o.labeling.compactness;
     labels_ = std::move(r.labels);
     report_.labeling_energy = r.energy_history;
     report_.labeling_repair_rounds = r.repair_rounds;
