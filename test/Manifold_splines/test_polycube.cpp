@@ -562,6 +562,121 @@ TEST(GeneratedPolycubeMap, BarrierUntanglingOfANonConvexChart)
     if(p.fixed[v]) { EXPECT_EQ(p.position[v], start[v]); }
 }
 
+// Uniform Laplacian smoothing: rounds a voxel shape into an organic genus-0 surface.
+ms_test::Triangle_soup smoothed(ms_test::Triangle_soup s, int iterations)
+{
+  std::vector<std::set<int>> nb(s.points.size());
+  for(const auto& t : s.triangles)
+    for(int k = 0; k < 3; ++k) nb[t[k]].insert(t[(k + 1) % 3]), nb[t[(k + 1) % 3]].insert(t[k]);
+  for(int it = 0; it < iterations; ++it) {
+    auto q = s.points;
+    for(std::size_t v = 0; v < q.size(); ++v) {
+      std::array<double, 3> c{0, 0, 0};
+      for(int u : nb[v])
+        for(int d = 0; d < 3; ++d) c[d] += s.points[u][d] / nb[v].size();
+      for(int d = 0; d < 3; ++d) q[v][d] = 0.5 * (s.points[v][d] + c[d]);
+    }
+    s.points = q;
+  }
+  return s;
+}
+
+void give_polycube(const ms_test::Triangle_soup& P, MS::Polycube_map_options& o)
+{
+  o.polycube_points = P.points;
+  o.polycube_faces.clear();
+  for(const auto& t : P.triangles) o.polycube_faces.push_back({std::size_t(t[0]), std::size_t(t[1]), std::size_t(t[2])});
+}
+
+std::size_t nearest_vertex(const ms_test::Triangle_soup& s, const std::array<double, 3>& p)
+{
+  std::size_t best = 0;
+  double bd = 1e300;
+  for(std::size_t v = 0; v < s.points.size(); ++v) {
+    double d = 0;
+    for(int k = 0; k < 3; ++k) d += (s.points[v][k] - p[k]) * (s.points[v][k] - p[k]);
+    if(d < bd) { bd = d; best = v; }
+  }
+  return best;
+}
+
+// The sphere route: a rounded L (no planar region left) mapped through the given L polycube with 4
+// landmarks at corners comes out bijective with P's faces, edges and corners, on Surface_mesh and
+// Polyhedron_3; a rounded cube through a cube given as 6 quadrilaterals, with 3 landmarks.
+TEST(GivenPolycube, SphereRouteReproducesP)
+{
+  {
+    const ms_test::Triangle_soup P = ms_test::l_shape(1), M = smoothed(ms_test::l_shape(5), 30);
+    MS::Polycube_map_options o;
+    give_polycube(P, o);
+    for(const std::array<double, 3>& c : {std::array<double, 3>{0, 0, 0}, {2, 0, 1}, {0, 2, 1}, {1, 1, 0}})
+      o.landmarks.emplace_back(nearest_vertex(M, c), nearest_vertex(P, c));
+    Mesh mesh;
+    const auto pm = map_of(M, mesh, o);
+    const auto& r = pm.report();
+    EXPECT_EQ(r.route, "sphere");
+    EXPECT_TRUE(r.bijective());
+    EXPECT_EQ(r.polycube_faces, 8);
+    EXPECT_EQ(r.polycube_edges, 18);
+    EXPECT_EQ(r.corners, (std::map<int, int>{{3, 10}, {5, 2}}));
+    Polyhedron poly;
+    const auto pp = map_of(M, poly, o);
+    EXPECT_TRUE(pp.report().bijective());
+    EXPECT_EQ(pp.report().corners, r.corners);
+  }
+  {
+    const ms_test::Triangle_soup M = smoothed(ms_test::box(1, 1, 1, 8), 20);
+    MS::Polycube_map_options o;
+    o.polycube_points = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
+    o.polycube_faces = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {2, 3, 7, 6}, {1, 2, 6, 5}, {0, 4, 7, 3}};
+    for(std::size_t c : {0u, 6u, 5u}) o.landmarks.emplace_back(nearest_vertex(M, o.polycube_points[c]), c);
+    Mesh mesh;
+    const auto pm = map_of(M, mesh, o);
+    EXPECT_TRUE(pm.report().bijective());
+    EXPECT_EQ(pm.report().polycube_faces, 6);
+    EXPECT_EQ(pm.report().corners, (std::map<int, int>{{3, 8}}));
+  }
+}
+
+// Bad given polycubes and landmarks are refused with Invalid_input; genus 1 is not implemented yet.
+TEST(GivenPolycube, BadInputRefused)
+{
+  const ms_test::Triangle_soup M = smoothed(ms_test::l_shape(3), 10);
+  auto attempt = [&](MS::Polycube_map_options o) { Mesh mesh; map_of(M, mesh, o); };
+  MS::Polycube_map_options o;
+  give_polycube(ms_test::l_shape(1), o);
+  o.landmarks = {{0, 0}, {1, 1}, {2, 2}};
+  MS::Polycube_map_options far = o;
+  far.landmarks.back() = {M.points.size(), 2};  // M has no such vertex
+  EXPECT_THROW(attempt(far), MS::Invalid_input);
+  MS::Polycube_map_options two = o;
+  two.landmarks.pop_back();
+  EXPECT_THROW(attempt(two), MS::Invalid_input);
+  MS::Polycube_map_options tilted = o;
+  tilted.polycube_points[0][0] += 0.1;  // a face no longer in an axis plane
+  EXPECT_THROW(attempt(tilted), MS::Invalid_input);
+  MS::Polycube_map_options ring = o;
+  give_polycube(ms_test::square_ring(1), ring);  // genus 1 against genus 0
+  EXPECT_THROW(attempt(ring), MS::Invalid_input);
+  const ms_test::Triangle_soup M2 = ms_test::double_ring(2);
+  MS::Polycube_map_options g2;
+  give_polycube(ms_test::double_ring(1), g2);
+  g2.landmarks = {{0, 0}, {1, 1}, {2, 2}};
+  try {
+    Mesh mesh;
+    map_of(M2, mesh, g2);
+    ADD_FAILURE() << "a genus-2 P was accepted";
+  } catch(const MS::Invalid_input& e) {
+    EXPECT_NE(std::string(e.what()).find("automatic route"), std::string::npos) << e.what();
+  }
+  const ms_test::Triangle_soup M1 = ms_test::square_ring(2);
+  MS::Polycube_map_options g1;
+  give_polycube(ms_test::square_ring(1), g1);
+  g1.landmarks = {{0, 0}, {1, 1}, {2, 2}};
+  Mesh mesh1;
+  EXPECT_THROW(map_of(M1, mesh1, g1), MS::Unsupported_configuration);
+}
+
 TEST(RealMeshPolycube, AutomaticRoute)
 {
   const char* files[] = {"closed_g1/cgal_pipe.off", "closed_g2/cgal_joint.off", "closed_g0/cgal_cactus.off", "closed_g0/spot.off", "closed_g0/npm_bunny_lowres.off",

@@ -668,6 +668,35 @@ struct Polycube_labeling_result
   Polycube_labeling_violations violations; ///< what is left (empty for a valid labeling)
 };
 
+namespace internal {
+
+// Rounds of repairs until `r.labels` is valid, a round changes nothing, or `max_rounds` were run.
+inline void repair_polycube_labeling(const Labeling_energy& E, Polycube_labeling_result& r, int max_rounds)
+{
+  for(;;) {
+    Polycube_label_graph G(*E.mesh, r.labels);
+    r.violations = check_polycube_labeling(G);
+    if(r.violations.empty() || r.repair_rounds >= max_rounds) break;
+    ++r.repair_rounds;
+    if(!repair_labeling_round(E, G, r.violations, r.labels)) break;
+  }
+}
+
+} // namespace internal
+
+/// \ingroup PkgManifoldSplinesPolycube
+/// Repairs the labels `labels` of the closed mesh `m` (for instance labels carried over from another
+/// surface) by the rounds of `compute_polycube_labeling()`, without its graph-cut stage.
+inline Polycube_labeling_result repair_polycube_labeling(const internal::Indexed_mesh& m, std::vector<int> labels,
+                                                         const Polycube_labeling_options& options = {})
+{
+  internal::Labeling_energy E(m, options);
+  Polycube_labeling_result r;
+  r.labels = std::move(labels);
+  internal::repair_polycube_labeling(E, r, options.max_repair_rounds);
+  return r;
+}
+
 /// \ingroup PkgManifoldSplinesPolycube
 /// Labels the faces of the closed mesh `m`: closest label to the normal, α-expansion sweeps, then up
 /// to `options.max_repair_rounds` rounds of repairs of the violations `check_polycube_labeling()`
@@ -684,13 +713,7 @@ inline Polycube_labeling_result compute_polycube_labeling(const internal::Indexe
   internal::face_normals_and_areas(m, n, area);
   for(int f = 0; f < m.nf; ++f) r.labels[f] = internal::closest_label(n[f]);
   r.energy_history = internal::alpha_expansion(E, r.labels, options.max_sweeps);
-  for(;;) {
-    Polycube_label_graph G(m, r.labels);
-    r.violations = check_polycube_labeling(G);
-    if(r.violations.empty() || r.repair_rounds >= options.max_repair_rounds) break;
-    ++r.repair_rounds;
-    if(!internal::repair_labeling_round(E, G, r.violations, r.labels)) break;
-  }
+  internal::repair_polycube_labeling(E, r, options.max_repair_rounds);
   return r;
 }
 

@@ -19,6 +19,7 @@
 #include <CGAL/Manifold_splines/internal/Exact_predicates_2.h>
 #include <CGAL/Manifold_splines/internal/Indexed_mesh.h>
 #include <CGAL/Manifold_splines/internal/Polycube_deformation.h>
+#include <CGAL/Manifold_splines/internal/Polycube_sphere_route.h>
 
 #include <CGAL/Default.h>
 #include <CGAL/Named_function_parameters.h>
@@ -45,6 +46,13 @@ struct Polycube_map_options
   Polycube_labeling_options labeling;
   /// one label 0..5 per face, in the order of `faces(tm)`; empty: automatic labeling
   std::vector<int> labels;
+  /// a given polycube P for the sphere route (genus 0): its vertices and its faces (triangles or
+  /// convex quadrilaterals, each in a plane orthogonal to an axis, oriented outward); empty: no P
+  std::vector<std::array<double, 3>> polycube_points;
+  std::vector<std::vector<std::size_t>> polycube_faces;
+  /// with P: pairs (vertex of M in the order of `vertices(tm)`, vertex of P) that the map must
+  /// match; at least 3 (exact Möbius alignment for 3, least squares beyond)
+  std::vector<std::pair<std::size_t, std::size_t>> landmarks;
   /// when the automatic route fails at `labeling.compactness` (a labeling the repairs cannot make
   /// valid, boundary directions no polycube realizes, or a map that is not bijective), it is run
   /// again with the compactness multiplied by each factor in turn; the first bijective map is kept
@@ -179,6 +187,11 @@ public:
     const internal::Indexed_mesh& m = index_->mesh;
     require_closed_connected(m);
     lap("validation");
+    if(!options.polycube_faces.empty()) {
+      map_through_given_polycube(tm, m, options, lap);
+      finish(options, t0, t);
+      return;
+    }
     std::vector<double> compactness{options.labeling.compactness};
     if(options.labels.empty())
       for(double f : options.compactness_retry_factors) compactness.push_back(f * options.labeling.compactness);
@@ -200,12 +213,7 @@ public:
       }
     }
     if(mapped >= 0) build(m, options, compactness[std::size_t(mapped)], lap);  // report the first map found
-    report_.timings_s["total"] = std::chrono::duration<double>(t - t0).count();
-    if(options.require_bijective && !report_.bijective()) {
-      std::string s;
-      for(const auto& f : report_.failures) s += (s.empty() ? "" : "; ") + f;
-      throw Polycube_map_failure("polycube map is not bijective: " + s);
-    }
+    finish(options, t0, t);
   }
 
   /// what was measured
@@ -275,6 +283,65 @@ private:
                           " connected components; map each one on its own");
   }
 
+  template <class Time>
+  void finish(const Polycube_map_options& options, const Time& t0, const Time& t)
+  {
+    report_.timings_s["total"] = std::chrono::duration<double>(t - t0).count();
+    if(options.require_bijective && !report_.bijective()) {
+      std::string s;
+      for(const auto& f : report_.failures) s += (s.empty() ? "" : "; ") + f;
+      throw Polycube_map_failure("polycube map is not bijective: " + s);
+    }
+  }
+
+  // The sphere route: P's labels carried over to M by the composed conformal maps, then the map built
+  // from them; it must reproduce P's faces and edges.
+  template <class Lap>
+  void map_through_given_polycube(const TriangleMesh& tm, const internal::Indexed_mesh& m,
+                                  const Polycube_map_options& options, Lap& lap)
+  {
+    internal::Triangulated_polycube P =
+      internal::triangulate_given_polycube(options.polycube_points, options.polycube_faces);
+    for(int h = 0; h < 2 * P.mesh.ne; ++h)
+      if(P.mesh.is_border(h)) throw Invalid_input("polycube P has a boundary (it must be closed)");
+    if(P.mesh.number_of_components != 1)
+      throw Invalid_input("polycube P has " + std::to_string(P.mesh.number_of_components) + " components");
+    const int genus_m = (2 - (m.nv - m.ne + m.nf)) / 2, genus_p = (2 - (P.mesh.nv - P.mesh.ne + P.mesh.nf)) / 2;
+    if(genus_p != genus_m)
+      throw Invalid_input("polycube P has genus " + std::to_string(genus_p) + ", the mesh genus " + std::to_string(genus_m));
+    if(genus_p > 1)
+      throw Invalid_input("a given polycube of genus " + std::to_string(genus_p) + " is not supported (only genus 0, "
+                          "through the sphere); omit P to use the automatic route, which maps any genus");
+    if(genus_p == 1)
+      throw Unsupported_configuration("the genus-1 route through a given polycube (holomorphic 1-forms and their "
+                                      "period lattices) is not implemented; omit P to use the automatic route");
+    std::vector<vertex_descriptor> vertex_list(vertices(tm).begin(), vertices(tm).end());
+    std::vector<std::pair<int, int>> landmarks;
+    for(std::size_t k = 0; k < options.landmarks.size(); ++k) {
+      const auto& l = options.landmarks[k];
+      if(l.first >= vertex_list.size() || l.second >= options.polycube_points.size())
+        throw Invalid_input("landmark " + std::to_string(k) + " (" + std::to_string(l.first) + ", " +
+                            std::to_string(l.second) + ") is out of range: the mesh has " +
+                            std::to_string(vertex_list.size()) + " vertices, P " +
+                            std::to_string(options.polycube_points.size()));
+      landmarks.emplace_back(index_->index(vertex_list[l.first]), int(l.second));
+    }
+    const Polycube_label_graph given(P.mesh, P.labels);
+    internal::refine_polycube(P, (std::max)(2000, (std::min)(m.nf, 50000)));
+    Polycube_map_options o = options;
+    // the transferred boundaries zigzag along M's edges: the repairs smooth out their ears
+    o.labels = repair_polycube_labeling(m, internal::polycube_labels_through_sphere(m, P, landmarks), options.labeling).labels;
+    o.compactness_retry_factors.clear();
+    lap("sphere maps");
+    route_ = "sphere";
+    build(m, o, options.labeling.compactness, lap);
+    if(report_.polycube_faces != given.number_of_charts() || report_.polycube_edges != int(given.boundaries().size()))
+      report_.failures.push_back("the map's polycube has " + std::to_string(report_.polycube_faces) + " faces and " +
+                                 std::to_string(report_.polycube_edges) + " edges, the given P " +
+                                 std::to_string(given.number_of_charts()) + " and " +
+                                 std::to_string(given.boundaries().size()));
+  }
+
   // One run of the route at the given compactness; false when the map is not bijective (the report
   // says why). Throws Unsupported_configuration when no polycube comes out at all.
   template <class Lap>
@@ -293,6 +360,9 @@ private:
     lap("labeling");
     graph_ = std::make_unique<Polycube_label_graph>(m, labels_);
     const Polycube_labeling_violations V = check_polycube_labeling(*graph_);
+    if(!V.empty() && route_ == "sphere")
+      throw Polycube_map_failure("polycube map: the labels the sphere maps carry over from P break the rules of a "
+                                 "polycube labeling (" + V.summary() + ")");
     if(!V.empty() && !options.labels.empty())
       throw Invalid_input("polycube map: the given labels break the rules of a polycube labeling (" + V.summary() + ")");
     if(!V.empty())
@@ -321,7 +391,7 @@ private:
           throw Invalid_input("polycube map: label " + std::to_string(o.labels[i]) + " of face " + std::to_string(i) +
                               " is not in 0..5");
       labels_ = o.labels;
-      report_.route = "labels";
+      report_.route = route_.empty() ? "labels" : route_;
       return;
     }
     Polycube_labeling_result r = compute_polycube_labeling(m, o.labeling);
@@ -579,6 +649,7 @@ private:
   Polycube_map_report report_;
   std::vector<Corner> corners_;
   std::vector<internal::Polycube_square> squares_;
+  std::string route_;  // "sphere" on the route through a given polycube
   std::vector<Locator> locators_;
 };
 
