@@ -1,5 +1,6 @@
-// `manifold_splines polycube INPUT [--labels FILE] [--compactness W] [--lattice N] [--output DIR]
-// [--json FILE]`: the automatic polycube map of a closed mesh, with its bijectivity checks.
+// `manifold_splines polycube INPUT [--polycube P.off --landmarks FILE] [--labels FILE] [--compactness W]
+// [--lattice N] [--output DIR] [--json FILE]`: the polycube map of a closed mesh (automatic, from given
+// labels, or through a given genus-0 polycube), with its bijectivity checks.
 #ifndef MANIFOLD_SPLINES_COMMAND_POLYCUBE_H
 #define MANIFOLD_SPLINES_COMMAND_POLYCUBE_H
 
@@ -10,6 +11,8 @@
 #include <CGAL/Manifold_splines/IO/PLY_writer.h>
 #include <CGAL/Manifold_splines/Mesh_validation.h>
 #include <CGAL/Manifold_splines/Polycube_map.h>
+#include <CGAL/Manifold_splines/internal/Strict_off_reader.h>
+#include <CGAL/Manifold_splines/internal/Text_tokens.h>
 #include <CGAL/Surface_mesh.h>
 
 #include <CLI/CLI.hpp>
@@ -31,6 +34,8 @@ struct Polycube_options
   std::string output;
   bool overwrite = false;
   std::string labels;
+  std::string polycube;
+  std::string landmarks;
   double compactness = 1.0;
   int lattice = 16;
 };
@@ -149,6 +154,38 @@ inline void write_preview(const std::string& path, const Mesh& tm, const Map& pm
   write_svg_side_by_side(path, a, b);
 }
 
+/// A given polycube P from an OFF file (triangles or quads in axis planes).
+inline void read_given_polycube(const std::string& path, MS::Polycube_map_options& po)
+{
+  const MS::internal::Off_read_result r = MS::internal::read_off_strict(path);
+  if(!r.ok)
+    throw MS::Invalid_input("polycube P '" + path + "'" + (r.line ? ", line " + std::to_string(r.line) : "") + ": " +
+                            r.error);
+  po.polycube_points = r.points;
+  po.polycube_faces = r.polygons;
+}
+
+/// Landmarks: one pair "vertex-of-M vertex-of-P" (0-based, file order) per line; '#' starts a comment.
+inline std::vector<std::pair<std::size_t, std::size_t>> read_landmarks(const std::string& path)
+{
+  std::ifstream in(path);
+  if(!in) throw MS::Invalid_input("cannot read the landmark file '" + path + "'");
+  std::vector<std::pair<std::size_t, std::size_t>> pairs;
+  std::string line;
+  std::vector<std::string> t;
+  for(std::size_t n = 1; std::getline(in, line); ++n) {
+    MS::internal::split_tokens(line, t, '#');
+    if(t.empty()) continue;
+    std::size_t a = 0, b = 0;
+    if(t.size() != 2 || !MS::internal::parse_digits(t[0], a) || !MS::internal::parse_digits(t[1], b))
+      throw MS::Invalid_input("landmark file '" + path + "', line " + std::to_string(n) +
+                              ": expected two vertex indices (M then P)");
+    pairs.emplace_back(a, b);
+    if(pairs.size() > 100000) throw MS::Invalid_input("landmark file '" + path + "': more than 100000 landmarks");
+  }
+  return pairs;
+}
+
 inline nlohmann::json report_json(const MS::Polycube_map_report& r)
 {
   nlohmann::json j;
@@ -187,6 +224,8 @@ inline int run_polycube(const Polycube_options& o)
   nlohmann::json report, timings;
   std::vector<std::string> inputs{o.input};
   if(!o.labels.empty()) inputs.push_back(o.labels);
+  if(!o.polycube.empty()) inputs.push_back(o.polycube);
+  if(!o.landmarks.empty()) inputs.push_back(o.landmarks);
   Run_outputs out({"polycube", o.output, o.json, o.overwrite, inputs}); // checked before any work
   Stage_timer timer(timings);
   std::cerr << "polycube: reading " << o.input << "\n";
@@ -202,6 +241,10 @@ inline int run_polycube(const Polycube_options& o)
   po.labeling.compactness = o.compactness;
   po.lattice_resolution = o.lattice;
   if(!o.labels.empty()) po.labels = MS::read_polycube_labels(o.labels, num_faces(tm));
+  if(!o.polycube.empty()) {
+    read_given_polycube(o.polycube, po);
+    po.landmarks = read_landmarks(o.landmarks);
+  }
   Map pm(tm, po);
   for(const auto& [stage, s] : pm.report().timings_s)
     if(stage != "total") timings["polycube_" + stage] = s;
@@ -243,8 +286,17 @@ inline void register_polycube_command(CLI::App& app, std::function<int()>& actio
                 "DIR/labels.txt, DIR/corners.ply and DIR/preview.svg (M beside P)");
   c->add_option("input", o->input, "input mesh (OFF, OBJ, PLY, STL), closed")->required();
   add_output_options(c, o->output, o->json, o->overwrite);
-  c->add_option("--labels", o->labels,
+  CLI::Option* labels = c->add_option("--labels", o->labels,
                 "label file instead of the automatic labeling: one integer per face, 0..5 = +X -X +Y -Y +Z -Z");
+  CLI::Option* given = c->add_option("--polycube", o->polycube,
+                                     "a given polycube P (OFF; triangles or quads in axis planes), genus 0: M and P "
+                                     "are mapped conformally onto the sphere and aligned by the landmarks");
+  CLI::Option* marks = c->add_option("--landmarks", o->landmarks,
+                                     "with --polycube: at least 3 lines 'i j', vertex i of M (0-based, file order) "
+                                     "goes to vertex j of P");
+  given->needs(marks);
+  given->excludes(labels);
+  marks->needs(given);
   c->add_option("--compactness", o->compactness,
                 "weight of short chart boundaries against normal fidelity: larger values give fewer polycube "
                 "faces and corners and more distortion (default 1)")

@@ -77,7 +77,8 @@ if(TARGET manifold_splines)
     -DDATA=${MANIFOLD_SPLINES_DATA_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/tool_one_form
     -P ${CMAKE_CURRENT_SOURCE_DIR}/run_tool_one_form.cmake)
   set_tests_properties(tool.one_form PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
-  # polycube on CGAL's joint.off: outputs, 0 flipped triangles, labels round trip, bad labels and open mesh exit 1
+  # polycube on CGAL's joint.off: outputs, 0 flipped triangles, labels round trip, bad labels and open mesh exit 1;
+  # sphere.off through the given cube_quad.off with landmarks; a landmark out of range exits 1
   add_test(NAME tool.polycube COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:manifold_splines>
     -DMESHES=${MANIFOLD_SPLINES_CGAL_DATA_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/tool_polycube
     -P ${CMAKE_CURRENT_SOURCE_DIR}/run_tool_polycube.cmake)

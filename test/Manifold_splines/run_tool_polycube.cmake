@@ -54,3 +54,31 @@ if(EXISTS "${MESHES}/mech-holes-shark.off")
     message(FATAL_ERROR "open mesh: exit ${rc} (want 1)\n${err}")
   endif()
 endif()
+# the sphere route: CGAL's sphere.off through cube_quad.off (6 quads) with 4 landmarks (the sphere's
+# vertices farthest out towards corners 0, 2, 6, 7 of the cube): exit 0, P's 6 faces and 8 corners
+if(EXISTS "${MESHES}/sphere.off" AND EXISTS "${MESHES}/cube_quad.off")
+  file(WRITE "${OUT}/landmarks.txt" "# sphere vertex, cube vertex\n76 0\n28 2\n40 6\n83 7\n")
+  execute_process(COMMAND "${TOOL}" polycube "${MESHES}/sphere.off" --polycube "${MESHES}/cube_quad.off"
+                          --landmarks "${OUT}/landmarks.txt" --output "${OUT}/e" --json "${OUT}/e.json"
+                  RESULT_VARIABLE rc ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "polycube --polycube cube_quad.off should exit 0, got ${rc}:\n${err}")
+  endif()
+  file(READ "${OUT}/e.json" e)
+  string(JSON route GET "${e}" route)
+  string(JSON bijective GET "${e}" bijective)
+  string(JSON faces_e GET "${e}" polycube_faces)
+  string(JSON corners_e GET "${e}" corners)
+  string(JSON k3 GET "${corners_e}" 3)
+  if(NOT route STREQUAL "sphere" OR NOT bijective OR NOT faces_e EQUAL 6 OR NOT k3 EQUAL 8)
+    message(FATAL_ERROR "sphere route: route ${route}, bijective ${bijective}, faces ${faces_e}, corners ${corners_e}")
+  endif()
+  # a landmark of P out of range: exit 1, no output folder
+  file(WRITE "${OUT}/bad_landmarks.txt" "76 0\n28 2\n40 60\n")
+  execute_process(COMMAND "${TOOL}" polycube "${MESHES}/sphere.off" --polycube "${MESHES}/cube_quad.off"
+                          --landmarks "${OUT}/bad_landmarks.txt" --output "${OUT}/f"
+                  RESULT_VARIABLE rc ERROR_VARIABLE err)
+  if(NOT rc EQUAL 1 OR EXISTS "${OUT}/f" OR NOT err MATCHES "out of range")
+    message(FATAL_ERROR "bad landmark: exit ${rc} (want 1)\n${err}")
+  endif()
+endif()

@@ -329,12 +329,17 @@ private:
     const Polycube_label_graph given(P.mesh, P.labels);
     internal::refine_polycube(P, (std::max)(2000, (std::min)(m.nf, 50000)));
     Polycube_map_options o = options;
-    // the transferred boundaries zigzag along M's edges: the repairs smooth out their ears
-    o.labels = repair_polycube_labeling(m, internal::polycube_labels_through_sphere(m, P, landmarks), options.labeling).labels;
+    // The labeling checks and the deformation see M at its images on P, so that the boundaries'
+    // directions are P's; the transferred boundaries zigzag along M's edges: the repairs smooth out
+    // their ears.
+    internal::Sphere_route_result s = internal::polycube_labels_through_sphere(m, P, landmarks);
+    route_mesh_ = std::make_unique<internal::Indexed_mesh>(m);
+    route_mesh_->point = std::move(s.positions);
+    o.labels = repair_polycube_labeling(*route_mesh_, std::move(s.labels), options.labeling).labels;
     o.compactness_retry_factors.clear();
-    lap("sphere maps");
+    lap("sphere_maps");
     route_ = "sphere";
-    build(m, o, options.labeling.compactness, lap);
+    build(*route_mesh_, o, options.labeling.compactness, lap);
     if(report_.polycube_faces != given.number_of_charts() || report_.polycube_edges != int(given.boundaries().size()))
       report_.failures.push_back("the map's polycube has " + std::to_string(report_.polycube_faces) + " faces and " +
                                  std::to_string(report_.polycube_edges) + " edges, the given P " +
@@ -643,6 +648,7 @@ private:
   }
 
   std::shared_ptr<Index> index_;
+  std::unique_ptr<internal::Indexed_mesh> route_mesh_;  // M at its images on the given P (sphere route)
   std::vector<int> labels_;
   std::unique_ptr<Polycube_label_graph> graph_;
   std::unique_ptr<internal::Polycube_deformation> deformation_;

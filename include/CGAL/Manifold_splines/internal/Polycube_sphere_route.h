@@ -152,12 +152,37 @@ inline int locate_on_sphere(const Indexed_mesh& m, const std::vector<std::array<
   return best;
 }
 
-/// Labels the faces of the closed genus-0 mesh `m` through the sphere: conformal maps of M and of P,
+/// What the sphere route gives M: a label per face and the image on P of every vertex.
+struct Sphere_route_result
+{
+  std::vector<int> labels;
+  std::vector<std::array<double, 3>> positions;
+};
+
+// The point of P's face g (flat triangle) whose direction on P's sphere is p: barycentric coordinates
+// from the triple products det[p, x_j, x_k] of the spherical triangle.
+inline std::array<double, 3> point_on_polycube(const Triangulated_polycube& P, const std::vector<std::array<double, 3>>& x,
+                                               int g, const std::array<double, 3>& p)
+{
+  double b[3], sum = 0;
+  for(int k = 0; k < 3; ++k) {
+    b[k] = (std::max)(0., scm_detail::dot(p, scm_detail::cross(x[P.mesh.face_vertex(g, (k + 1) % 3)],
+                                                                x[P.mesh.face_vertex(g, (k + 2) % 3)])));
+    sum += b[k];
+  }
+  std::array<double, 3> q{0, 0, 0};
+  for(int k = 0; k < 3; ++k)
+    for(int d = 0; d < 3; ++d)
+      q[d] += (sum > 0 ? b[k] / sum : 1. / 3) * P.mesh.point[P.mesh.face_vertex(g, k)][d];
+  return q;
+}
+
+/// Carries P over to the closed genus-0 mesh `m` through the sphere: conformal maps of M and of P,
 /// the Möbius map sending the landmarks of M (local vertex indices) onto those of P (vertex indices of
-/// P's polygons), and for each face of M the label of the face of P holding the image of its
-/// centroid. Throws `Invalid_input` (not genus 0, fewer than 3 landmarks) or `Numerical_failure` (a
-/// conformal map that flips faces).
-inline std::vector<int> polycube_labels_through_sphere(const Indexed_mesh& m, const Triangulated_polycube& P,
+/// P's polygons); each face of M takes the label of the face of P holding the image of its centroid,
+/// each vertex its image on P. Throws `Invalid_input` (not genus 0, fewer than 3 landmarks) or
+/// `Numerical_failure` (a conformal map that flips faces).
+inline Sphere_route_result polycube_labels_through_sphere(const Indexed_mesh& m, const Triangulated_polycube& P,
                                                        const std::vector<std::pair<int, int>>& landmarks)
 {
   require_closed_genus_zero(m);
@@ -178,7 +203,12 @@ inline std::vector<int> polycube_labels_through_sphere(const Indexed_mesh& m, co
   }
   const std::vector<std::array<double, 3>> y = align_sphere_landmarks(xm, from, to);
   // faces in breadth-first order, so that each walk starts next to the previous answer
-  std::vector<int> labels(m.nf, -1), located(m.nf, -1), queue{0};
+  Sphere_route_result r;
+  r.positions.assign(m.nv, {0., 0., 0.});
+  std::vector<char> placed(m.nv, 0);
+  std::vector<int>& labels = r.labels;
+  labels.assign(m.nf, -1);
+  std::vector<int> located(m.nf, -1), queue{0};
   located[0] = 0;
   std::vector<char> seen(m.nf, 0);
   seen[0] = 1;
@@ -190,11 +220,17 @@ inline std::vector<int> polycube_labels_through_sphere(const Indexed_mesh& m, co
     const int g = locate_on_sphere(P.mesh, xp, scm_detail::normalized(c), located[f]);
     labels[f] = P.labels[g];
     for(int k = 0; k < 3; ++k) {
+      const int v = m.face_vertex(f, k);
+      if(placed[v]) continue;
+      placed[v] = 1;
+      r.positions[v] = point_on_polycube(P, xp, locate_on_sphere(P.mesh, xp, y[v], g), y[v]);
+    }
+    for(int k = 0; k < 3; ++k) {
       const int n = m.face(m.face_he[f][k] ^ 1);
       if(n >= 0 && !seen[n]) { seen[n] = 1; located[n] = g; queue.push_back(n); }
     }
   }
-  return labels;
+  return r;
 }
 
 } // namespace internal
