@@ -11,6 +11,7 @@
 #include <CGAL/Manifold_splines/IO/PLY_writer.h>
 #include <CGAL/Manifold_splines/Mesh_validation.h>
 #include <CGAL/Manifold_splines/Polycube_map.h>
+#include <CGAL/Manifold_splines/Polycube_torus_route.h>
 #include <CGAL/Manifold_splines/internal/Strict_off_reader.h>
 #include <CGAL/Manifold_splines/internal/Text_tokens.h>
 #include <CGAL/Surface_mesh.h>
@@ -244,6 +245,9 @@ inline int run_polycube(const Polycube_options& o)
   if(!o.polycube.empty()) {
     read_given_polycube(o.polycube, po);
     po.landmarks = read_landmarks(o.landmarks);
+    const MS::internal::Triangulated_polycube p =
+      MS::internal::triangulate_given_polycube(po.polycube_points, po.polycube_faces);
+    if(p.mesh.nv - p.mesh.ne + p.mesh.nf == 0) MS::prepare_polycube_torus_route(tm, po);  // genus 1
   }
   Map pm(tm, po);
   for(const auto& [stage, s] : pm.report().timings_s)
@@ -289,11 +293,12 @@ inline void register_polycube_command(CLI::App& app, std::function<int()>& actio
   CLI::Option* labels = c->add_option("--labels", o->labels,
                 "label file instead of the automatic labeling: one integer per face, 0..5 = +X -X +Y -Y +Z -Z");
   CLI::Option* given = c->add_option("--polycube", o->polycube,
-                                     "a given polycube P (OFF; triangles or quads in axis planes), genus 0: M and P "
-                                     "are mapped conformally onto the sphere and aligned by the landmarks");
+                                     "a given polycube P (OFF; triangles or quads in axis planes) of genus 0 (M and P "
+                                     "mapped conformally onto the sphere, aligned by the landmarks' Moebius map) or "
+                                     "genus 1 (holomorphic 1-forms, the lattice map between their periods)");
   CLI::Option* marks = c->add_option("--landmarks", o->landmarks,
-                                     "with --polycube: at least 3 lines 'i j', vertex i of M (0-based, file order) "
-                                     "goes to vertex j of P");
+                                     "with --polycube: lines 'i j', vertex i of M (0-based, file order) goes to vertex "
+                                     "j of P; at least 3 for genus 0, 1 for genus 1");
   given->needs(marks);
   given->excludes(labels);
   marks->needs(given);

@@ -8,6 +8,7 @@
 #include <CGAL/Manifold_splines/Affine_atlas_traits.h>
 #include <CGAL/Manifold_splines/Mesh_validation.h>
 #include <CGAL/Manifold_splines/Polycube_map.h>
+#include <CGAL/Manifold_splines/Polycube_torus_route.h>
 #include <CGAL/Manifold_splines/internal/Foldover_free_untangling.h>
 #include <CGAL/Polyhedron_3.h>
 #include <CGAL/Surface_mesh.h>
@@ -675,6 +676,31 @@ TEST(GivenPolycube, BadInputRefused)
   g1.landmarks = {{0, 0}, {1, 1}, {2, 2}};
   Mesh mesh1;
   EXPECT_THROW(map_of(M1, mesh1, g1), MS::Unsupported_configuration);
+}
+
+// The torus route: a rounded square ring (genus 1) through the square-ring polycube with 3 landmarks
+// comes out bijective with P's faces, edges and corners.
+TEST(GivenPolycube, TorusRouteReproducesP)
+{
+  const ms_test::Triangle_soup P = ms_test::square_ring(1), M = smoothed(ms_test::square_ring(4), 20);
+  Mesh pmesh;
+  const auto reference = map_of(P, pmesh);  // P's own faces, edges and corners
+  MS::Polycube_map_options o;
+  give_polycube(P, o);
+  for(const std::array<double, 3>& c : {std::array<double, 3>{0, 0, 0}, {3, 3, 1}, {1, 2, 0}})
+    o.landmarks.emplace_back(nearest_vertex(M, c), nearest_vertex(P, c));
+  Mesh mesh;
+  ms_test::soup_to_mesh(M, mesh);
+  MS::prepare_polycube_torus_route(mesh, o);
+  EXPECT_EQ(o.labels.size(), num_faces(mesh));
+  const CGAL::Polycube_map<Mesh> pm(mesh, o);
+  const auto& r = pm.report();
+  EXPECT_EQ(r.route, "torus");
+  EXPECT_TRUE(r.bijective());
+  EXPECT_EQ(r.genus, 1);
+  EXPECT_EQ(r.polycube_faces, reference.report().polycube_faces);
+  EXPECT_EQ(r.polycube_edges, reference.report().polycube_edges);
+  EXPECT_EQ(r.corners, reference.report().corners);
 }
 
 TEST(RealMeshPolycube, AutomaticRoute)

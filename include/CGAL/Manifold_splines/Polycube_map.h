@@ -53,6 +53,9 @@ struct Polycube_map_options
   /// with P: pairs (vertex of M in the order of `vertices(tm)`, vertex of P) that the map must
   /// match; at least 3 (exact Möbius alignment for 3, least squares beyond)
   std::vector<std::pair<std::size_t, std::size_t>> landmarks;
+  /// with a P of genus 1: the image on P of every vertex of M (order of `vertices(tm)`), with
+  /// `labels`, as `prepare_polycube_torus_route()` (`Polycube_torus_route.h`) computes them
+  std::vector<std::array<double, 3>> guide_points;
   /// when the automatic route fails at `labeling.compactness` (a labeling the repairs cannot make
   /// valid, boundary directions no polycube realizes, or a map that is not bijective), it is run
   /// again with the compactness multiplied by each factor in turn; the first bijective map is kept
@@ -312,9 +315,11 @@ private:
     if(genus_p > 1)
       throw Invalid_input("a given polycube of genus " + std::to_string(genus_p) + " is not supported (only genus 0, "
                           "through the sphere); omit P to use the automatic route, which maps any genus");
-    if(genus_p == 1)
-      throw Unsupported_configuration("the genus-1 route through a given polycube (holomorphic 1-forms and their "
-                                      "period lattices) is not implemented; omit P to use the automatic route");
+    const bool torus = genus_p == 1;
+    if(torus && (options.labels.size() != std::size_t(m.nf) || options.guide_points.size() != std::size_t(m.nv)))
+      throw Unsupported_configuration("a given polycube of genus 1 needs the torus route: call "
+                                      "prepare_polycube_torus_route() (Polycube_torus_route.h) on the options first, "
+                                      "or omit P to use the automatic route");
     std::vector<vertex_descriptor> vertex_list(vertices(tm).begin(), vertices(tm).end());
     std::vector<std::pair<int, int>> landmarks;
     for(std::size_t k = 0; k < options.landmarks.size(); ++k) {
@@ -327,18 +332,24 @@ private:
       landmarks.emplace_back(index_->index(vertex_list[l.first]), int(l.second));
     }
     const Polycube_label_graph given(P.mesh, P.labels);
-    internal::refine_polycube(P, (std::max)(2000, (std::min)(m.nf, 50000)));
     Polycube_map_options o = options;
+    internal::Sphere_route_result s;
+    if(torus) {
+      s.labels = options.labels;
+      s.positions = options.guide_points;
+    } else {
+      internal::refine_polycube(P, (std::max)(2000, (std::min)(m.nf, 50000)));
+      s = internal::polycube_labels_through_sphere(m, P, landmarks);
+    }
     // The labeling checks and the deformation see M at its images on P, so that the boundaries'
     // directions are P's; the transferred boundaries zigzag along M's edges: the repairs smooth out
     // their ears.
-    internal::Sphere_route_result s = internal::polycube_labels_through_sphere(m, P, landmarks);
     route_mesh_ = std::make_unique<internal::Indexed_mesh>(m);
     route_mesh_->point = std::move(s.positions);
     o.labels = repair_polycube_labeling(*route_mesh_, std::move(s.labels), options.labeling).labels;
     o.compactness_retry_factors.clear();
-    lap("sphere_maps");
-    route_ = "sphere";
+    lap(torus ? "torus_maps" : "sphere_maps");
+    route_ = torus ? "torus" : "sphere";
     build(*route_mesh_, o, options.labeling.compactness, lap);
     if(report_.polycube_faces != given.number_of_charts() || report_.polycube_edges != int(given.boundaries().size()))
       report_.failures.push_back("the map's polycube has " + std::to_string(report_.polycube_faces) + " faces and " +
@@ -365,8 +376,8 @@ private:
     lap("labeling");
     graph_ = std::make_unique<Polycube_label_graph>(m, labels_);
     const Polycube_labeling_violations V = check_polycube_labeling(*graph_);
-    if(!V.empty() && route_ == "sphere")
-      throw Polycube_map_failure("polycube map: the labels the sphere maps carry over from P break the rules of a "
+    if(!V.empty() && !route_.empty())
+      throw Polycube_map_failure("polycube map: the labels the " + route_ + " route carries over from P break the rules of a "
                                  "polycube labeling (" + V.summary() + ")");
     if(!V.empty() && !options.labels.empty())
       throw Invalid_input("polycube map: the given labels break the rules of a polycube labeling (" + V.summary() + ")");
