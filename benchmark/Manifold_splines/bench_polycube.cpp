@@ -1,17 +1,23 @@
 // The polycube map stage on real meshes: time per stage (validation, labeling, deformation, checks),
 // polycube faces, edges, squares, corners by k, flipped triangles, distortion, or the reason of a
 // refusal (`wall`: the time of the whole construction, also when it is refused). Single thread;
-// medians over the repetitions.
+// medians over the repetitions. Each genus-0 mesh is also mapped by the sphere route through a unit
+// cube given as 6 quadrilaterals, with 4 landmarks: the vertices of M farthest out (by angle from the
+// centroid) towards the cube corners (0,0,0), (1,1,0), (1,1,1), (1,0,1) (entry `<mesh> [sphere]`);
+// each genus-1 mesh by the torus route through the 3x3x1 square ring (32 unit quads) with the one
+// landmark (vertex 0 of M, vertex 0 of P) (entry `<mesh> [torus]`).
 //
 // Run: bench_polycube [--data DIR] [--json FILE] [--repetitions N] [--meshes a,b,...]
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Manifold_splines/Mesh_validation.h>
 #include <CGAL/Manifold_splines/Polycube_map.h>
+#include <CGAL/Manifold_splines/Polycube_torus_route.h>
 #include <CGAL/Surface_mesh.h>
 
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <fstream>
 #include <iostream>
@@ -34,9 +40,71 @@ const char* const default_meshes =
   "closed_g1/cgal_pipe.off,closed_g2/cgal_joint.off,closed_g0/cgal_cactus.off,closed_g0/npm_bunny_lowres.off,"
   "closed_g0/cgal_armadillo.off,closed_g0/c3d_horse.off,closed_g0/c3d_igea.off,closed_g1/cgal_knot1.off,"
   "closed_g1/c3d_rocker-arm.off,closed_g2/cgal_eight.off,closed_g3plus/igl_3holes.off,"
-  "closed_g3plus/igl_fertility.off,closed_g3plus/mra_botijo.off";
+  "closed_g3plus/igl_fertility.off,closed_g3plus/mra_botijo.off,closed_g0/spot.off,closed_g0/pmp_bunny_closed.off,"
+  "closed_g2/cgal_double-torus.off,closed_g2/cgal_femur.off,closed_g3plus/hoppe_mechpart_recon.off";
 
-nlohmann::json run(const std::string& path, int repetitions)
+// The unit cube as P, and landmarks from M's vertices towards four of its corners.
+void give_cube(const Mesh& mesh, MS::Polycube_map_options& o)
+{
+  o.polycube_points = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
+  o.polycube_faces = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {2, 3, 7, 6}, {1, 2, 6, 5}, {0, 4, 7, 3}};
+  double c[3] = {0, 0, 0};
+  for(auto v : vertices(mesh))
+    for(int d = 0; d < 3; ++d) c[d] += mesh.point(v)[d] / double(num_vertices(mesh));
+  for(std::size_t corner : {0u, 2u, 6u, 5u}) {
+    std::size_t best = 0, i = 0;
+    double best_cos = -2;
+    for(auto v : vertices(mesh)) {
+      double dot = 0, len = 0;
+      for(int d = 0; d < 3; ++d) {
+        const double x = mesh.point(v)[d] - c[d];
+        dot += x * (o.polycube_points[corner][d] - 0.5);
+        len += x * x;
+      }
+      const double cos = len > 0 ? dot / std::sqrt(len) : -2;
+      if(cos > best_cos) { best_cos = cos; best = i; }
+      ++i;
+    }
+    o.landmarks.emplace_back(best, corner);
+  }
+}
+
+// The boundary of the 3x3x1 voxels minus the centre one, as outward unit quads, and one landmark.
+void give_square_ring(MS::Polycube_map_options& o)
+{
+  std::map<std::array<int, 3>, std::size_t> id;
+  auto point = [&](std::array<int, 3> p) {
+    const auto it = id.emplace(p, o.polycube_points.size());
+    if(it.second) o.polycube_points.push_back({double(p[0]), double(p[1]), double(p[2])});
+    return it.first->second;
+  };
+  auto voxel = [](int i, int j, int k) { return k == 0 && i >= 0 && i < 3 && j >= 0 && j < 3 && !(i == 1 && j == 1); };
+  for(int i = 0; i < 3; ++i)
+    for(int j = 0; j < 3; ++j) {
+      if(!voxel(i, j, 0)) continue;
+      for(int axis = 0; axis < 3; ++axis)
+        for(int sign : {1, -1}) {
+          std::array<int, 3> n{i, j, 0};
+          n[axis] += sign;
+          if(voxel(n[0], n[1], n[2])) continue;
+          std::array<int, 3> c{i, j, 0};
+          if(sign > 0) c[axis] += 1;
+          const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+          std::vector<std::size_t> q;
+          for(const auto& d : {std::array<int, 2>{0, 0}, {1, 0}, {1, 1}, {0, 1}}) {
+            std::array<int, 3> p = c;
+            p[u] += d[0];
+            p[v] += d[1];
+            q.push_back(point(p));
+          }
+          if(sign < 0) std::reverse(q.begin(), q.end());
+          o.polycube_faces.push_back(q);
+        }
+    }
+  o.landmarks = {{0, 0}};
+}
+
+nlohmann::json run(const std::string& path, int repetitions, bool sphere_route, bool torus_route = false)
 {
   Mesh mesh;
   MS::read_triangle_mesh(path, mesh, MS::Mesh_reading_options());
@@ -46,9 +114,12 @@ nlohmann::json run(const std::string& path, int repetitions)
   for(int r = 0; r < repetitions; ++r) {
     MS::Polycube_map_options o;
     o.require_bijective = false;
+    if(sphere_route) give_cube(mesh, o);
+    if(torus_route) give_square_ring(o);
     const auto start = std::chrono::steady_clock::now();
     auto wall = [&] { times["wall"].push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()); };
     try {
+      if(torus_route) MS::prepare_polycube_torus_route(mesh, o);
       const CGAL::Polycube_map<Mesh> pm(mesh, o);
       const auto& R = pm.report();
       for(const auto& [stage, s] : R.timings_s) times[stage].push_back(s);
@@ -64,9 +135,15 @@ nlohmann::json run(const std::string& path, int repetitions)
       j["angle_distortion_mean"] = R.angle_distortion_mean;
       j["area_distortion_mean"] = R.area_distortion_mean;
       j["labeling_repair_rounds"] = R.labeling_repair_rounds;
+      j["labeling_compactness"] = R.labeling_compactness;
+      j["route"] = R.route;
+      j["failures"] = R.failures;
       wall();
     } catch(const MS::Unsupported_configuration& e) {
       wall();  // the time until the refusal
+      j["refused"] = e.what();
+    } catch(const MS::Numerical_failure& e) {
+      wall();
       j["refused"] = e.what();
     }
   }
@@ -98,8 +175,18 @@ int main(int argc, char** argv)
   for(std::string rel; std::getline(list, rel, ',');) {
     const std::string path = data + "/" + rel;
     if(!std::ifstream(path)) { std::cerr << rel << ": not found, skipped\n"; continue; }
-    all[rel] = run(path, repetitions);
+    all[rel] = run(path, repetitions, false);
     std::cout << rel << ": " << all[rel].dump() << "\n" << std::flush;
+    if(all[rel].value("genus", -1) == 0 || rel.rfind("closed_g0/", 0) == 0) {
+      const std::string key = rel + " [sphere]";
+      all[key] = run(path, repetitions, true);
+      std::cout << key << ": " << all[key].dump() << "\n" << std::flush;
+    }
+    if(all[rel].value("genus", -1) == 1 || rel.rfind("closed_g1/", 0) == 0) {
+      const std::string key = rel + " [torus]";
+      all[key] = run(path, repetitions, false, true);
+      std::cout << key << ": " << all[key].dump() << "\n" << std::flush;
+    }
   }
   if(!json_path.empty()) std::ofstream(json_path) << all.dump(2) << "\n";
   return 0;
