@@ -211,6 +211,7 @@ inline nlohmann::json report_json(const MS::Polycube_map_report& r)
   j["labeling_attempts"] = r.labeling_attempts;
   j["labeling_energy"] = r.labeling_energy;
   j["untangled_charts"] = r.untangled_charts;
+  j["sphere_flipped_faces"] = r.sphere_flipped_faces;
   j["bijective"] = r.bijective();
   j["failures"] = r.failures;
   return j;

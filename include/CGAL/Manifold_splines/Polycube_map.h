@@ -100,6 +100,7 @@ struct Polycube_map_report
   int labeling_repair_rounds = 0;
   double labeling_compactness = 0;      ///< the compactness of the labeling kept (automatic route)
   int labeling_attempts = 0;            ///< runs of the automatic route (1 + retries)
+  int sphere_flipped_faces = 0;        ///< sphere route: faces of M and P inverted by their sphere maps
   int untangled_charts = 0;             ///< charts re-embedded because the first layout folded
   std::vector<double> labeling_energy;  ///< α-expansion energy history
   std::string route = "automatic";
@@ -351,6 +352,7 @@ private:
     lap(torus ? "torus_maps" : "sphere_maps");
     route_ = torus ? "torus" : "sphere";
     build(*route_mesh_, o, options.labeling.compactness, lap);
+    report_.sphere_flipped_faces = s.flipped_on_sphere;
     if(report_.polycube_faces != given.number_of_charts() || report_.polycube_edges != int(given.boundaries().size()))
       report_.failures.push_back("the map's polycube has " + std::to_string(report_.polycube_faces) + " faces and " +
                                  std::to_string(report_.polycube_edges) + " edges, the given P " +

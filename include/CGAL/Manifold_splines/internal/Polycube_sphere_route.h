@@ -157,6 +157,7 @@ struct Sphere_route_result
 {
   std::vector<int> labels;
   std::vector<std::array<double, 3>> positions;
+  int flipped_on_sphere = 0;  // faces of M and P inverted by their sphere maps
 };
 
 // The point of P's face g (flat triangle) whose direction on P's sphere is p: barycentric coordinates
@@ -181,7 +182,7 @@ inline std::array<double, 3> point_on_polycube(const Triangulated_polycube& P, c
 /// the Möbius map sending the landmarks of M (local vertex indices) onto those of P (vertex indices of
 /// P's polygons); each face of M takes the label of the face of P holding the image of its centroid,
 /// each vertex its image on P. Throws `Invalid_input` (not genus 0, fewer than 3 landmarks) or
-/// `Numerical_failure` (a conformal map that flips faces).
+/// `Numerical_failure` (a conformal map that flips more than 1% of the faces).
 inline Sphere_route_result polycube_labels_through_sphere(const Indexed_mesh& m, const Triangulated_polycube& P,
                                                        const std::vector<std::pair<int, int>>& landmarks)
 {
@@ -191,10 +192,15 @@ inline Sphere_route_result polycube_labels_through_sphere(const Indexed_mesh& m,
     throw Invalid_input("polycube map: the sphere route needs at least 3 landmarks, " +
                         std::to_string(landmarks.size()) + " given");
   const std::vector<std::array<double, 3>> xm = spherical_conformal_map(m), xp = spherical_conformal_map(P.mesh);
-  if(const int k = count_flipped_faces(m, xm))
-    throw Numerical_failure("polycube map: the conformal map of M onto the sphere flips " + std::to_string(k) + " faces");
-  if(const int k = count_flipped_faces(P.mesh, xp))
-    throw Numerical_failure("polycube map: the conformal map of P onto the sphere flips " + std::to_string(k) + " faces");
+  // A few inverted faces on the sphere (crowding on elongated shapes) only blur the transfer of the
+  // labels, which the map built from them is checked without; many mean the correspondence is lost.
+  const int flipped_m = count_flipped_faces(m, xm), flipped_p = count_flipped_faces(P.mesh, xp);
+  if(flipped_m > m.nf / 100)
+    throw Numerical_failure("polycube map: the conformal map of M onto the sphere flips " + std::to_string(flipped_m) +
+                            " faces");
+  if(flipped_p > P.mesh.nf / 100)
+    throw Numerical_failure("polycube map: the conformal map of P onto the sphere flips " + std::to_string(flipped_p) +
+                            " faces");
   std::vector<int> from;
   std::vector<std::array<double, 3>> to;
   for(const auto& l : landmarks) {
@@ -204,6 +210,7 @@ inline Sphere_route_result polycube_labels_through_sphere(const Indexed_mesh& m,
   const std::vector<std::array<double, 3>> y = align_sphere_landmarks(xm, from, to);
   // faces in breadth-first order, so that each walk starts next to the previous answer
   Sphere_route_result r;
+  r.flipped_on_sphere = flipped_m + flipped_p;
   r.positions.assign(m.nv, {0., 0., 0.});
   std::vector<char> placed(m.nv, 0);
   std::vector<int>& labels = r.labels;
