@@ -20,6 +20,9 @@ target_link_libraries(fit_surface PRIVATE ms_project_options)
 add_executable(polycube_map polycube_map.cpp)
 target_link_libraries(polycube_map PRIVATE ms_project_options)
 
+add_executable(polycube_given polycube_given.cpp)
+target_link_libraries(polycube_given PRIVATE ms_project_options)
+
 if(BUILD_TESTING)
   add_test(NAME example.planar_triangular_bspline COMMAND planar_triangular_bspline)
   add_test(NAME example.affine_atlas_flat_torus COMMAND affine_atlas_flat_torus)
@@ -30,6 +33,11 @@ if(BUILD_TESTING)
   add_test(NAME example.polycube_map COMMAND polycube_map)
   if(MANIFOLD_SPLINES_CGAL_DATA_DIR AND EXISTS "${MANIFOLD_SPLINES_CGAL_DATA_DIR}/joint.off")
     add_test(NAME example.polycube_map_joint COMMAND polycube_map "${MANIFOLD_SPLINES_CGAL_DATA_DIR}/joint.off")
+  endif()
+  # a rounded L through the L polycube; CGAL's ellipsoid through its bounding box
+  add_test(NAME example.polycube_given COMMAND polycube_given)
+  if(MANIFOLD_SPLINES_CGAL_DATA_DIR AND EXISTS "${MANIFOLD_SPLINES_CGAL_DATA_DIR}/ellipsoid.off")
+    add_test(NAME example.polycube_given_ellipsoid COMMAND polycube_given "${MANIFOLD_SPLINES_CGAL_DATA_DIR}/ellipsoid.off")
   endif()
   # validate_mesh on one of CGAL's example meshes (Debian libcgal-demo); skipped when absent
   set(_ms_example_mesh "${MANIFOLD_SPLINES_CGAL_DATA_DIR}/elephant.off")
