@@ -39,6 +39,7 @@ struct Polycube_options
   std::string landmarks;
   double compactness = 1.0;
   int lattice = 16;
+  bool no_fallback = false;
 };
 
 namespace polycube_detail {
@@ -192,6 +193,7 @@ inline nlohmann::json report_json(const MS::Polycube_map_report& r)
   nlohmann::json j;
   j["genus"] = r.genus;
   j["route"] = r.route;
+  if(!r.automatic_route_failure.empty()) j["automatic_route_failure"] = r.automatic_route_failure;
   j["polycube_faces"] = r.polycube_faces;
   j["polycube_edges"] = r.polycube_edges;
   j["polycube_squares"] = r.polycube_squares;
@@ -242,6 +244,7 @@ inline int run_polycube(const Polycube_options& o)
   po.validate_input = false;  // done by read_triangle_mesh
   po.labeling.compactness = o.compactness;
   po.lattice_resolution = o.lattice;
+  po.bounding_box_fallback = !o.no_fallback;
   if(!o.labels.empty()) po.labels = MS::read_polycube_labels(o.labels, num_faces(tm));
   if(!o.polycube.empty()) {
     read_given_polycube(o.polycube, po);
@@ -307,6 +310,8 @@ inline void register_polycube_command(CLI::App& app, std::function<int()>& actio
                 "weight of short chart boundaries against normal fidelity: larger values give fewer polycube "
                 "faces and corners and more distortion (default 1)")
     ->check(finite_in(0, 1e6));
+  c->add_flag("--no-fallback", o->no_fallback,
+              "genus 0: exit 2 when the automatic labeling fails instead of mapping through the bounding box");
   c->add_option("--lattice", o->lattice, "at most this many lattice units across the polycube (default 16)")
     ->check(integer_in(1, 256));
   c->callback([o, &action] { action = [o] { return run_polycube(*o); }; });

@@ -703,6 +703,30 @@ TEST(GivenPolycube, TorusRouteReproducesP)
   EXPECT_EQ(r.corners, reference.report().corners);
 }
 
+// The genus-0 fallback: the labels closest to the normals, left as they are (no sweep, no repair, no
+// retry), are invalid on a rounded L turned away from the axes, so the map goes through the bounding
+// box (route "box", bijective, P a box); without the fallback the same options refuse.
+TEST(GivenPolycube, BoundingBoxFallback)
+{
+  ms_test::Triangle_soup M = smoothed(ms_test::l_shape(5), 30);
+  const double c = std::cos(0.5), s = std::sin(0.5);
+  for(auto& p : M.points) p = {c * p[0] - s * p[1], s * c * p[0] + c * c * p[1] - s * p[2], s * s * p[0] + s * c * p[1] + c * p[2]};
+  MS::Polycube_map_options o;
+  o.labeling.max_sweeps = 0;
+  o.labeling.max_repair_rounds = 0;
+  o.compactness_retry_factors.clear();
+  Mesh mesh;
+  const auto pm = map_of(M, mesh, o);
+  EXPECT_EQ(pm.report().route, "box");
+  EXPECT_FALSE(pm.report().automatic_route_failure.empty());
+  EXPECT_TRUE(pm.report().bijective());
+  EXPECT_EQ(pm.report().polycube_faces, 6);
+  EXPECT_EQ(pm.report().corners, (std::map<int, int>{{3, 8}}));
+  o.bounding_box_fallback = false;
+  Mesh again;
+  EXPECT_THROW(map_of(M, again, o), MS::Unsupported_configuration);
+}
+
 TEST(RealMeshPolycube, AutomaticRoute)
 {
   const char* files[] = {"closed_g1/cgal_pipe.off", "closed_g2/cgal_joint.off", "closed_g0/cgal_cactus.off", "closed_g0/spot.off", "closed_g0/npm_bunny_lowres.off",
@@ -737,7 +761,7 @@ TEST(RealMeshPolycube, AutomaticRoute)
       EXPECT_EQ(r.bijective(), r.flipped_triangles == 0 && r.gauss_bonnet_defect == 0 && r.failures.empty()) << rel;
       if(must_be_bijective.count(rel)) EXPECT_TRUE(r.bijective()) << rel;
       // the compactness kept is the given one or one of its retry multiples
-      bool tried = r.labeling_compactness == o.labeling.compactness;
+      bool tried = r.route != "automatic" || r.labeling_compactness == o.labeling.compactness;
       for(double f : o.compactness_retry_factors) tried = tried || r.labeling_compactness == f * o.labeling.compactness;
       EXPECT_TRUE(tried && r.labeling_attempts >= 1 &&
                   r.labeling_attempts <= int(o.compactness_retry_factors.size()) + 1) << rel;

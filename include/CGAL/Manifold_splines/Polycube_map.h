@@ -61,6 +61,10 @@ struct Polycube_map_options
   /// again with the compactness multiplied by each factor in turn; the first bijective map is kept
   /// (empty: no retry)
   std::vector<double> compactness_retry_factors = {2., 4., 8., 0.5};
+  /// when the automatic route fails on a genus-0 mesh at every compactness, map it through its
+  /// bounding box instead (the sphere route with P = the box and 4 landmarks: the vertices farthest
+  /// out towards four of its corners); the report's route is then `box`
+  bool bounding_box_fallback = true;
   /// lattice units across the largest extent of the polycube before quantization
   int lattice_resolution = 16;
   /// validate the mesh first (closed, manifold, no degenerate face)
@@ -104,6 +108,7 @@ struct Polycube_map_report
   int untangled_charts = 0;             ///< charts re-embedded because the first layout folded
   std::vector<double> labeling_energy;  ///< α-expansion energy history
   std::string route = "automatic";
+  std::string automatic_route_failure;  ///< with route `box`: why the automatic route failed
   std::map<std::string, double> timings_s;
   std::vector<std::string> failures;    ///< the checks that failed (empty: bijective)
 
@@ -208,12 +213,18 @@ public:
         if(i + 1 == compactness.size() && mapped == int(i)) mapped = -1;  // the state is that map already
       } catch(const Unsupported_configuration& e) {
         if(first_failure.empty()) first_failure = e.what();
-        if(i + 1 == compactness.size() && mapped < 0)
-          throw Unsupported_configuration(compactness.size() == 1 ? first_failure
-                                                                  : first_failure + " (compactness " +
-                                                                      std::to_string(compactness[0]) + "; " +
-                                                                      std::to_string(compactness.size() - 1) +
-                                                                      " other compactness values failed too)");
+        if(i + 1 == compactness.size() && mapped < 0) {
+          const std::string what = compactness.size() == 1 ? first_failure
+                                                           : first_failure + " (compactness " +
+                                                               std::to_string(compactness[0]) + "; " +
+                                                               std::to_string(compactness.size() - 1) +
+                                                               " other compactness values failed too)";
+          if(!options.bounding_box_fallback || !options.labels.empty() || m.nv - m.ne + m.nf != 2)
+            throw Unsupported_configuration(what);
+          map_through_bounding_box(tm, m, options, lap, what);
+          finish(options, t0, t);
+          return;
+        }
       }
     }
     if(mapped >= 0) build(m, options, compactness[std::size_t(mapped)], lap);  // report the first map found
@@ -358,6 +369,53 @@ private:
                                  std::to_string(report_.polycube_edges) + " edges, the given P " +
                                  std::to_string(given.number_of_charts()) + " and " +
                                  std::to_string(given.boundaries().size()));
+  }
+
+  // The genus-0 fallback: the sphere route through M's bounding box, landmarks towards 4 corners.
+  template <class Lap>
+  void map_through_bounding_box(const TriangleMesh& tm, const internal::Indexed_mesh& m,
+                                const Polycube_map_options& options, Lap& lap, const std::string& why)
+  {
+    Polycube_map_options o = options;
+    o.labeling.max_repair_rounds = Polycube_labeling_options().max_repair_rounds;  // the carried-over labels need them
+    std::array<double, 3> lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300}, c{0, 0, 0};
+    for(const auto& p : m.point)
+      for(int d = 0; d < 3; ++d) {
+        lo[d] = (std::min)(lo[d], p[d]);
+        hi[d] = (std::max)(hi[d], p[d]);
+        c[d] += p[d] / m.nv;
+      }
+    o.polycube_points.clear();
+    for(int k = 0; k < 8; ++k)  // bit 0: x, bit 1: y, bit 2: z
+      o.polycube_points.push_back({(k & 1) ? hi[0] : lo[0], (k & 2) ? hi[1] : lo[1], (k & 4) ? hi[2] : lo[2]});
+    o.polycube_faces = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {1, 3, 7, 5}, {0, 4, 6, 2}};
+    o.landmarks.clear();
+    std::vector<std::size_t> ordinal(m.nv, 0);  // landmarks count vertices in the order of vertices(tm)
+    std::size_t i = 0;
+    for(vertex_descriptor v : vertices(tm)) ordinal[std::size_t(index_->index(v))] = i++;
+    for(std::size_t corner : {0u, 3u, 7u, 5u}) {
+      int best = 0;
+      double best_cos = -2;
+      for(int v = 0; v < m.nv; ++v) {
+        double dot = 0, len = 0, dlen = 0;
+        for(int d = 0; d < 3; ++d) {
+          const double x = m.point[v][d] - c[d], y = o.polycube_points[corner][d] - c[d];
+          dot += x * y;
+          len += x * x;
+          dlen += y * y;
+        }
+        const double cosine = len > 0 ? dot / std::sqrt(len * dlen) : -2;
+        if(cosine > best_cos) { best_cos = cosine; best = v; }
+      }
+      o.landmarks.emplace_back(ordinal[std::size_t(best)], corner);
+    }
+    try {
+      map_through_given_polycube(tm, m, o, lap);
+    } catch(const std::exception& e) {
+      throw Unsupported_configuration(why + "; the bounding-box fallback failed too: " + e.what());
+    }
+    report_.route = "box";
+    report_.automatic_route_failure = why;
   }
 
   // One run of the route at the given compactness; false when the map is not bijective (the report
