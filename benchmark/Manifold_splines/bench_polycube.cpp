@@ -137,6 +137,7 @@ nlohmann::json run(const std::string& path, int repetitions, bool sphere_route, 
       j["labeling_repair_rounds"] = R.labeling_repair_rounds;
       j["labeling_compactness"] = R.labeling_compactness;
       j["route"] = R.route;
+      if(!R.automatic_route_failure.empty()) j["automatic_route_failure"] = R.automatic_route_failure;
       j["sphere_flipped_faces"] = R.sphere_flipped_faces;
       j["failures"] = R.failures;
       wall();
