@@ -46,12 +46,11 @@ const char* const default_meshes =
 // The unit cube as P, and landmarks from M's vertices towards four of its corners.
 void give_cube(const Mesh& mesh, MS::Polycube_map_options& o)
 {
-  o.polycube_points = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
-  o.polycube_faces = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {2, 3, 7, 6}, {1, 2, 6, 5}, {0, 4, 7, 3}};
+  MS::make_box_polycube({0, 0, 0}, {1, 1, 1}, o.polycube_points, o.polycube_faces);
   double c[3] = {0, 0, 0};
   for(auto v : vertices(mesh))
     for(int d = 0; d < 3; ++d) c[d] += mesh.point(v)[d] / double(num_vertices(mesh));
-  for(std::size_t corner : {0u, 2u, 6u, 5u}) {
+  for(std::size_t corner : {0u, 3u, 7u, 5u}) {
     std::size_t best = 0, i = 0;
     double best_cos = -2;
     for(auto v : vertices(mesh)) {

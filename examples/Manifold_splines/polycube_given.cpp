@@ -31,16 +31,6 @@ void l_polycube(std::vector<std::array<double, 3>>& points, std::vector<std::vec
            {1, 2, 8, 7}, {2, 3, 9, 8}, {3, 4, 10, 9}, {4, 5, 11, 10}, {5, 0, 6, 11}};
 }
 
-// The box [lo, hi] as 6 outward quads.
-void box_polycube(const K::Point_3& lo, const K::Point_3& hi, std::vector<std::array<double, 3>>& points,
-                  std::vector<std::vector<std::size_t>>& quads)
-{
-  points.clear();
-  for(int k = 0; k < 8; ++k)  // bit 0: x, bit 1: y, bit 2: z
-    points.push_back({(k & 1) ? hi.x() : lo.x(), (k & 2) ? hi.y() : lo.y(), (k & 4) ? hi.z() : lo.z()});
-  quads = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {1, 3, 7, 5}, {0, 4, 6, 2}};
-}
-
 std::size_t nearest_vertex(const Mesh& m, const std::array<double, 3>& p)
 {
   std::size_t best = 0, i = 0;
@@ -62,7 +52,8 @@ int main(int argc, char** argv)
     std::vector<K::Point_3> p;
     for(auto v : vertices(mesh)) p.push_back(mesh.point(v));
     const K::Iso_cuboid_3 b = CGAL::bounding_box(p.begin(), p.end());
-    box_polycube(b.min(), b.max(), options.polycube_points, options.polycube_faces);
+    MS::make_box_polycube({b.xmin(), b.ymin(), b.zmin()}, {b.xmax(), b.ymax(), b.zmax()}, options.polycube_points,
+                          options.polycube_faces);
   } else {
     l_polycube(options.polycube_points, options.polycube_faces);
     std::vector<K::Point_3> p;

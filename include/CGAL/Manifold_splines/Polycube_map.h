@@ -74,6 +74,18 @@ struct Polycube_map_options
 };
 
 /// \ingroup PkgManifoldSplinesPolycube
+/// The box [lo, hi] as a given polycube: its 8 corners (bit 0 of the index: x = hi, bit 1: y, bit 2:
+/// z) and 6 outward quadrilaterals, for `Polycube_map_options::polycube_points` / `polycube_faces`.
+inline void make_box_polycube(const std::array<double, 3>& lo, const std::array<double, 3>& hi,
+                              std::vector<std::array<double, 3>>& points, std::vector<std::vector<std::size_t>>& faces)
+{
+  points.clear();
+  for(int k = 0; k < 8; ++k)
+    points.push_back({(k & 1) ? hi[0] : lo[0], (k & 2) ? hi[1] : lo[1], (k & 4) ? hi[2] : lo[2]});
+  faces = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {1, 3, 7, 5}, {0, 4, 6, 2}};
+}
+
+/// \ingroup PkgManifoldSplinesPolycube
 /// A check of `Polycube_map` failed: the map is not proven bijective (the message lists the failed
 /// checks; construct with `require_bijective = false` to get the report instead).
 class Polycube_map_failure : public Numerical_failure
@@ -385,10 +397,7 @@ private:
         hi[d] = (std::max)(hi[d], p[d]);
         c[d] += p[d] / m.nv;
       }
-    o.polycube_points.clear();
-    for(int k = 0; k < 8; ++k)  // bit 0: x, bit 1: y, bit 2: z
-      o.polycube_points.push_back({(k & 1) ? hi[0] : lo[0], (k & 2) ? hi[1] : lo[1], (k & 4) ? hi[2] : lo[2]});
-    o.polycube_faces = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {1, 3, 7, 5}, {0, 4, 6, 2}};
+    make_box_polycube(lo, hi, o.polycube_points, o.polycube_faces);
     o.landmarks.clear();
     std::vector<std::size_t> ordinal(m.nv, 0);  // landmarks count vertices in the order of vertices(tm)
     std::size_t i = 0;
