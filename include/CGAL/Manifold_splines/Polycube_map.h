@@ -5,10 +5,11 @@
 
 /// \file Polycube_map.h
 /// `CGAL::Polycube_map`: a bijective map f: M → P from a closed triangle mesh of any genus onto a
-/// polycube P (a closed surface of axis-aligned unit squares), built automatically: per-face axis
-/// labels (`Polycube_labeling.h`), deformation with fixed connectivity and exact snapping, lattice
-/// quantization and untangling (`internal/Polycube_deformation.h`), then checks that prove the map
-/// bijective. It is a model of the concept `PolycubeMap`: P's faces are the charts of an affine
+/// polycube P (a closed surface of axis-aligned unit squares), built automatically (per-face axis
+/// labels, `Polycube_labeling.h`) or through a polycube the user gives (genus 0 through the sphere,
+/// `internal/Polycube_sphere_route.h`; genus 1 through holomorphic 1-forms, `Polycube_torus_route.h`),
+/// then deformation with fixed connectivity and exact snapping, lattice quantization and untangling
+/// (`internal/Polycube_deformation.h`), and checks that prove the map bijective. It is a model of the concept `PolycubeMap`: P's faces are the charts of an affine
 /// atlas whose transitions are translations and quarter turns (`Quarter_turn_affine_atlas_traits`),
 /// with the polycube corners as its only extraordinary points (Wang, He, Li, Gu, Qin, "Polycube
 /// splines", Computer-Aided Design 40(6), 2008).
@@ -162,7 +163,8 @@ inline std::vector<std::vector<int>> chart_outline(const Indexed_mesh& m, const 
 
 /// \ingroup PkgManifoldSplinesPolycube
 /// A bijective map from a closed triangle mesh `tm` (any genus) onto a polycube, built automatically
-/// or from given labels; model of `PolycubeMap`.
+/// (with retries at other compactness values, and for genus 0 a fallback through the bounding box),
+/// from given labels, or through a given polycube P with landmarks; model of `PolycubeMap`.
 ///
 /// \tparam TriangleMesh a model of `FaceListGraph` whose faces are triangles
 /// \tparam VertexPointMap a readable property map from vertices to points (default: the mesh's)
