@@ -346,17 +346,8 @@ private:
       throw Unsupported_configuration("a given polycube of genus 1 needs the torus route: call "
                                       "prepare_polycube_torus_route() (Polycube_torus_route.h) on the options first, "
                                       "or omit P to use the automatic route");
-    std::vector<vertex_descriptor> vertex_list(vertices(tm).begin(), vertices(tm).end());
-    std::vector<std::pair<int, int>> landmarks;
-    for(std::size_t k = 0; k < options.landmarks.size(); ++k) {
-      const auto& l = options.landmarks[k];
-      if(l.first >= vertex_list.size() || l.second >= options.polycube_points.size())
-        throw Invalid_input("landmark " + std::to_string(k) + " (" + std::to_string(l.first) + ", " +
-                            std::to_string(l.second) + ") is out of range: the mesh has " +
-                            std::to_string(vertex_list.size()) + " vertices, P " +
-                            std::to_string(options.polycube_points.size()));
-      landmarks.emplace_back(index_->index(vertex_list[l.first]), int(l.second));
-    }
+    const std::vector<std::pair<int, int>> landmarks =
+      internal::local_landmarks(tm, *index_, options.landmarks, options.polycube_points.size());
     const Polycube_label_graph given(P.mesh, P.labels);
     Polycube_map_options o = options;
     internal::Sphere_route_result s;

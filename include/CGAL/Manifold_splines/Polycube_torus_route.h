@@ -196,22 +196,11 @@ void prepare_polycube_torus_route(const TriangleMesh& tm, Polycube_map_options& 
   const Developed_torus TM = develop_torus(m, form_m.omega_values()), TP = develop_torus(q, form_p.omega_values());
   // M's developed position of every vertex, from the first face that holds it
   std::vector<Cplx> zm(m.nv);
-  std::vector<int> face_of(m.nv, -1), corner_of(m.nv, -1);
-  for(int f = 0; f < m.nf; ++f)
-    for(int k = 0; k < 3; ++k)
-      if(face_of[m.face_vertex(f, k)] < 0) {
-        face_of[m.face_vertex(f, k)] = f;
-        zm[m.face_vertex(f, k)] = TM.corner[f][k];
-      }
-  std::vector<typename boost::graph_traits<TriangleMesh>::vertex_descriptor> vm(vertices(tm).begin(), vertices(tm).end());
-  std::vector<std::pair<int, int>> marks;  // (local vertex of M, vertex of P)
-  for(const auto& l : options.landmarks) {
-    if(l.first >= vm.size() || l.second >= options.polycube_points.size())
-      throw Invalid_input("landmark (" + std::to_string(l.first) + ", " + std::to_string(l.second) +
-                          ") is out of range: the mesh has " + std::to_string(vm.size()) + " vertices, P " +
-                          std::to_string(options.polycube_points.size()));
-    marks.emplace_back(form_m.shared_index()->index(vm[l.first]), int(l.second));
-  }
+  for(int f = m.nf - 1; f >= 0; --f)
+    for(int k = 0; k < 3; ++k) zm[m.face_vertex(f, k)] = TM.corner[f][k];
+  // (local vertex of M, vertex of P)
+  const std::vector<std::pair<int, int>> marks =
+    local_landmarks(tm, *form_m.shared_index(), options.landmarks, options.polycube_points.size());
   std::vector<Cplx> zp(q.nv);
   for(int f = q.nf - 1; f >= 0; --f)
     for(int k = 0; k < 3; ++k) zp[q.face_vertex(f, k)] = TP.corner[f][k];

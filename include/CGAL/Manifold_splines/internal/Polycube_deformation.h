@@ -402,9 +402,7 @@ private:
   void untangle_folded_charts()
   {
     for(int c = 0; c < G_.number_of_charts(); ++c) {
-      bool folded = false;
-      for(int f : G_.chart_faces(c)) folded = folded || face_orientation(f) <= 0;
-      if(!folded) continue;
+      if(!chart_is_folded(c)) continue;
       ++untangled_;
       tutte_chart(c);
     }
@@ -455,6 +453,18 @@ private:
     return true;
   }
 
+  // all faces around vertex v belong to chart c
+  bool inside_chart(int v, int c) const
+  {
+    int h = m_.vertex_out[v];
+    const int h0 = h;
+    do {
+      if(G_.chart_of_face(m_.face(h)) != c) return false;
+      h = m_.rotate_cw(h);
+    } while(h != h0);
+    return true;
+  }
+
   bool chart_is_folded(int c) const
   {
     for(int f : G_.chart_faces(c))
@@ -479,11 +489,7 @@ private:
           local[v] = int(global.size());
           global.push_back(v);
           p.position.push_back(polycube_chart_coordinates(l, pos_[v]));
-          bool inside = true;
-          int h = m_.vertex_out[v];
-          const int h0 = h;
-          do { inside = inside && G_.chart_of_face(m_.face(h)) == c; h = m_.rotate_cw(h); } while(h != h0);
-          p.fixed.push_back(inside ? 0 : 1);
+          p.fixed.push_back(inside_chart(v, c) ? 0 : 1);
         }
         t[k] = local[v];
       }
@@ -529,10 +535,7 @@ private:
       for(int k = 0; k < 3; ++k) {
         const int v = m_.face_vertex(f, k);
         if(local[v] != -1) continue;
-        bool inside = true;  // all faces around v belong to the chart
-        int h = m_.vertex_out[v];
-        const int h0 = h;
-        do { inside = inside && G_.chart_of_face(m_.face(h)) == c; h = m_.rotate_cw(h); } while(h != h0);
+        const bool inside = inside_chart(v, c);
         local[v] = inside ? int(interior.size()) : -2;
         if(inside) interior.push_back(v);
       }

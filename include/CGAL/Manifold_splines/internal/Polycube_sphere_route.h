@@ -121,6 +121,27 @@ inline void refine_polycube(Triangulated_polycube& P, int min_faces)
   }
 }
 
+/// The landmarks (vertex of M in the order of `vertices(tm)`, vertex of P) as (local vertex of
+/// `index`, vertex of P); throws `Invalid_input` naming the first one out of range.
+template <class TriangleMesh, class Index>
+std::vector<std::pair<int, int>> local_landmarks(const TriangleMesh& tm, const Index& index,
+                                                 const std::vector<std::pair<std::size_t, std::size_t>>& landmarks,
+                                                 std::size_t polycube_vertices)
+{
+  const std::vector<typename boost::graph_traits<TriangleMesh>::vertex_descriptor> vertex_list(vertices(tm).begin(),
+                                                                                               vertices(tm).end());
+  std::vector<std::pair<int, int>> local;
+  for(std::size_t k = 0; k < landmarks.size(); ++k) {
+    const auto& l = landmarks[k];
+    if(l.first >= vertex_list.size() || l.second >= polycube_vertices)
+      throw Invalid_input("landmark " + std::to_string(k) + " (" + std::to_string(l.first) + ", " +
+                          std::to_string(l.second) + ") is out of range: the mesh has " +
+                          std::to_string(vertex_list.size()) + " vertices, P " + std::to_string(polycube_vertices));
+    local.emplace_back(index.index(vertex_list[l.first]), int(l.second));
+  }
+  return local;
+}
+
 // det[a, b, p]: positive when p is left of the great circle from a to b, seen from outside
 inline double sphere_orientation(const std::array<double, 3>& a, const std::array<double, 3>& b,
                                  const std::array<double, 3>& p)
