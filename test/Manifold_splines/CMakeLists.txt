@@ -32,9 +32,10 @@ ms_add_ctest(triangular_bspline.smoothness triangular_bspline "Smoothness*:Deriv
 ms_add_ctest(triangular_bspline.invariance triangular_bspline "Invariance*:Kernels*:Errors*")
 
 # the other areas: one executable each, generated inputs and real meshes (skipped without data)
-foreach(area validation topology_forms affine_atlas manifold_spline fitting)
+foreach(area validation topology_forms affine_atlas manifold_spline)
   ms_add_test(${area} test_${area}.cpp)
 endforeach()
+ms_add_test(fitting test_fitting.cpp test_hole_regions.cpp)
 ms_add_ctest(validation.generated validation "Generated*")
 ms_add_ctest(validation.real_meshes validation "RealMesh*")
 ms_add_ctest(topology_forms.generated topology_forms "Generated*")

@@ -10,6 +10,7 @@
 #define CGAL_MANIFOLD_SPLINES_INTERNAL_FOLDOVER_FREE_UNTANGLING_H
 
 #include <Eigen/Core>
+#include <Eigen/LU> // determinant() and inverse() of the 2x2 Jacobians
 
 #include <algorithm>
 #include <array>
