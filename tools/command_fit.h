@@ -178,7 +178,7 @@ int run_fit_dimension(const Fit_options& o, const CGAL::Surface_mesh<CGAL::Epick
     for(std::size_t t = 0; t < tess.lattice.triangles.size(); ++t) {
       const auto f = typename Mesh::Face_index(
         std::uint32_t(tess.surface_faces[std::size_t(tess.lattice.triangle_domain_face[t])]));
-      if(!fit->patch_of(f)) continue;
+      if(fit->hole_region(f) < 0) continue;
       std::array<std::uint32_t, 3> tri;
       for(int k = 0; k < 3; ++k) {
         const std::uint32_t v = tess.lattice.triangles[t][k];

@@ -12,7 +12,7 @@
 #include <CGAL/Manifold_splines/internal/Exact_predicates_2.h>
 #include <CGAL/Manifold_splines/internal/Foldover_free_untangling.h>
 
-#include <Eigen/SparseCholesky>
+#include <Eigen/SparseLU>
 
 #include <boost/graph/graph_traits.hpp>
 #include <CGAL/boost/graph/iterator.h>
@@ -149,6 +149,19 @@ public:
     }
     return z;
   }
+  /// \f$\zeta\f$ at the vertices of the inner region (its boundary included)
+  std::vector<Complex> inner_points() const
+  {
+    std::vector<Complex> out;
+    std::map<vertex_descriptor, int> seen;
+    for(const auto& p : role_)
+      if(p.second == Inner)
+        for(vertex_descriptor v : corners(p.first))
+          if(seen.emplace(v, 0).second) out.push_back(zeta_.at(v));
+    return out;
+  }
+  /// \f$\zeta\f$ at 17 points of every boundary edge of the region
+  std::vector<Complex> outer_points() const { return outer_points_; }
   /// largest \f$|\zeta|\f$ at a vertex of the inner region
   double inner_radius() const { return inner_radius_; }
   /// smallest \f$|\zeta|\f$ along the boundary of the region (16 points per edge)
@@ -202,7 +215,8 @@ private:
   void check_topology(const std::vector<face_descriptor>& region, const std::vector<face_descriptor>& inner) const
   {
     if(inner.empty() || region.size() == inner.size()) fail("empty inner region or ring");
-    if(euler(region) != 1 || euler(inner) != 1) fail("the region or the inner region is not a disk");
+    if(euler(region) != 1) fail("the region is not a disk (Euler characteristic " + std::to_string(euler(region)) + ")");
+    if(euler(inner) != 1) fail("the inner region is not a disk (Euler characteristic " + std::to_string(euler(inner)) + ")");
     // the inner region does not touch the region's boundary
     for(face_descriptor f : inner)
       for(vertex_descriptor v : corners(f))
@@ -453,26 +467,54 @@ private:
         double deg = 0;
         for(halfedge_descriptor h : halfedges_around_target(halfedge(p.first, tm_), tm_)) {
           const vertex_descriptor w = source(h, tm_);
-          deg += 1;
+          const double weight = mean_value_weight(h);
+          deg += weight;
           auto it = free.find(w);
-          if(it != free.end()) t.emplace_back(p.second, it->second, -1.);
+          if(it != free.end()) t.emplace_back(p.second, it->second, -weight);
           else {
             const Complex z = zeta_.at(w);
-            rhs(p.second, 0) += z.real();
-            rhs(p.second, 1) += z.imag();
+            rhs(p.second, 0) += weight * z.real();
+            rhs(p.second, 1) += weight * z.imag();
           }
         }
         t.emplace_back(p.second, p.second, deg);
       }
       Eigen::SparseMatrix<double> L(n, n);
       L.setFromTriplets(t.begin(), t.end());
-      Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(L);
+      L.makeCompressed();
+      Eigen::SparseLU<Eigen::SparseMatrix<double>> solver(L);
       if(solver.info() != Eigen::Success) fail("harmonic extension failed");
       const Eigen::MatrixXd x = solver.solve(rhs);
       for(const auto& p : free) zeta_[p.first] = Complex(x(p.second, 0), x(p.second, 1));
     }
     if(count_inverted(inner) > 0) untangle(inner, free);
     prepare_edge_corrections(inner);
+  }
+  // Floater's mean value weight of the edge of `h` (from source to target) at target(h), on the
+  // surface's own geometry: positive, and close to conformal, as the ring's chart is
+  double mean_value_weight(halfedge_descriptor h) const
+  {
+    const auto vp = get(CGAL::vertex_point, tm_);
+    auto vec = [&](vertex_descriptor a, vertex_descriptor b) {
+      const auto& p = get(vp, a);
+      const auto& q = get(vp, b);
+      return std::array<double, 3>{{CGAL::to_double(q.x()) - CGAL::to_double(p.x()), CGAL::to_double(q.y()) - CGAL::to_double(p.y()),
+                                    CGAL::to_double(q.z()) - CGAL::to_double(p.z())}};
+    };
+    auto angle = [](const std::array<double, 3>& a, const std::array<double, 3>& b) {
+      const double c = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+      const double x = a[1] * b[2] - a[2] * b[1], y = a[2] * b[0] - a[0] * b[2], z = a[0] * b[1] - a[1] * b[0];
+      return std::atan2(std::sqrt(x * x + y * y + z * z), c);
+    };
+    const vertex_descriptor v = target(h, tm_), w = source(h, tm_);
+    const auto e = vec(v, w);
+    const double len = std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
+    double sum = 0;
+    // the other corners of the two faces of the edge
+    sum += std::tan(0.5 * angle(e, vec(v, source(prev(h, tm_), tm_))));
+    const halfedge_descriptor o = opposite(h, tm_);
+    sum += std::tan(0.5 * angle(e, vec(v, target(next(o, tm_), tm_))));
+    return len > 0 && std::isfinite(sum) ? sum / len : 1.;
   }
   std::size_t count_inverted(const std::vector<face_descriptor>& fs) const
   {
@@ -567,7 +609,8 @@ private:
           Barycentric_coordinates b{{0, 0, 0}};
           b[std::size_t(k)] = 1 - i / 16.;
           b[std::size_t((k + 1) % 3)] = i / 16.;
-          outer_radius_ = (std::min)(outer_radius_, std::abs((*this)(p.first, b)));
+          outer_points_.push_back((*this)(p.first, b));
+          outer_radius_ = (std::min)(outer_radius_, std::abs(outer_points_.back()));
         }
       }
     }
@@ -580,6 +623,7 @@ private:
   std::map<face_descriptor, std::array<Edge_correction, 3>> edge_corrections_;
   std::vector<face_descriptor> order_;
   std::map<vertex_descriptor, Complex> zeta_;
+  std::vector<Complex> outer_points_;
   Complex center_ = 0, kappa_ = 0;
   double beta_ = 1, extent_ = 1, scale_ = 1;
   double inner_radius_ = 0, outer_radius_ = 0;

@@ -14,6 +14,7 @@
 #include <CGAL/Manifold_splines/Coordinate_normalization.h>
 #include <CGAL/Manifold_splines/Domain_refinement.h>
 #include <CGAL/Manifold_splines/Exceptions.h>
+#include <CGAL/Manifold_splines/Blended_hole_patch.h>
 #include <CGAL/Manifold_splines/Hole_filling.h>
 #include <CGAL/Manifold_splines/Manifold_spline_pipeline.h>
 #include <CGAL/Manifold_splines/Spline_fitting.h>
@@ -63,6 +64,15 @@ struct Manifold_spline_fitting_options
   /// the patch whose data inside meet the tolerance with the smallest mean normal deviation along the hole
   /// boundary is kept, else the one with the smallest data error
   std::vector<double> hole_fairness_choices{1e-9, 1e-8, 1e-7, 1e-6, 1e-5};
+  /// whether every hole is first tried with a `Blended_hole_patch` (a local surface over the cone
+  /// chart of its singular point, blended with the spline on a ring of faces: smooth by
+  /// construction), kept only where it meets the accuracy without folds, a `Hole_patch` with
+  /// boundary constraints otherwise (`Fitting_iteration::blend_failures` says why). Off by default:
+  /// on the shipped meshes the blend annulus is still too thin or the local surface misses the
+  /// accuracy at most holes (see the benchmark README)
+  bool blended_holes = false;
+  /// options of the blended hole patches (`accuracy` is set from the tolerance)
+  Blended_hole_options blend;
   /// rings of ghost faces glued along the boundary of an open surface (`add_boundary_collar()`),
   /// so that the spline basis is complete up to the boundary
   int collar_rings = 1;
@@ -115,7 +125,11 @@ struct Fitting_iteration
   /// (`Manifold_spline_fitting_options::min_data_per_control_point`; 0 without them)
   double face_sample_max_error = 0;
   double hole_position_gap_max = 0, hole_normal_deviation_max_deg = 0; ///< relative gap, degrees
-  std::vector<double> hole_fairness;     ///< the fairness weight chosen for every hole patch
+  std::vector<double> hole_fairness;     ///< the fairness weight chosen for every constrained hole patch
+  /// holes filled by a `Blended_hole_patch`, and the reasons of the others (one per hole)
+  std::size_t blended_holes = 0;
+  std::vector<std::string> blend_failures;
+  std::size_t hole_fold_triangles = 0;   ///< fold triangles of the blended patches' tessellations
   std::size_t refined_faces = 0;         ///< faces marked for refinement after this round
   /// holes patched with their notches filled, and those faces (`rounded_hole_candidates`)
   std::size_t rounded_holes = 0, notch_faces = 0;
@@ -136,6 +150,7 @@ public:
   typedef CGAL::Affine_atlas<Mesh, CGAL::Affine_atlas_traits<>> Atlas;
   typedef CGAL::Triangular_bspline_3<Mesh, Atlas, Dimension> Spline;
   typedef Hole_patch<Spline> Patch;
+  typedef Blended_hole_patch<Spline> Blend;
   typedef typename Spline::Value Value;
 
   /// \name Results
@@ -144,7 +159,10 @@ public:
   Atlas_form<Mesh> form;                 ///< its 1-form and singular clusters
   std::unique_ptr<Atlas> atlas;
   std::unique_ptr<Spline> spline;
-  std::vector<std::unique_ptr<Patch>> patches; ///< one per hole
+  std::vector<std::unique_ptr<Patch>> patches; ///< one per hole filled with boundary constraints
+  std::vector<std::unique_ptr<Blend>> blends;   ///< one per hole filled by blending
+  /// per domain face: the blend whose region (hole and ring) holds it, or -1
+  std::vector<int> blend_of_face;
   std::vector<char> complete;            ///< per domain triangle: the spline is used there
   /// per domain face: a ghost face of the boundary collar (open surfaces), not part of the surface
   std::vector<char> ghost;
@@ -179,23 +197,40 @@ public:
 
   /// whether `f` is a ghost face of the boundary collar
   bool is_ghost(Face_index f) const { return std::size_t(f) < ghost.size() && ghost[std::size_t(f)] != 0; }
-  /// the patch covering face `f`, or null for a face where the spline is used
+  /// the blend whose region (hole or ring) holds face `f`, or null
+  const Blend* blend_of(Face_index f) const
+  {
+    const std::size_t i = std::size_t(f);
+    return i < blend_of_face.size() && blend_of_face[i] >= 0 ? blends[std::size_t(blend_of_face[i])].get() : nullptr;
+  }
+  /// the constrained patch covering face `f`, or null for a face where the spline is used or a
+  /// face of a blend's region
   const Patch* patch_of(Face_index f) const
   {
     if(is_ghost(f)) throw Invalid_input("Manifold_spline_fit: face " + std::to_string(std::size_t(f)) +
                                         " is a ghost face of the boundary collar, not a face of the surface");
+    if(blend_of(f)) return nullptr;
     const long t = spline->domain_triangle(f);
     if(t >= 0 && complete[std::size_t(t)]) return nullptr;
     for(const auto& p : patches)
       if(p->covers(f)) return p.get();
     throw Numerical_failure("Manifold_spline_fit: face " + std::to_string(std::size_t(f)) + " is covered by nothing");
   }
-  /// The complete surface at the domain point `(f, b)`: the spline where it is used, else the
-  /// patch; a point on an edge or vertex shared with a face where the spline is used takes the
-  /// spline value (so the tessellation is watertight whatever face a point is reached from).
+  /// the hole region holding face `f`: `k` for `patches[k]`, `patches.size() + k` for `blends[k]`,
+  /// -1 for a face where the spline alone is used
+  long hole_region(Face_index f) const
+  {
+    if(blend_of(f)) return long(patches.size()) + blend_of_face[std::size_t(f)];
+    const Patch* p = patch_of(f);
+    for(std::size_t k = 0; p && k < patches.size(); ++k)
+      if(patches[k].get() == p) return long(k);
+    return -1;
+  }
+  /// The complete surface at the domain point `(f, b)`. A point on an edge or vertex shared by
+  /// several faces is evaluated in the one of highest rank (spline alone, blend ring, hole), so that
+  /// the tessellation is watertight whatever face a point is reached from.
   Value evaluate(Face_index f, const std::array<double, 3>& b) const
   {
-    if(!patch_of(f)) return spline->evaluate(f, b, 0).value;
     int zeros = 0, nz = -1;
     for(int k = 0; k < 3; ++k)
       if(b[k] == 0) ++zeros;
@@ -206,10 +241,6 @@ public:
       int m = 0;
       for(auto v : internal::face_corners(f, tm)) vs[m++] = v;
     }
-    auto try_face = [&](Face_index g) -> bool {
-      if(g == Mesh::null_face() || is_ghost(g) || patch_of(g)) return false;
-      return true;
-    };
     auto in_face = [&](Face_index g) {
       std::array<double, 3> bg{{0, 0, 0}};
       int m = 0;
@@ -220,25 +251,49 @@ public:
       }
       return bg;
     };
+    Face_index best = f;
+    int best_rank = rank(f);
+    auto consider = [&](Face_index g) {
+      const int r = rank(g);
+      if(r > best_rank) {
+        best = g;
+        best_rank = r;
+      }
+    };
     if(zeros == 1) {
       int k = 0;
       while(b[k] != 0) ++k;
       auto h = halfedge(f, tm);
       for(int m = 0; m < (k + 1) % 3; ++m) h = next(h, tm);
-      const Face_index g = face(opposite(h, tm), tm);
-      if(try_face(g)) return spline->evaluate(g, in_face(g), 0).value;
+      consider(face(opposite(h, tm), tm));
     } else if(zeros == 2) {
-      for(Face_index g : faces_around_target(halfedge(vs[nz], tm), tm))
-        if(try_face(g)) return spline->evaluate(g, in_face(g), 0).value;
+      for(Face_index g : faces_around_target(halfedge(vs[nz], tm), tm)) consider(g);
     }
-    return patch_of(f)->evaluate(f, b, 0).value;
+    return evaluate_in(best, best == f ? b : in_face(best));
   }
   /// control points of the spline plus those of the hole patches
   std::size_t total_control_points() const
   {
     std::size_t n = spline->number_of_control_points();
     for(const auto& p : patches) n += p->report().control_points;
+    for(const auto& p : blends) n += p->report().control_points;
     return n;
+  }
+
+private:
+  // which of the faces sharing a point evaluates it: spline alone 2, blend ring 1, hole 0
+  int rank(Face_index g) const
+  {
+    if(g == Mesh::null_face() || is_ghost(g)) return -1;
+    if(const Blend* b = blend_of(g)) return b->is_hole(g) ? 0 : 1;
+    const long t = spline->domain_triangle(g);
+    return t >= 0 && complete[std::size_t(t)] ? 2 : 0;
+  }
+  Value evaluate_in(Face_index g, const std::array<double, 3>& b) const
+  {
+    if(const Blend* bl = blend_of(g)) return bl->evaluate(g, b);
+    if(const Patch* p = patch_of(g)) return p->evaluate(g, b, 0).value;
+    return spline->evaluate(g, b, 0).value;
   }
 };
 
@@ -419,6 +474,8 @@ void fit_round(Manifold_spline_fit<D>& fit, const Eigen::MatrixXd& P, const Mani
     timings[name] += seconds_between(t0, t);
     t0 = t;
   };
+  fit.blends.clear();
+  fit.blend_of_face.clear();
   fit.patches.clear();
   fit.spline.reset();
   fit.atlas.reset();
@@ -521,7 +578,28 @@ void fit_round(Manifold_spline_fit<D>& fit, const Eigen::MatrixXd& P, const Mani
   // points the hole holds and how well the spline around it fits them
   std::vector<double> weights = o.hole_fairness_choices;
   if(weights.empty()) weights.push_back(o.holes.fairness);
+  // blended patches first: their rings are faces where the spline is used, one region each
+  std::vector<int> blend_of_comp(std::size_t(ncomp), -1), patch_of_comp(std::size_t(ncomp), -1);
+  fit.blend_of_face.assign(nf, -1);
+  Blended_hole_options bo = o.blend;
+  bo.accuracy = 0.5 * o.tolerance * fit.scale;
+  for(int c = 0; c < ncomp && o.blended_holes; ++c) {
+    auto usable = [&](Face_index g) {
+      return in_spline[std::size_t(g)] && !fit.is_ghost(g) && fit.blend_of_face[std::size_t(g)] < 0;
+    };
+    try {
+      auto b = std::make_unique<typename Fit::Blend>(*fit.spline, hole_faces[std::size_t(c)], usable, fit.parameters, P, bo);
+      blend_of_comp[std::size_t(c)] = int(fit.blends.size());
+      for(Face_index f : faces(fit.domain))
+        if(b->covers(f)) fit.blend_of_face[std::size_t(f)] = int(fit.blends.size());
+      fit.blends.push_back(std::move(b));
+    } catch(const Numerical_failure& e) {
+      it.blend_failures.push_back(e.what());
+    }
+  }
+  it.blended_holes = fit.blends.size();
   for(int c = 0; c < ncomp; ++c) {
+    if(blend_of_comp[std::size_t(c)] >= 0) continue;
     // candidate holes: the component, and (see `rounded_hole_candidates`) the component with the
     // notches of its boundary filled
     std::vector<std::vector<Face_index>> candidates{hole_faces[std::size_t(c)]};
@@ -586,6 +664,7 @@ void fit_round(Manifold_spline_fit<D>& fit, const Eigen::MatrixXd& P, const Mani
       it.notch_faces += candidates[chosen_candidate].size() - hole_faces[std::size_t(c)].size();
     }
     it.hole_fairness.push_back(chosen->fairness());
+    patch_of_comp[std::size_t(c)] = int(fit.patches.size());
     fit.patches.push_back(std::move(chosen));
   }
   // the data points of every hole, notches included
@@ -600,15 +679,26 @@ void fit_round(Manifold_spline_fit<D>& fit, const Eigen::MatrixXd& P, const Mani
   double sq = 0, mx = 0, mxs = 0, mxh = 0;
   // the least squares measured the spline at its samples already (final parameters and control points)
   for(std::size_t k = 0; k < main_ids.size(); ++k) {
-    if(!in_spline[std::size_t(ps[k].first)]) continue; // measured on the patch below
+    if(!in_spline[std::size_t(ps[k].first)] || fit.blend_of(ps[k].first)) continue; // measured below
     fit.errors[main_ids[k]] = lsr.errors[k];
     if(main_ids[k] < fit.input_vertices) mxs = (std::max)(mxs, lsr.errors[k]);
+  }
+  // the points of the blend rings, where the surface is the blend
+  for(std::size_t i = 0; i < fit.parameters.size(); ++i) {
+    const auto& s = fit.parameters[i];
+    const auto* b = fit.blend_of(s.first);
+    if(!b || comp[std::size_t(s.first)] >= 0) continue; // the holes below
+    fit.errors[i] = (b->evaluate(s.first, s.second) - typename Fit::Value(P.row(Eigen::Index(i)).transpose())).norm();
+    if(i < fit.input_vertices) (b->is_hole(s.first) ? mxh : mxs) = (std::max)(b->is_hole(s.first) ? mxh : mxs, fit.errors[i]);
   }
   for(int c = 0; c < ncomp; ++c)
     for(std::size_t i : hole_ids[std::size_t(c)]) {
       const auto& s = fit.parameters[i];
-      const double e = (fit.patches[std::size_t(c)]->evaluate(s.first, s.second, 0).value -
-                        typename Fit::Value(P.row(Eigen::Index(i)).transpose())).norm();
+      const int bi = blend_of_comp[std::size_t(c)];
+      const typename Fit::Value v = bi >= 0 ? fit.blends[std::size_t(bi)]->evaluate(s.first, s.second)
+                                            : typename Fit::Value(fit.patches[std::size_t(patch_of_comp[std::size_t(c)])]
+                                                                    ->evaluate(s.first, s.second, 0).value);
+      const double e = (v - typename Fit::Value(P.row(Eigen::Index(i)).transpose())).norm();
       fit.errors[i] = e;
       if(i < fit.input_vertices) mxh = (std::max)(mxh, e);
     }
@@ -630,11 +720,18 @@ void fit_round(Manifold_spline_fit<D>& fit, const Eigen::MatrixXd& P, const Mani
   it.domain_faces = nf;
   it.domain_triangles = fit.spline->number_of_triangles();
   it.control_points = fit.spline->number_of_control_points();
-  it.hole_patches = fit.patches.size();
+  it.hole_patches = fit.patches.size() + fit.blends.size();
   for(const auto& p : fit.patches) {
     it.hole_control_points += p->report().control_points;
     it.hole_position_gap_max = (std::max)(it.hole_position_gap_max, p->report().position_gap_max / fit.scale);
     it.hole_normal_deviation_max_deg = (std::max)(it.hole_normal_deviation_max_deg, p->report().normal_deviation_max_deg);
+  }
+  for(const auto& p : fit.blends) {
+    const auto& r = p->report();
+    it.hole_control_points += r.control_points;
+    it.hole_position_gap_max = (std::max)(it.hole_position_gap_max, r.position_gap_max / fit.scale);
+    it.hole_normal_deviation_max_deg = (std::max)(it.hole_normal_deviation_max_deg, r.normal_deviation_max_deg);
+    it.hole_fold_triangles += r.fold_triangles;
   }
   it.rms_error = fit.rms_error;
   it.max_error = fit.max_error;
@@ -1053,6 +1150,7 @@ void map_fit_back(Manifold_spline_fit<D>& fit, const Coordinate_normalization& u
   for(auto& c : cps) c = values.from_unit(c);
   fit.spline->set_control_points(cps);
   for(auto& p : fit.patches) p->map_values(values.scale, values.center);
+  for(auto& p : fit.blends) p->map_values(values.scale, values.center);
   for(double& e : fit.errors) e *= values.scale;
   fit.scale *= values.scale;
 }
@@ -1170,9 +1268,7 @@ Complete_tessellation<D> tessellate_complete(const Manifold_spline_fit<D>& fit, 
     const auto& s = out.lattice.samples[std::size_t(i)];
     const Face_index f = surface_faces[s.first];
     out.values.row(i) = fit.evaluate(f, s.second).transpose();
-    const auto* p = fit.patch_of(f);
-    for(std::size_t k = 0; p && k < fit.patches.size(); ++k)
-      if(fit.patches[k].get() == p) out.region[std::size_t(i)] = std::int32_t(k);
+    out.region[std::size_t(i)] = std::int32_t(fit.hole_region(f));
     Eigen::Vector3d q = Eigen::Vector3d::Zero();
     int m = 0;
     for(auto v : internal::face_corners(f, fit.domain)) {
