@@ -3,7 +3,10 @@
 // curve each, no retry on finer domains), then one adaptive run to the default tolerance from 2000
 // faces (with the retries). The last model is open (a disk: boundary collar). Plain timed driver, JSON output.
 //
-// Run: bench_fitting [--data DIR] [--json FILE] [--models a,b,...]
+// With --blended-holes, instead: one fit per model with the CLI defaults, without and with the
+// blended hole patches (Manifold_spline_fitting_options::blended_holes), the holes' outcomes side by side.
+//
+// Run: bench_fitting [--data DIR] [--json FILE] [--models a,b,...] [--blended-holes]
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Manifold_splines/Manifold_spline_fitting.h>
 #include <CGAL/Manifold_splines/Mesh_validation.h>
@@ -49,6 +52,11 @@ nlohmann::json run(const Mesh& input, const Eigen::MatrixXd& P, MS::Manifold_spl
       angle = std::max(angle, p->report().normal_deviation_max_deg);
     }
     j["hole_position_gap_max"] = gap;
+    const auto& last = fit->history.back();
+    j["blended_holes"] = last.blended_holes;
+    j["blend_failures"] = last.blend_failures;
+    j["hole_fold_triangles"] = last.hole_fold_triangles;
+    j["iteration_hole_normal_deviation_max_deg"] = last.hole_normal_deviation_max_deg;
     j["hole_normal_deviation_max_deg"] = angle;
     for(const auto& kv : fit->timings_s) j["timings_s"][kv.first] = kv.second;
   } catch(const std::exception& e) {
@@ -62,11 +70,17 @@ nlohmann::json run(const Mesh& input, const Eigen::MatrixXd& P, MS::Manifold_spl
 int main(int argc, char** argv)
 {
   std::string data = MS_BENCH_DATA_DIR_DEFAULT, json;
+  bool blended = false;
+  for(int i = 1; i < argc; ++i) blended = blended || std::string(argv[i]) == "--blended-holes";
   std::vector<std::string> models = {"closed_g0/c3d_horse.off", "closed_g1/c3d_rocker-arm.off", "closed_g2/cgal_femur.off",
                                      "closed_g3plus/cgal_refined_elephant.off", "closed_g0/c3d_igea.off",
                                      "open/igl_camelhead.off"};
   for(int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
+    if(a == "--blended-holes") {
+      --i;
+      continue;
+    }
     if(a == "--data") data = argv[i + 1];
     else if(a == "--json") json = argv[i + 1];
     else if(a == "--models") {
@@ -91,6 +105,17 @@ int main(int argc, char** argv)
     nlohmann::json model;
     model["vertices"] = num_vertices(input);
     model["faces"] = num_faces(input);
+    if(blended) {
+      for(bool on : {false, true}) {
+        MS::Manifold_spline_fitting_options o; // the CLI defaults
+        o.blended_holes = on;
+        nlohmann::json j = run(input, P, o);
+        std::cerr << m << (on ? " blended: " : " constrained: ") << j.dump() << "\n";
+        model[on ? "blended" : "constrained"] = j;
+      }
+      out["models"][m] = model;
+      continue;
+    }
     for(std::size_t faces : {1000, 1500, 2000, 2600}) {
       MS::Manifold_spline_fitting_options o;
       o.domain_faces = faces;

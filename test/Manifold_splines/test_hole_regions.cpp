@@ -166,3 +166,80 @@ TEST(GeneratedConeChart, ZeroOfAOneFormUnfoldsToTheDisk)
     EXPECT_LT(spread, 1e-9);
   }
 }
+
+// the chart developed on the whole region around the cone vertex (a polycube corner, a simple
+// zero): exact on every ring of the cone, the inner ones included
+TEST(GeneratedConeChart, AroundTheConeVertex)
+{
+  for(double alpha : {1.5 * CGAL_PI, 2.5 * CGAL_PI, 4 * CGAL_PI}) {
+    const int sectors = int(std::lround(12 * alpha / CGAL_PI));
+    const Cone_mesh c = make_cone(alpha, sectors, 6);
+    std::vector<Face> region(c.tm.faces().begin(), c.tm.faces().end());
+    const std::vector<Face> inner = faces_near_centre(c, 2);
+    const auto centre = *c.tm.vertices().begin();
+    CGAL::Manifold_splines::Cone_chart<Mesh> chart(c.tm, region, inner, centre, unrolled_edge_vector(c));
+    const auto& r = chart.report();
+    EXPECT_NEAR(r.cone_angle, alpha, 1e-9);
+    EXPECT_EQ(r.developed_faces, region.size());
+    EXPECT_EQ(r.inner_vertices, 0u);
+    EXPECT_EQ(r.inverted_faces, 0u);
+    EXPECT_LT(std::abs(chart.vertex_coordinate(centre)), 1e-12);
+    for(int k = 1; k <= 6; ++k)
+      for(auto v : c.ring_vertices[std::size_t(k)])
+        EXPECT_NEAR(std::abs(chart.vertex_coordinate(v)), std::pow(k / 6., 2 * CGAL_PI / alpha), 1e-9);
+  }
+}
+
+// the chart developed on the inner region but for a core around the singular point: the centre is
+// the point the core's boundary winds around (m+1) times, far from it; single-valued, embedded
+TEST(GeneratedConeChart, AroundACore)
+{
+  for(int m : {1, 2}) {
+    const Cone_mesh c = make_cone(2 * CGAL_PI, 36, 8);
+    std::vector<Face> region(c.tm.faces().begin(), c.tm.faces().end());
+    const std::vector<Face> inner = faces_near_centre(c, 3), core = faces_near_centre(c, 1);
+    auto omega = [&](Mesh::Halfedge_index h) {
+      auto p = [&](Mesh::Vertex_index v) { return Complex(c.tm.point(v).x(), c.tm.point(v).y()); };
+      return std::pow(p(c.tm.target(h)), m + 1) - std::pow(p(c.tm.source(h)), m + 1);
+    };
+    CGAL::Manifold_splines::Cone_chart<Mesh> chart(c.tm, region, inner, core, omega);
+    const auto& r = chart.report();
+    std::printf("[ measure ] core of %zu faces, zero of multiplicity %d: angle %.9f pi, consistency %.2e, inverted %zu\n",
+                core.size(), m, r.cone_angle / CGAL_PI, r.consistency_max, r.inverted_faces);
+    EXPECT_NEAR(r.cone_angle, 2 * CGAL_PI * (m + 1), 1e-9);
+    EXPECT_EQ(r.developed_faces, region.size() - core.size());
+    EXPECT_LT(r.consistency_max, 1e-9);
+    EXPECT_EQ(r.inverted_faces, 0u);
+    EXPECT_LT(chart.inner_radius(), chart.outer_radius());
+  }
+}
+
+// a pole: the ring's metric is d(log z), periodic around the hole; the chart is exponential and
+// takes the inner region to the centre
+TEST(GeneratedConeChart, PoleGivesAnExponentialChart)
+{
+  const Cone_mesh c = make_cone(2 * CGAL_PI, 36, 8);
+  std::vector<Face> region(c.tm.faces().begin(), c.tm.faces().end());
+  const std::vector<Face> inner = faces_near_centre(c, 2);
+  // log z with the angle of the unrolled corners (continuous in every face)
+  auto log_edge = [&](Mesh::Halfedge_index h) {
+    const auto& z = c.unrolled.at(c.tm.face(h));
+    auto g = c.tm.halfedge(c.tm.face(h));
+    int k = 0;
+    while(g != h) {
+      g = c.tm.next(g);
+      ++k;
+    }
+    const Complex a = z[std::size_t(k)], b = z[std::size_t((k + 1) % 3)];
+    return std::log(b / a);
+  };
+  CGAL::Manifold_splines::Cone_chart<Mesh> chart(c.tm, region, inner, log_edge);
+  const auto& r = chart.report();
+  EXPECT_TRUE(r.exponential);
+  EXPECT_NEAR(r.cone_angle, 0, 1e-9);
+  EXPECT_LT(r.consistency_max, 1e-9);
+  EXPECT_EQ(r.inverted_faces, 0u);
+  // exp of log z is z up to a constant: rings on circles |ζ| = k / 8
+  for(int k = 3; k <= 8; ++k)
+    for(auto v : c.ring_vertices[std::size_t(k)]) EXPECT_NEAR(std::abs(chart.vertex_coordinate(v)), k / 8., 1e-9);
+}

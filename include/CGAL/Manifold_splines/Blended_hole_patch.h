@@ -217,20 +217,25 @@ public:
   typedef std::array<double, 3> Barycentric_coordinates;
 
   /// Builds the patch of the hole `hole_faces` (a disk of faces where `spline` is not used) of
-  /// `spline`, whose control points are fitted. The blend ring is made of faces `usable(f)` accepts
-  /// (faces where the spline is used, not claimed by another hole). `data` and `values`: the data
+  /// `spline`, whose control points are fitted, around the singular vertex `cone_vertex` (the
+  /// chart develops the whole region; `Mesh::null_vertex()` if the singular point is not one
+  /// vertex) or the singular faces `core_faces` (the chart develops the others; empty: the whole hole). The blend ring is made of faces `usable(f)` accepts (faces where the spline is
+  /// used, not claimed by another hole); `edge_vector(h)` gives the flat metric of the spline's
+  /// charts on every halfedge of the region but the core (the atlas' 1-form, see `Cone_chart`). `data` and `values`: the data
   /// points (parameters and values, one row each); those on the region's faces are fitted (their
   /// parameters moved by `Blended_hole_options::parameter_corrections`, restored on failure).
   /// \throws Numerical_failure if no ring gives a cone chart with a wide enough annulus, or the result
   /// misses `options.accuracy` (when positive) or folds (the caller then falls back to a `Hole_patch`)
   Blended_hole_patch(const Spline& spline, const std::vector<Face_index>& hole_faces,
+                     const std::vector<Face_index>& core_faces, typename Mesh::Vertex_index cone_vertex,
                      const std::function<bool(Face_index)>& usable,
+                     const std::function<std::complex<double>(Halfedge_index)>& edge_vector,
                      std::vector<Surface_parameter<Face_index>>& data, const Eigen::MatrixXd& values,
                      const Blended_hole_options& options = Blended_hole_options())
       : spline_(spline), options_(options)
   {
     report_.hole_faces = hole_faces.size();
-    build_chart(hole_faces, usable);
+    build_chart(hole_faces, core_faces, cone_vertex, usable, edge_vector);
     fit_local_surface(data, values);
     measure();
     auto restore = [&] {
@@ -304,19 +309,11 @@ private:
   [[noreturn]] static void fail(const std::string& why) { throw Numerical_failure("Blended_hole_patch: " + why); }
 
   // the region grows ring by ring (faces sharing a vertex with it) until the annulus is wide enough
-  void build_chart(const std::vector<Face_index>& hole_faces, const std::function<bool(Face_index)>& usable)
+  void build_chart(const std::vector<Face_index>& hole_faces, const std::vector<Face_index>& core_faces,
+                   typename Mesh::Vertex_index cone_vertex, const std::function<bool(Face_index)>& usable,
+                   const std::function<std::complex<double>(Halfedge_index)>& edge_vector)
   {
     const Mesh& tm = spline_.mesh();
-    const auto& atlas = spline_.atlas();
-    const auto xy = atlas.traits().compute_coordinates_2_object();
-    auto edge_vector = [&](Halfedge_index h) {
-      const Face_index f = face(h, tm);
-      const auto p = atlas.chart_points(atlas.preferred_chart(f), f);
-      int k = 0;
-      for(Halfedge_index g = halfedge(f, tm); g != h; g = next(g, tm)) ++k;
-      const auto a = xy(p[std::size_t(k)]), b = xy(p[std::size_t((k + 1) % 3)]);
-      return std::complex<double>(double(b[0]) - double(a[0]), double(b[1]) - double(a[1]));
-    };
     std::set<Face_index> region(hole_faces.begin(), hole_faces.end());
     std::string last;
     double best_ratio = 1.05; // thinner annuli are refused
@@ -333,8 +330,19 @@ private:
       blocked = !fill_pockets(region, usable) || blocked;
       if(ring < options_.rings) continue;
       try {
-        auto chart = std::make_unique<Cone_chart<Mesh>>(tm, std::vector<Face_index>(region.begin(), region.end()),
-                                                          enclosed(region, hole_faces), edge_vector);
+        const std::vector<Face_index> all(region.begin(), region.end()), inner = enclosed(region, hole_faces);
+        std::unique_ptr<Cone_chart<Mesh>> chart;
+        // the metric on the whole region around a single cone vertex, else but for the core, else on
+        // the ring only
+        if(cone_vertex != Mesh::null_vertex()) try {
+            chart = std::make_unique<Cone_chart<Mesh>>(tm, all, inner, cone_vertex, edge_vector);
+          } catch(const Numerical_failure&) {
+          }
+        if(!chart && !core_faces.empty()) try {
+            chart = std::make_unique<Cone_chart<Mesh>>(tm, all, inner, core_faces, edge_vector);
+          } catch(const Numerical_failure&) {
+          }
+        if(!chart) chart = std::make_unique<Cone_chart<Mesh>>(tm, all, inner, edge_vector);
         internal::Radial_envelope r1, r2;
         internal::Radial_map radial;
         internal::Disk_recentring recentre;

@@ -14,6 +14,7 @@
 
 #include <Eigen/SparseLU>
 
+#include <CGAL/boost/graph/properties.h>
 #include <boost/graph/graph_traits.hpp>
 #include <CGAL/boost/graph/iterator.h>
 
@@ -39,7 +40,8 @@ struct Cone_chart_report
   double cone_angle = 0;
   bool exponential = false;              ///< \f$\zeta = \exp(\kappa (z - c))\f$ instead of \f$(z - c)^{2\pi/\alpha}\f$
   std::size_t faces = 0, ring_faces = 0; ///< faces of the region, of them outside the inner region
-  std::size_t inner_vertices = 0;        ///< vertices placed by the harmonic extension (not on a ring face)
+  std::size_t developed_faces = 0;       ///< faces where the metric is used (the analytic chart)
+  std::size_t inner_vertices = 0;        ///< vertices placed by the harmonic extension (not on a developed face)
   bool untangled = false;                ///< the harmonic extension folded and was untangled
   /// largest difference of \f$\zeta\f$ at a vertex between two ring faces, relative to the chart's radius
   double consistency_max = 0;
@@ -92,7 +94,15 @@ public:
   template <class EdgeVector>
   Cone_chart(const TriangleMesh& tm, const std::vector<face_descriptor>& region, const std::vector<face_descriptor>& inner,
              const EdgeVector& edge_vector)
-      : tm_(tm)
+      : Cone_chart(tm, region, inner, inner, edge_vector)
+  {}
+  /// the same, with the metric used on every face of the region: the singular point is the vertex
+  /// `cone_vertex` (a zero of a 1-form at a single vertex, a polycube corner), the centre \f$c\f$ its
+  /// developed position and \f$\alpha\f$ the angle sum there
+  template <class EdgeVector>
+  Cone_chart(const TriangleMesh& tm, const std::vector<face_descriptor>& region, const std::vector<face_descriptor>& inner,
+             vertex_descriptor cone_vertex, const EdgeVector& edge_vector)
+      : tm_(tm), cone_vertex_(cone_vertex), has_cone_vertex_(true)
   {
     for(face_descriptor f : region) role_[f] = Ring;
     for(face_descriptor f : inner) {
@@ -101,12 +111,49 @@ public:
     }
     report_.faces = region.size();
     report_.ring_faces = region.size() - inner.size();
+    developed_faces_ = region.size();
     check_topology(region, inner);
+    for(halfedge_descriptor h : halfedges_around_target(halfedge(cone_vertex, tm_), tm_))
+      if(!is_developed(face(h, tm_))) fail("a face around the cone vertex is not an inner face");
+    develop(edge_vector);
+    report_.cone_angle = 0;
+    for(halfedge_descriptor h : halfedges_around_target(halfedge(cone_vertex, tm_), tm_)) {
+      const halfedge_descriptor g = next(h, tm_); // from the cone vertex
+      report_.cone_angle += std::abs(std::arg(edge_vector(g) / -edge_vector(h)));
+    }
+    choose_map();
+    lift_and_check();
+    extend_inside({});
+    normalize_and_check();
+  }
+  /// the same, with the metric used on the inner faces too except on `core` (a disk of inner faces
+  /// around the singular point: the faces of a zero, or flipped faces), where \f$\zeta\f$ is the
+  /// harmonic extension
+  template <class EdgeVector>
+  Cone_chart(const TriangleMesh& tm, const std::vector<face_descriptor>& region, const std::vector<face_descriptor>& inner,
+             const std::vector<face_descriptor>& core, const EdgeVector& edge_vector)
+      : tm_(tm)
+  {
+    for(face_descriptor f : region) role_[f] = Ring;
+    for(face_descriptor f : inner) {
+      if(!role_.count(f)) fail("an inner face is not in the region");
+      role_[f] = Inner;
+    }
+    for(face_descriptor f : core) {
+      auto it = role_.find(f);
+      if(it == role_.end() || it->second == Ring) fail("a core face is not an inner face");
+      it->second = Core;
+    }
+    report_.faces = region.size();
+    report_.ring_faces = region.size() - inner.size();
+    developed_faces_ = region.size() - core.size();
+    check_topology(region, inner);
+    if(euler(core) != 1) fail("the core is not a disk (Euler characteristic " + std::to_string(euler(core)) + ")");
     develop(edge_vector);
     report_.cone_angle = measure_cone_angle(edge_vector);
     choose_map();
     lift_and_check();
-    extend_inside(inner);
+    extend_inside(core);
     normalize_and_check();
   }
 
@@ -117,7 +164,7 @@ public:
   bool is_inner(face_descriptor f) const
   {
     auto it = role_.find(f);
-    return it != role_.end() && it->second == Inner;
+    return it != role_.end() && it->second != Ring;
   }
   /// \f$\zeta\f$ of a vertex of the region
   Complex vertex_coordinate(vertex_descriptor v) const { return zeta_.at(v); }
@@ -155,7 +202,7 @@ public:
     std::vector<Complex> out;
     std::map<vertex_descriptor, int> seen;
     for(const auto& p : role_)
-      if(p.second == Inner)
+      if(p.second != Ring)
         for(vertex_descriptor v : corners(p.first))
           if(seen.emplace(v, 0).second) out.push_back(zeta_.at(v));
     return out;
@@ -168,11 +215,12 @@ public:
   double outer_radius() const { return outer_radius_; }
 
 private:
-  enum Role { Ring, Inner };
+  enum Role { Ring, Inner, Core }; // developed with b < 1 possible, developed with b = 1, not developed
   struct Ring_face
   {
     std::array<Complex, 3> z;  // developed corners
-    double angle0 = 0;         // lifted arg(z[0] - c)
+    double angle0 = 0;         // lifted arg(z[ref] - c)
+    int ref = 0;               // a corner that is not the centre
   };
   struct Edge_correction
   {
@@ -193,10 +241,10 @@ private:
     const halfedge_descriptor h = halfedge(f, tm_);
     return {{h, next(h, tm_), next(next(h, tm_), tm_)}};
   }
-  bool is_ring(face_descriptor f) const
+  bool is_developed(face_descriptor f) const
   {
     auto it = role_.find(f);
-    return it != role_.end() && it->second == Ring;
+    return it != role_.end() && it->second != Core;
   }
   bool in_region(face_descriptor f) const { return f != GT::null_face() && role_.count(f) > 0; }
 
@@ -253,7 +301,7 @@ private:
   {
     face_descriptor root = GT::null_face();
     for(const auto& p : role_)
-      if(p.second == Ring) {
+      if(p.second != Core) {
         root = p.first;
         break;
       }
@@ -269,13 +317,14 @@ private:
       const auto sf = sides(f);
       for(int k = 0; k < 3; ++k) {
         const face_descriptor g = face(opposite(sf[std::size_t(k)], tm_), tm_);
-        if(g == GT::null_face() || !is_ring(g) || ring_.count(g)) continue;
+        if(g == GT::null_face() || !is_developed(g) || ring_.count(g)) continue;
         place(g, sf[std::size_t(k)], ring_.at(f), k, ev);
         parent_[g] = f;
         order_.push_back(g);
       }
     }
-    if(order_.size() != report_.ring_faces) fail("the ring is not connected across edges");
+    report_.developed_faces = developed_faces_;
+    if(order_.size() != developed_faces_) fail("the faces around the core are not connected across edges");
     // scale of the development, for relative tolerances
     double ext = 0;
     for(const auto& p : ring_)
@@ -290,13 +339,13 @@ private:
     double alpha = 0;
     std::size_t visits = 0;
     for(const auto& p : role_) {
-      if(p.second != Inner) continue;
+      if(p.second != Core) continue;
       for(halfedge_descriptor h : sides(p.first)) {
-        if(!is_ring(face(opposite(h, tm_), tm_))) continue;
+        if(!is_developed(face(opposite(h, tm_), tm_))) continue;
         // rotate around target(h) through the ring faces, from the one across h
         double theta = 0;
         halfedge_descriptor g = opposite(h, tm_); // source(g) = target(h)
-        for(int guard = 0; is_ring(face(g, tm_)); ++guard) {
+        for(int guard = 0; is_developed(face(g, tm_)); ++guard) {
           if(guard > 1000) fail("vertex star too large");
           const halfedge_descriptor pg = prev(g, tm_);
           theta += std::abs(std::arg(ev(g) / -ev(pg)));
@@ -355,7 +404,7 @@ private:
           ++n;
         }
     }
-    mean /= double(n);
+    mean /= double(n == 0 ? 1 : n);
     const double angle_tolerance = 0.05; // radians; metrics are exact up to the form's closedness
     if(std::abs(alpha) < angle_tolerance) {
       if(std::abs(b) < 1e-9 * extent_) fail("zero cone angle without a period");
@@ -366,19 +415,77 @@ private:
     }
     if(alpha < 0) fail("negative cone angle " + std::to_string(alpha));
     beta_ = 2 * CGAL_PI / alpha;
-    center_ = std::abs(a - 1.) > 1e-7 ? b / (1. - a) : mean;
-    if(std::abs(a - 1.) <= 1e-7 && std::abs(b) > 1e-7 * extent_) fail("a translation around a cone");
+    if(has_cone_vertex_) {
+      for(const auto& p : ring_) {
+        const auto c = corners(p.first);
+        for(int k = 0; k < 3; ++k)
+          if(c[std::size_t(k)] == cone_vertex_) center_ = p.second.z[std::size_t(k)];
+      }
+      return;
+    }
+    if(std::abs(a - 1.) > 1e-7) {
+      center_ = b / (1. - a);
+      return;
+    }
+    if(std::abs(b) > 1e-7 * extent_) fail("a translation around a cone");
+    center_ = central_point(int(std::lround(alpha / (2 * CGAL_PI))), mean);
+  }
+  // with a trivial rotation the centre is free: the point around which the developed inner
+  // boundary winds `w` times, farthest from it (`fallback`, the boundary's mean, and a grid)
+  Complex central_point(int w, Complex fallback) const
+  {
+    std::vector<std::pair<Complex, Complex>> edges; // developed inner boundary edges, oriented with the core
+    double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+    for(const auto& p : role_) {
+      if(p.second == Ring || is_developed(p.first)) continue;
+      for(halfedge_descriptor h : sides(p.first)) {
+        const face_descriptor g = face(opposite(h, tm_), tm_);
+        if(!ring_.count(g)) continue;
+        const auto cg = corners(g);
+        const Ring_face& r = ring_.at(g);
+        Complex zs = 0, zt = 0;
+        for(int k = 0; k < 3; ++k) {
+          if(cg[std::size_t(k)] == source(h, tm_)) zs = r.z[std::size_t(k)];
+          if(cg[std::size_t(k)] == target(h, tm_)) zt = r.z[std::size_t(k)];
+        }
+        edges.emplace_back(zs, zt);
+        for(const Complex& z : {zs, zt}) {
+          x0 = (std::min)(x0, z.real());
+          x1 = (std::max)(x1, z.real());
+          y0 = (std::min)(y0, z.imag());
+          y1 = (std::max)(y1, z.imag());
+        }
+      }
+    }
+    Complex best = fallback;
+    double best_clearance = -1;
+    const int n = 24;
+    for(int i = -1; i <= n; ++i)
+      for(int j = 0; j <= n; ++j) {
+        if(i < 0 && j > 0) continue;
+        const Complex c = i < 0 ? fallback : Complex(x0 + (x1 - x0) * i / n, y0 + (y1 - y0) * j / n); // the mean first
+        double turn = 0, clearance = 1e300;
+        for(const auto& e : edges) {
+          turn += std::arg((e.second - c) / (e.first - c));
+          clearance = (std::min)(clearance, std::abs(e.first - c));
+        }
+        if(std::lround(turn / (2 * CGAL_PI)) == w && clearance > best_clearance) {
+          best_clearance = clearance;
+          best = c;
+        }
+      }
+    return best;
   }
   bool on_inner_boundary(vertex_descriptor v) const
   {
-    bool ring = false, inner = false;
+    bool developed = false, core = false;
     for(halfedge_descriptor h : halfedges_around_target(halfedge(v, tm_), tm_)) {
       const face_descriptor f = face(h, tm_);
-      if(f == GT::null_face()) continue;
-      ring = ring || is_ring(f);
-      inner = inner || is_inner(f);
+      if(f == GT::null_face() || !role_.count(f)) continue;
+      developed = developed || is_developed(f);
+      core = core || !is_developed(f);
     }
-    return ring && inner;
+    return developed && core;
   }
 
   // ζ (before scaling) at barycentric b of a ring face
@@ -386,7 +493,7 @@ private:
   {
     const Complex z = b[0] * r.z[0] + b[1] * r.z[1] + b[2] * r.z[2];
     if(report_.exponential) return std::exp(kappa_ * (z - center_));
-    const Complex d = z - center_, d0 = r.z[0] - center_;
+    const Complex d = z - center_, d0 = r.z[std::size_t(r.ref)] - center_;
     const double angle = r.angle0 + std::arg(d / d0);
     return std::pow(std::abs(d), beta_) * std::polar(1., beta_ * angle);
   }
@@ -397,23 +504,30 @@ private:
     if(!report_.exponential) {
       for(face_descriptor f : order_) {
         Ring_face& r = ring_.at(f);
-        for(const Complex& z : r.z)
-          if(std::abs(z - center_) < 1e-9 * extent_) fail("the cone's centre lies on the ring");
+        const auto cf = corners(f);
+        for(int k = 0; k < 3; ++k)
+          if(std::abs(r.z[std::size_t(k)] - center_) < 1e-9 * extent_ && !(has_cone_vertex_ && cf[std::size_t(k)] == cone_vertex_))
+            fail("the cone's centre lies on a face");
+        // the reference corner of the angle: one that is not the centre
+        r.ref = 0;
+        while(has_cone_vertex_ && cf[std::size_t(r.ref)] == cone_vertex_) ++r.ref;
         auto p = parent_.find(f);
         if(p == parent_.end()) {
-          r.angle0 = std::arg(r.z[0] - center_);
+          r.angle0 = std::arg(r.z[std::size_t(r.ref)] - center_);
           continue;
         }
-        // through a vertex the two faces share, one face at a time
+        // through a vertex the two faces share (not the centre), one face at a time
         const Ring_face& q = ring_.at(p->second);
-        const auto cq = corners(p->second), cr = corners(f);
-        int i = 0, j = -1;
-        for(; i < 3 && j < 0; ++i)
+        const auto cq = corners(p->second);
+        int i = -1, j = -1;
+        for(int a = 0; a < 3 && j < 0; ++a)
           for(int k = 0; k < 3; ++k)
-            if(cq[std::size_t(i)] == cr[std::size_t(k)]) j = k;
-        --i;
-        const double at_shared = q.angle0 + std::arg((q.z[std::size_t(i)] - center_) / (q.z[0] - center_));
-        r.angle0 = at_shared + std::arg((r.z[0] - center_) / (r.z[std::size_t(j)] - center_));
+            if(cq[std::size_t(a)] == cf[std::size_t(k)] && !(has_cone_vertex_ && cf[std::size_t(k)] == cone_vertex_)) {
+              i = a;
+              j = k;
+            }
+        const double at_shared = q.angle0 + std::arg((q.z[std::size_t(i)] - center_) / (q.z[std::size_t(q.ref)] - center_));
+        r.angle0 = at_shared + std::arg((r.z[std::size_t(r.ref)] - center_) / (r.z[std::size_t(j)] - center_));
       }
     } else {
       // the sign of κ that takes the inner region to the centre
@@ -568,7 +682,7 @@ private:
         // side opposite corner k: halfedge from corner k+1 to corner k+2
         const halfedge_descriptor h = s[std::size_t((k + 1) % 3)];
         const face_descriptor g = face(opposite(h, tm_), tm_);
-        if(!is_ring(g)) continue;
+        if(!is_developed(g)) continue;
         Edge_correction& e = edge_corrections_[f][std::size_t(k)];
         e.used = true;
         e.ring_face = g;
@@ -600,7 +714,7 @@ private:
     outer_radius_ = std::numeric_limits<double>::infinity();
     for(const auto& p : role_) {
       const auto c = corners(p.first);
-      if(p.second == Inner)
+      if(p.second != Ring)
         for(vertex_descriptor v : c) inner_radius_ = (std::max)(inner_radius_, std::abs(zeta_.at(v)));
       const auto s = sides(p.first);
       for(int k = 0; k < 3; ++k) {
@@ -618,6 +732,9 @@ private:
 
   const TriangleMesh& tm_;
   std::map<face_descriptor, Role> role_;
+  std::size_t developed_faces_ = 0;
+  vertex_descriptor cone_vertex_{};
+  bool has_cone_vertex_ = false;
   std::map<face_descriptor, Ring_face> ring_;
   std::map<face_descriptor, face_descriptor> parent_;
   std::map<face_descriptor, std::array<Edge_correction, 3>> edge_corrections_;

@@ -583,12 +583,49 @@ void fit_round(Manifold_spline_fit<D>& fit, const Eigen::MatrixXd& P, const Mani
   fit.blend_of_face.assign(nf, -1);
   Blended_hole_options bo = o.blend;
   bo.accuracy = 0.5 * o.tolerance * fit.scale;
+  // the singular faces of every hole (its cone charts develop the 1-form on the others): the
+  // clusters' faces and the faces around their vertices
+  std::vector<char> singular(nf, 0);
+  for(const auto& cl : fit.form.clusters) {
+    for(Face_index f : cl.faces) singular[std::size_t(f)] = 1;
+    for(auto v : cl.vertices)
+      for(Face_index f : faces_around_target(halfedge(v, fit.domain), fit.domain))
+        if(f != Mesh::null_face()) singular[std::size_t(f)] = 1;
+  }
+  // and the faces where the form is not closed (the atlas requires it only outside the clusters)
+  for(Face_index f : faces(fit.domain)) {
+    std::complex<double> sum = 0;
+    double mx = 0;
+    for(auto h : halfedges_around_face(halfedge(f, fit.domain), fit.domain)) {
+      sum += fit.form(h);
+      mx = (std::max)(mx, std::abs(fit.form(h)));
+    }
+    if(!(std::abs(sum) <= 1e-9 * mx)) singular[std::size_t(f)] = 1;
+  }
+  auto edge_vector = [&](typename Mesh::Halfedge_index h) { return fit.form(h); };
   for(int c = 0; c < ncomp && o.blended_holes; ++c) {
     auto usable = [&](Face_index g) {
       return in_spline[std::size_t(g)] && !fit.is_ghost(g) && fit.blend_of_face[std::size_t(g)] < 0;
     };
+    std::vector<Face_index> core;
+    for(Face_index f : hole_faces[std::size_t(c)])
+      if(singular[std::size_t(f)]) core.push_back(f);
+    // a hole around one cluster of one vertex (a simple zero) is charted around that vertex
+    typename Mesh::Vertex_index cone_vertex = Mesh::null_vertex();
+    int clusters_in_hole = 0;
+    for(const auto& cl : fit.form.clusters) {
+      bool inside = false;
+      for(auto v : cl.vertices)
+        for(Face_index f : faces_around_target(halfedge(v, fit.domain), fit.domain))
+          inside = inside || (f != Mesh::null_face() && comp[std::size_t(f)] == c);
+      if(!inside) continue;
+      ++clusters_in_hole;
+      if(cl.vertices.size() == 1 && cl.faces.empty()) cone_vertex = cl.vertices.front();
+    }
+    if(clusters_in_hole != 1) cone_vertex = Mesh::null_vertex();
     try {
-      auto b = std::make_unique<typename Fit::Blend>(*fit.spline, hole_faces[std::size_t(c)], usable, fit.parameters, P, bo);
+      auto b = std::make_unique<typename Fit::Blend>(*fit.spline, hole_faces[std::size_t(c)], core, cone_vertex, usable, edge_vector,
+                                                     fit.parameters, P, bo);
       blend_of_comp[std::size_t(c)] = int(fit.blends.size());
       for(Face_index f : faces(fit.domain))
         if(b->covers(f)) fit.blend_of_face[std::size_t(f)] = int(fit.blends.size());
