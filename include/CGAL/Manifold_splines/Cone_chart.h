@@ -104,22 +104,14 @@ public:
              vertex_descriptor cone_vertex, const EdgeVector& edge_vector)
       : tm_(tm), cone_vertex_(cone_vertex), has_cone_vertex_(true)
   {
-    for(face_descriptor f : region) role_[f] = Ring;
-    for(face_descriptor f : inner) {
-      if(!role_.count(f)) fail("an inner face is not in the region");
-      role_[f] = Inner;
-    }
-    report_.faces = region.size();
-    report_.ring_faces = region.size() - inner.size();
-    developed_faces_ = region.size();
-    check_topology(region, inner);
+    set_roles(region, inner, {});
     for(halfedge_descriptor h : halfedges_around_target(halfedge(cone_vertex, tm_), tm_))
       if(!is_developed(face(h, tm_))) fail("a face around the cone vertex is not an inner face");
     develop(edge_vector);
     report_.cone_angle = 0;
     for(halfedge_descriptor h : halfedges_around_target(halfedge(cone_vertex, tm_), tm_)) {
       const halfedge_descriptor g = next(h, tm_); // from the cone vertex
-      report_.cone_angle += std::abs(std::arg(edge_vector(g) / -edge_vector(h)));
+      report_.cone_angle += corner_angle(g, edge_vector);
     }
     choose_map();
     lift_and_check();
@@ -134,20 +126,7 @@ public:
              const std::vector<face_descriptor>& core, const EdgeVector& edge_vector)
       : tm_(tm)
   {
-    for(face_descriptor f : region) role_[f] = Ring;
-    for(face_descriptor f : inner) {
-      if(!role_.count(f)) fail("an inner face is not in the region");
-      role_[f] = Inner;
-    }
-    for(face_descriptor f : core) {
-      auto it = role_.find(f);
-      if(it == role_.end() || it->second == Ring) fail("a core face is not an inner face");
-      it->second = Core;
-    }
-    report_.faces = region.size();
-    report_.ring_faces = region.size() - inner.size();
-    developed_faces_ = region.size() - core.size();
-    check_topology(region, inner);
+    set_roles(region, inner, core);
     if(euler(core) != 1) fail("the core is not a disk (Euler characteristic " + std::to_string(euler(core)) + ")");
     develop(edge_vector);
     report_.cone_angle = measure_cone_angle(edge_vector);
@@ -247,6 +226,31 @@ private:
     return it != role_.end() && it->second != Core;
   }
   bool in_region(face_descriptor f) const { return f != GT::null_face() && role_.count(f) > 0; }
+
+  void set_roles(const std::vector<face_descriptor>& region, const std::vector<face_descriptor>& inner,
+                 const std::vector<face_descriptor>& core)
+  {
+    for(face_descriptor f : region) role_[f] = Ring;
+    for(face_descriptor f : inner) {
+      if(!role_.count(f)) fail("an inner face is not in the region");
+      role_[f] = Inner;
+    }
+    for(face_descriptor f : core) {
+      auto it = role_.find(f);
+      if(it == role_.end() || it->second == Ring) fail("a core face is not an inner face");
+      it->second = Core;
+    }
+    report_.faces = region.size();
+    report_.ring_faces = region.size() - inner.size();
+    developed_faces_ = region.size() - core.size();
+    check_topology(region, inner);
+  }
+  // the angle of face(g) at source(g), in the flat metric
+  template <class EdgeVector>
+  double corner_angle(halfedge_descriptor g, const EdgeVector& ev) const
+  {
+    return std::abs(std::arg(ev(g) / -ev(prev(g, tm_))));
+  }
 
   // Euler characteristic of a face set (closed vertex/edge stars)
   long euler(const std::vector<face_descriptor>& fs) const
@@ -348,7 +352,7 @@ private:
         for(int guard = 0; is_developed(face(g, tm_)); ++guard) {
           if(guard > 1000) fail("vertex star too large");
           const halfedge_descriptor pg = prev(g, tm_);
-          theta += std::abs(std::arg(ev(g) / -ev(pg)));
+          theta += corner_angle(g, ev);
           g = opposite(pg, tm_);
         }
         alpha += theta - CGAL_PI;

@@ -586,21 +586,23 @@ void fit_round(Manifold_spline_fit<D>& fit, const Eigen::MatrixXd& P, const Mani
   // the singular faces of every hole (its cone charts develop the 1-form on the others): the
   // clusters' faces and the faces around their vertices
   std::vector<char> singular(nf, 0);
-  for(const auto& cl : fit.form.clusters) {
-    for(Face_index f : cl.faces) singular[std::size_t(f)] = 1;
-    for(auto v : cl.vertices)
-      for(Face_index f : faces_around_target(halfedge(v, fit.domain), fit.domain))
-        if(f != Mesh::null_face()) singular[std::size_t(f)] = 1;
-  }
-  // and the faces where the form is not closed (the atlas requires it only outside the clusters)
-  for(Face_index f : faces(fit.domain)) {
-    std::complex<double> sum = 0;
-    double mx = 0;
-    for(auto h : halfedges_around_face(halfedge(f, fit.domain), fit.domain)) {
-      sum += fit.form(h);
-      mx = (std::max)(mx, std::abs(fit.form(h)));
+  if(o.blended_holes) {
+    for(const auto& cl : fit.form.clusters) {
+      for(Face_index f : cl.faces) singular[std::size_t(f)] = 1;
+      for(auto v : cl.vertices)
+        for(Face_index f : faces_around_target(halfedge(v, fit.domain), fit.domain))
+          if(f != Mesh::null_face()) singular[std::size_t(f)] = 1;
     }
-    if(!(std::abs(sum) <= 1e-9 * mx)) singular[std::size_t(f)] = 1;
+    // and the faces where the form is not closed (the atlas requires it only outside the clusters)
+    for(Face_index f : faces(fit.domain)) {
+      std::complex<double> sum = 0;
+      double mx = 0;
+      for(auto h : halfedges_around_face(halfedge(f, fit.domain), fit.domain)) {
+        sum += fit.form(h);
+        mx = (std::max)(mx, std::abs(fit.form(h)));
+      }
+      if(!(std::abs(sum) <= 1e-9 * mx)) singular[std::size_t(f)] = 1;
+    }
   }
   auto edge_vector = [&](typename Mesh::Halfedge_index h) { return fit.form(h); };
   for(int c = 0; c < ncomp && o.blended_holes; ++c) {
