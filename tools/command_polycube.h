@@ -1,4 +1,4 @@
-// `manifold_splines polycube INPUT [--polycube P.off --landmarks FILE] [--labels FILE] [--compactness W]
+// `manifold_splines polycube INPUT [--polycube P.off --landmarks FILE] [--labels FILE] [--compactness W] [--rotated-frames N]
 // [--lattice N] [--output DIR] [--json FILE]`: the polycube map of a closed mesh (automatic, from given
 // labels, or through a given genus-0 polycube), with its bijectivity checks.
 #ifndef MANIFOLD_SPLINES_COMMAND_POLYCUBE_H
@@ -38,6 +38,7 @@ struct Polycube_options
   std::string polycube;
   std::string landmarks;
   double compactness = 1.0;
+  int rotated_frames = CGAL::Manifold_splines::Polycube_map_options().rotated_frames;
   int lattice = 16;
   bool no_fallback = false;
 };
@@ -211,6 +212,8 @@ inline nlohmann::json report_json(const MS::Polycube_map_report& r)
   j["labeling_repair_rounds"] = r.labeling_repair_rounds;
   j["labeling_compactness"] = r.labeling_compactness;
   j["labeling_attempts"] = r.labeling_attempts;
+  j["labeling_frame"] = r.labeling_frame;
+  j["axes"] = r.axes;
   j["labeling_energy"] = r.labeling_energy;
   j["untangled_charts"] = r.untangled_charts;
   j["sphere_flipped_faces"] = r.sphere_flipped_faces;
@@ -243,6 +246,7 @@ inline int run_polycube(const Polycube_options& o)
   MS::Polycube_map_options po;
   po.validate_input = false;  // done by read_triangle_mesh
   po.labeling.compactness = o.compactness;
+  po.rotated_frames = o.rotated_frames;
   po.lattice_resolution = o.lattice;
   po.bounding_box_fallback = !o.no_fallback;
   if(!o.labels.empty()) po.labels = MS::read_polycube_labels(o.labels, num_faces(tm));
@@ -310,6 +314,10 @@ inline void register_polycube_command(CLI::App& app, std::function<int()>& actio
                 "weight of short chart boundaries against normal fidelity: larger values give fewer polycube "
                 "faces and corners and more distortion (default 1)")
     ->check(finite_in(0, 1e6));
+  c->add_option("--rotated-frames", o->rotated_frames,
+                "when the labeling fails in the input's axes (genus > 0, or --no-fallback): try up to this many "
+                "rotated frames, the most axis-aligned first; P's axes are then the frame's (JSON 'axes')")
+    ->check(integer_in(0, 256));
   c->add_flag("--no-fallback", o->no_fallback,
               "genus 0: exit 2 when the automatic labeling fails instead of mapping through the bounding box");
   c->add_option("--lattice", o->lattice, "at most this many lattice units across the polycube (default 16)")

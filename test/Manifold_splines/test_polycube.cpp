@@ -10,6 +10,7 @@
 #include <CGAL/Manifold_splines/Polycube_map.h>
 #include <CGAL/Manifold_splines/Polycube_torus_route.h>
 #include <CGAL/Manifold_splines/internal/Foldover_free_untangling.h>
+#include <CGAL/Manifold_splines/internal/Polycube_frames.h>
 #include <CGAL/Polyhedron_3.h>
 #include <CGAL/Surface_mesh.h>
 
@@ -79,6 +80,24 @@ double distance_up_to_similarity(const Mesh& mesh, const CGAL::Polycube_map<Mesh
     for(int d = 0; d < 3; ++d)
       err = (std::max)(err, std::abs(pm.image(v)[d] - co[d] - lambda * (mesh.point(v)[d] - ci[d])));
   return lambda > 0 ? err / extent : 1e300;
+}
+
+// the fraction of the area whose label is the axis closest to its normal in the frame of P's axes
+template <class M>
+double label_agreement(const M& mesh, const CGAL::Polycube_map<M>& pm)
+{
+  const auto& R = pm.report().axes;
+  double agree = 0, total = 0;
+  for(auto f : faces(mesh)) {
+    std::vector<K::Point_3> p;
+    for(auto v : vertices_around_face(halfedge(f, mesh), mesh)) p.push_back(get(CGAL::vertex_point, mesh, v));
+    const K::Vector_3 n = CGAL::cross_product(p[1] - p[0], p[2] - p[0]);
+    const std::array<double, 3> rn = MS::internal::rotate(R, {n.x(), n.y(), n.z()});
+    const double area = std::sqrt(n.squared_length());
+    total += area;
+    if(area > 0 && MS::internal::closest_label(rn) == pm.label(f)) agree += area;
+  }
+  return agree / total;
 }
 
 struct Expected_shape
@@ -201,6 +220,28 @@ TEST(GeneratedLabeling, InvalidLabelingsFlagged)
     l[fan[fan.size() / 2]] = 0;
     const auto V = MS::check_polycube_labeling(MS::Polycube_label_graph(m, l));
     EXPECT_EQ(V.corners_missing_an_axis, std::vector<int>{v});
+  }
+  {  // the square ring's top face (an annulus, genus 0) and a band around its front bar, all +Z: a
+     // chart with a handle
+    const auto ring = ms_test::square_ring(3);
+    const auto r = indexed(ring);
+    std::vector<int> l = exact_labels(ring);
+    const MS::Polycube_label_graph exact(r, l);
+    EXPECT_EQ(exact.chart_genera(), std::vector<int>(std::size_t(exact.number_of_charts()), 0));
+    EXPECT_TRUE(MS::check_polycube_labeling(exact).empty());
+    for(int f = 0; f < r.nf; ++f) {
+      double x = 0, y = 0;
+      for(int k = 0; k < 3; ++k) {
+        x += r.point[r.face_vertex(f, k)][0] / 3;
+        y += r.point[r.face_vertex(f, k)][1] / 3;
+      }
+      if(x > 1.4 && x < 1.6 && y < 1 + 1e-9) l[f] = 4;
+    }
+    const MS::Polycube_label_graph G(r, l);
+    const auto V = MS::check_polycube_labeling(G);
+    ASSERT_EQ(V.charts_with_handles.size(), 1u);
+    EXPECT_EQ(G.chart_label(V.charts_with_handles[0]), 4);
+    EXPECT_EQ(G.chart_genera()[std::size_t(V.charts_with_handles[0])], 1);
   }
 }
 
@@ -727,16 +768,86 @@ TEST(GivenPolycube, BoundingBoxFallback)
   EXPECT_THROW(map_of(M, again, o), MS::Unsupported_configuration);
 }
 
+// The frame candidates: rotations, sorted by the L1 energy of the normals; for a box turned by an
+// arbitrary rotation the best of them brings it back close to its axes.
+TEST(GeneratedPolycubeMap, RotatedFrameCandidates)
+{
+  auto s = ms_test::box(2, 3, 4, 2);
+  ms_test::rotate(s, 0.7, {1., 2., 3.});
+  MS::internal::Indexed_mesh m = indexed(s);
+  const auto frames = MS::internal::polycube_frame_candidates(m, 12);
+  ASSERT_EQ(frames.size(), 12u);
+  std::vector<std::array<double, 3>> area_normals;
+  {
+    std::vector<std::array<double, 3>> n;
+    std::vector<double> a;
+    MS::internal::face_normals_and_areas(m, n, a);
+    for(int f = 0; f < m.nf; ++f) area_normals.push_back({n[f][0] * a[f], n[f][1] * a[f], n[f][2] * a[f]});
+  }
+  EXPECT_GT(MS::internal::axis_alignment_energy(area_normals, MS::internal::identity_rotation()), 1.3);
+  double previous = 0;
+  for(const auto& R : frames) {
+    for(int i = 0; i < 3; ++i)
+      for(int j = 0; j < 3; ++j) {
+        const double d = R[i][0] * R[j][0] + R[i][1] * R[j][1] + R[i][2] * R[j][2];
+        EXPECT_NEAR(d, i == j ? 1. : 0., 1e-12);
+      }
+    const double det = R[0][0] * (R[1][1] * R[2][2] - R[1][2] * R[2][1]) -
+                       R[0][1] * (R[1][0] * R[2][2] - R[1][2] * R[2][0]) +
+                       R[0][2] * (R[1][0] * R[2][1] - R[1][1] * R[2][0]);
+    EXPECT_NEAR(det, 1., 1e-12);
+    const double e = MS::internal::axis_alignment_energy(area_normals, R);
+    EXPECT_GE(e, previous);
+    previous = e;
+  }
+  EXPECT_LT(MS::internal::axis_alignment_energy(area_normals, frames.front()), 1.1);
+  // in that frame the box labels as a box
+  const auto r = MS::compute_polycube_labeling(MS::internal::rotated_mesh(m, frames.front()));
+  const MS::Polycube_label_graph G(m, r.labels);
+  EXPECT_TRUE(r.violations.empty()) << r.violations.summary();
+  EXPECT_EQ(G.number_of_charts(), 6);
+  EXPECT_EQ(G.corners().size(), 8u);
+}
+
+// Noisy rings of genus 1 and 2 turned by 45 degrees about x (no bounding-box fallback beyond genus
+// 0): half of their faces lie half-way between two axes, the input's axes give no valid labeling,
+// and a rotated frame maps them onto their polycubes; the report's axes are that frame.
+TEST(GeneratedPolycubeMap, TurnedRingsMapInARotatedFrame)
+{
+  const Expected_shape rings[] = {{"square ring", ms_test::square_ring(3), 1, 10, 24, 32, {{3, 8}, {5, 8}}},
+                                  {"double ring", ms_test::double_ring(2), 2, 14, 36, 50, {{3, 8}, {5, 16}}}};
+  for(const auto& e : rings) {
+    SCOPED_TRACE(e.name);
+    auto s = e.soup;
+    ms_test::rotate(s, 0.78539816339744831, {1., 0., 0.});
+    ms_test::perturb(s, 0.02, 3);
+    Mesh mesh;
+    const auto pm = map_of(s, mesh);
+    const auto& r = pm.report();
+    EXPECT_TRUE(r.bijective());
+    EXPECT_GT(r.labeling_frame, 0);
+    EXPECT_EQ(r.polycube_faces, e.faces);
+    EXPECT_EQ(r.polycube_edges, e.edges);
+    EXPECT_EQ(r.corners, e.corners);
+    EXPECT_EQ(r.flipped_triangles, 0);
+    // the labels are the axes closest to the normals in the reported frame
+    EXPECT_GT(label_agreement(mesh, pm), 0.99);
+  }
+}
+
 TEST(RealMeshPolycube, AutomaticRoute)
 {
   const char* files[] = {"closed_g1/cgal_pipe.off", "closed_g2/cgal_joint.off", "closed_g0/cgal_cactus.off", "closed_g0/spot.off", "closed_g0/npm_bunny_lowres.off",
                          "closed_g1/cgal_knot1.off", "closed_g1/c3d_rocker-arm.off", "closed_g2/cgal_eight.off",
-                         "closed_g3plus/igl_3holes.off", "closed_g3plus/igl_fertility.off"};
+                         "closed_g3plus/igl_3holes.off", "closed_g3plus/igl_fertility.off", "closed_g1/gc_bob_small.off",
+                         "closed_g2/cgal_double-torus.off"};
   // the meshes whose automatic labeling is valid today: their maps must be bijective
   const std::set<std::string> must_be_bijective = {"closed_g1/cgal_pipe.off", "closed_g2/cgal_joint.off",
                                                    "closed_g0/cgal_cactus.off", "closed_g0/spot.off",
                                                    "closed_g0/npm_bunny_lowres.off", "closed_g2/cgal_eight.off",
-                                                   "closed_g3plus/igl_3holes.off", "closed_g1/c3d_rocker-arm.off"};
+                                                   "closed_g3plus/igl_3holes.off", "closed_g1/c3d_rocker-arm.off",
+                                                   "closed_g1/cgal_knot1.off", "closed_g1/gc_bob_small.off",
+                                                   "closed_g2/cgal_double-torus.off"};
   int ran = 0;
   for(const char* rel : files) {
     const std::string path = ms_test::data_file(rel);
@@ -760,11 +871,15 @@ TEST(RealMeshPolycube, AutomaticRoute)
       EXPECT_EQ(negative, r.flipped_triangles) << rel;
       EXPECT_EQ(r.bijective(), r.flipped_triangles == 0 && r.gauss_bonnet_defect == 0 && r.failures.empty()) << rel;
       if(must_be_bijective.count(rel)) EXPECT_TRUE(r.bijective()) << rel;
-      // the compactness kept is the given one or one of its retry multiples
-      bool tried = r.route != "automatic" || r.labeling_compactness == o.labeling.compactness;
-      for(double f : o.compactness_retry_factors) tried = tried || r.labeling_compactness == f * o.labeling.compactness;
+      // the compactness kept is the given one or one of its retry multiples (twice it in a rotated frame)
+      bool tried = r.route != "automatic" || r.labeling_compactness == o.labeling.compactness ||
+                   (r.labeling_frame > 0 && r.labeling_compactness == 2 * o.labeling.compactness);
+      for(double f : o.compactness_retry_factors)
+        tried = tried || (r.labeling_frame == 0 && r.labeling_compactness == f * o.labeling.compactness);
       EXPECT_TRUE(tried && r.labeling_attempts >= 1 &&
-                  r.labeling_attempts <= int(o.compactness_retry_factors.size()) + 1) << rel;
+                  r.labeling_attempts <= int(o.compactness_retry_factors.size()) + 1 + 2 * o.rotated_frames) << rel;
+      // most of the area carries the label of its normal in P's frame
+      if(r.route == "automatic") EXPECT_GT(label_agreement(mesh, pm), 0.6) << rel;
       if(!r.bijective()) {  // the same map with the default option throws
         Mesh again;
         MS::read_triangle_mesh(path, again, MS::Mesh_reading_options());

@@ -79,6 +79,8 @@ struct Polycube_labeling_violations
   std::vector<int> opposite_edges;
   /// charts with fewer than four neighbouring charts
   std::vector<int> charts_with_few_neighbours;
+  /// charts that hold a handle (of genus above 0): a face of P is a planar polygon, possibly with holes
+  std::vector<int> charts_with_handles;
   /// corners whose charts do not use all three axes
   std::vector<int> corners_missing_an_axis;
   /// boundaries (index into the label graph's boundaries) that double back along their axis
@@ -95,7 +97,8 @@ struct Polycube_labeling_violations
 
   bool empty() const
   {
-    return opposite_edges.empty() && charts_with_few_neighbours.empty() && corners_missing_an_axis.empty() &&
+    return opposite_edges.empty() && charts_with_few_neighbours.empty() && charts_with_handles.empty() &&
+           corners_missing_an_axis.empty() &&
            turning_boundaries.empty() && corners_with_a_flat_sector.empty() && ear_faces.empty() &&
            gauss_bonnet_defect == 0;
   }
@@ -104,6 +107,7 @@ struct Polycube_labeling_violations
   {
     return std::to_string(opposite_edges.size()) + " edges between opposite labels, " +
            std::to_string(charts_with_few_neighbours.size()) + " charts with fewer than 4 neighbours, " +
+           std::to_string(charts_with_handles.size()) + " charts with a handle, " +
            std::to_string(corners_missing_an_axis.size()) + " corners missing an axis, " +
            std::to_string(turning_boundaries.size()) + " turning boundaries, " +
            std::to_string(corners_with_a_flat_sector.size()) + " corners with a flat sector, " +
@@ -339,6 +343,36 @@ public:
   const internal::Indexed_mesh& mesh() const { return *mesh_; }
   /// the boundary that holds halfedge `h` or its opposite, -1 if none
   int boundary_of_halfedge(int h) const { return boundary_of_[h]; }
+  /// the genus of every chart as a surface with boundary, (2 − χ − loops) / 2 from its Euler
+  /// characteristic V − E + F and the number of loops of its outline
+  std::vector<int> chart_genera() const
+  {
+    const internal::Indexed_mesh& m = *mesh_;
+    const int n = number_of_charts();
+    std::vector<int> chi(n, 0), loops(n, 0);
+    for(int c = 0; c < n; ++c) chi[c] = int(chart_faces_[c].size());
+    for(int e = 0; e < m.ne; ++e) {
+      const int f = m.face(2 * e), g = m.face(2 * e + 1);
+      if(f >= 0) --chi[face_chart_[f]];
+      if(g >= 0 && (f < 0 || face_chart_[g] != face_chart_[f])) --chi[face_chart_[g]];
+    }
+    for(int v = 0; v < m.nv; ++v) {
+      if(m.vertex_out[v] < 0) continue;
+      std::vector<int> s = vertex_sectors(v);
+      std::sort(s.begin(), s.end());
+      s.erase(std::unique(s.begin(), s.end()), s.end());
+      for(int c : s) ++chi[c];
+    }
+    std::vector<char> used(2 * m.ne, 0);
+    for(int h0 = 0; h0 < 2 * m.ne; ++h0) {
+      if(used[h0] || !is_boundary_halfedge(h0)) continue;
+      ++loops[face_chart_[m.face(h0)]];
+      for(int h = h0; !used[h]; h = next_boundary_halfedge(h)) used[h] = 1;
+    }
+    std::vector<int> genus(n);
+    for(int c = 0; c < n; ++c) genus[c] = (2 - chi[c] - loops[c]) / 2;
+    return genus;
+  }
 
 private:
   void build_charts()
@@ -505,7 +539,8 @@ inline void check_corner_angles(const Polycube_label_graph& G, Polycube_labeling
 
 /// \ingroup PkgManifoldSplinesPolycube
 /// Checks the rules every labeling of a polycube obeys: no edge between opposite labels, every chart
-/// with at least four neighbouring charts, every corner surrounded by charts of all three axes, and
+/// with at least four neighbouring charts and no handle (a face of P is a planar polygon, possibly
+/// with holes), every corner surrounded by charts of all three axes, and
 /// every boundary between charts of axes `a` and `b` monotone along the third axis (on the input
 /// geometry: it may not double back by more than `turning_tolerance` times its extent along that
 /// axis, since the deformation would fold it), and the corner angles that the boundaries' directions
@@ -520,8 +555,11 @@ inline Polycube_labeling_violations check_polycube_labeling(const Polycube_label
     const int f = m.face(2 * e), g = m.face(2 * e + 1);
     if(f >= 0 && g >= 0 && (L[f] ^ 1) == L[g]) out.opposite_edges.push_back(e);
   }
-  for(int c = 0; c < G.number_of_charts(); ++c)
+  const std::vector<int> genus = G.chart_genera();
+  for(int c = 0; c < G.number_of_charts(); ++c) {
     if(G.chart_neighbours(c).size() < 4) out.charts_with_few_neighbours.push_back(c);
+    if(genus[c] > 0) out.charts_with_handles.push_back(c);
+  }
   for(int v : G.corners()) {
     int axes = 0;
     for(int c : G.vertex_sectors(v)) axes |= 1 << polycube_label_axis(G.chart_label(c));

@@ -20,6 +20,7 @@
 #include <CGAL/Manifold_splines/internal/Exact_predicates_2.h>
 #include <CGAL/Manifold_splines/internal/Indexed_mesh.h>
 #include <CGAL/Manifold_splines/internal/Polycube_deformation.h>
+#include <CGAL/Manifold_splines/internal/Polycube_frames.h>
 #include <CGAL/Manifold_splines/internal/Polycube_sphere_route.h>
 
 #include <CGAL/Default.h>
@@ -62,6 +63,11 @@ struct Polycube_map_options
   /// again with the compactness multiplied by each factor in turn; the first bijective map is kept
   /// (empty: no retry)
   std::vector<double> compactness_retry_factors = {2., 4., 8., 0.5};
+  /// when the automatic route fails in the input's axes at every compactness, and the bounding-box
+  /// fallback does not apply (genus > 0, or the fallback is off), it runs in up to this many rotated
+  /// frames, at `labeling.compactness` and twice that, the most axis-aligned frame first (area-weighted
+  /// L1 norm of the normals); P's axes are then the frame's (`Polycube_map_report::axes`); 0: none
+  int rotated_frames = 12;
   /// when the automatic route fails on a genus-0 mesh at every compactness, map it through its
   /// bounding box instead (the sphere route with P = the box and 4 landmarks: the vertices farthest
   /// out towards four of its corners); the report's route is then `box`
@@ -117,6 +123,10 @@ struct Polycube_map_report
   int labeling_repair_rounds = 0;
   double labeling_compactness = 0;      ///< the compactness of the labeling kept (automatic route)
   int labeling_attempts = 0;            ///< runs of the automatic route (1 + retries)
+  /// 0: P's axes are the input's; i > 0: the i-th rotated frame of `Polycube_map_options::rotated_frames`
+  int labeling_frame = 0;
+  /// P's axes in the input's coordinates (rows); P's lattice coordinates are along them
+  std::array<std::array<double, 3>, 3> axes{{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}};
   int sphere_flipped_faces = 0;        ///< sphere route: faces of M and P inverted by their sphere maps
   int untangled_charts = 0;             ///< charts re-embedded because the first layout folded
   std::vector<double> labeling_energy;  ///< α-expansion energy history
@@ -215,33 +225,7 @@ public:
       finish(options, t0, t);
       return;
     }
-    std::vector<double> compactness{options.labeling.compactness};
-    if(options.labels.empty())
-      for(double f : options.compactness_retry_factors) compactness.push_back(f * options.labeling.compactness);
-    std::string first_failure;
-    int mapped = -1;  // the first attempt that gave a map, bijective or not
-    for(std::size_t i = 0; i < compactness.size(); ++i) {
-      try {
-        if(build(m, options, compactness[i], lap)) { mapped = -1; break; }
-        if(mapped < 0) mapped = int(i);
-        if(i + 1 == compactness.size() && mapped == int(i)) mapped = -1;  // the state is that map already
-      } catch(const Unsupported_configuration& e) {
-        if(first_failure.empty()) first_failure = e.what();
-        if(i + 1 == compactness.size() && mapped < 0) {
-          const std::string what = compactness.size() == 1 ? first_failure
-                                                           : first_failure + " (compactness " +
-                                                               std::to_string(compactness[0]) + "; " +
-                                                               std::to_string(compactness.size() - 1) +
-                                                               " other compactness values failed too)";
-          if(!options.bounding_box_fallback || !options.labels.empty() || m.nv - m.ne + m.nf != 2)
-            throw Unsupported_configuration(what);
-          map_through_bounding_box(tm, m, options, lap, what);
-          finish(options, t0, t);
-          return;
-        }
-      }
-    }
-    if(mapped >= 0) build(m, options, compactness[std::size_t(mapped)], lap);  // report the first map found
+    run_automatic_route(tm, m, options, lap);
     finish(options, t0, t);
   }
 
@@ -418,6 +402,85 @@ private:
     }
     report_.route = "box";
     report_.automatic_route_failure = why;
+  }
+
+  // What the attempts of the automatic route found so far.
+  struct Attempts
+  {
+    std::string first_failure;   // why the first attempt gave no polycube
+    int failed = 0;              // attempts that gave no polycube
+    int mapped_frame = -1;       // the first attempt that gave a map (not bijective): its frame
+    double mapped_compactness = 0;
+    bool last_is_mapped = false;  // the current state is that map
+  };
+
+  // The input's axes at each compactness, then rotated frames (unless the genus-0 fallback applies);
+  // the first bijective map is kept, else the first map found, else the fallback or the first failure.
+  template <class Lap>
+  void run_automatic_route(const TriangleMesh& tm, const internal::Indexed_mesh& m,
+                           const Polycube_map_options& options, Lap& lap)
+  {
+    const double c = options.labeling.compactness;
+    std::vector<double> compactness{c};
+    if(options.labels.empty())
+      for(double f : options.compactness_retry_factors) compactness.push_back(f * c);
+    Attempts a;
+    std::vector<internal::Rotation_3> frames{internal::identity_rotation()};
+    if(try_frame(m, options, frames, 0, compactness, lap, a)) return;
+    const bool fallback = options.bounding_box_fallback && options.labels.empty() && m.nv - m.ne + m.nf == 2;
+    if(options.labels.empty() && !fallback && options.rotated_frames > 0) {
+      const auto more = internal::polycube_frame_candidates(m, options.rotated_frames);
+      frames.insert(frames.end(), more.begin(), more.end());
+      for(int i = 1; i < int(frames.size()); ++i)
+        if(try_frame(m, options, frames, i, {c, 2 * c}, lap, a)) return;
+    }
+    if(a.mapped_frame >= 0) {  // report the first map found
+      if(!a.last_is_mapped) build_in_frame(m, options, frames, a.mapped_frame, a.mapped_compactness, lap);
+      return;
+    }
+    const std::string what = a.failed == 1 ? a.first_failure
+                                           : a.first_failure + " (compactness " + std::to_string(c) + "; " +
+                                               std::to_string(a.failed - 1) +
+                                               " other attempts, at other compactness values or in rotated "
+                                               "frames, failed too)";
+    if(!fallback) throw Unsupported_configuration(what);
+    map_through_bounding_box(tm, m, options, lap, what);
+  }
+
+  // The attempts in frame `i` at each compactness; true at the first bijective map.
+  template <class Lap>
+  bool try_frame(const internal::Indexed_mesh& m, const Polycube_map_options& options,
+                 const std::vector<internal::Rotation_3>& frames, int i, const std::vector<double>& compactness,
+                 Lap& lap, Attempts& a)
+  {
+    for(double c : compactness) {
+      a.last_is_mapped = false;
+      try {
+        if(build_in_frame(m, options, frames, i, c, lap)) return true;
+        if(a.mapped_frame < 0) {
+          a.mapped_frame = i;
+          a.mapped_compactness = c;
+          a.last_is_mapped = true;
+        }
+      } catch(const Unsupported_configuration& e) {
+        if(a.first_failure.empty()) a.first_failure = e.what();
+        ++a.failed;
+      }
+    }
+    return false;
+  }
+
+  // `build()` on M in frame `i` (0: the input's axes)
+  template <class Lap>
+  bool build_in_frame(const internal::Indexed_mesh& m, const Polycube_map_options& options,
+                      const std::vector<internal::Rotation_3>& frames, int i, double compactness, Lap& lap)
+  {
+    route_mesh_.reset();
+    if(i > 0) route_mesh_ = std::make_unique<internal::Indexed_mesh>(internal::rotated_mesh(m, frames[std::size_t(i)]));
+    const bool bijective = build(i > 0 ? *route_mesh_ : m, options, compactness, lap);
+    report_.labeling_frame = i;
+    report_.axes = frames[std::size_t(i)];
+    return bijective;
   }
 
   // One run of the route at the given compactness; false when the map is not bijective (the report
@@ -721,7 +784,9 @@ private:
   }
 
   std::shared_ptr<Index> index_;
-  std::unique_ptr<internal::Indexed_mesh> route_mesh_;  // M at its images on the given P (sphere route)
+  // M as the labeling and the deformation see it, if not at its input points: at its images on a given
+  // P, or in a rotated frame
+  std::unique_ptr<internal::Indexed_mesh> route_mesh_;
   std::vector<int> labels_;
   std::unique_ptr<Polycube_label_graph> graph_;
   std::unique_ptr<internal::Polycube_deformation> deformation_;
