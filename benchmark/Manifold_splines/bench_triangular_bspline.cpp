@@ -3,6 +3,8 @@
 //
 // Domain: a jittered regular triangulation with ~10,000 triangles; points: uniformly random
 // (triangle, barycentric) pairs in random order. items_per_second = points evaluated per second.
+// dms_deg3_P_inner / dms_deg3_P_band / dms_deg3_PD1_band: evaluate(triangle, barycentric) on the same
+// samples restricted to those inside / outside the inner regions Omega_I (same order).
 // Run: build/bin/bench_triangular_bspline --benchmark_format=json
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Manifold_splines/Triangular_bspline_2.h>
@@ -63,6 +65,7 @@ struct Fixture
   std::vector<Sample> samples;
   std::vector<std::pair<std::size_t, K::Point_2>> inner_points; // samples that lie in Omega_I
   std::vector<K::Point_2> points;
+  std::vector<Sample> inner_samples, band_samples; // samples in / outside Omega_I, same order
   double fraction_inner = 0;
 
   explicit Fixture(int degree)
@@ -80,7 +83,9 @@ struct Fixture
       double x = 0, y = 0;
       for(int m = 0; m < 3; ++m) { x += s.second[m] * V[t[m]].x(); y += s.second[m] * V[t[m]].y(); }
       points.emplace_back(x, y);
-      if(spline->in_inner_region(s.first, points.back())) inner_points.push_back({s.first, points.back()});
+      const bool inner = spline->in_inner_region(s.first, points.back());
+      if(inner) inner_points.push_back({s.first, points.back()});
+      (inner ? inner_samples : band_samples).push_back(s);
     }
     fraction_inner = double(inner_points.size()) / double(samples.size());
   }
@@ -105,6 +110,20 @@ void dms_combined(benchmark::State& state)
   state.SetItemsProcessed(state.iterations());
   state.counters["fraction_b_patch"] = f.fraction_inner;
   state.counters["triangles"] = double(f.T.size());
+}
+
+// evaluate(triangle, barycentric) restricted to the samples in (Inner) or outside (Band) the inner regions
+template <int Order, bool Inner>
+void dms_deg3_split(benchmark::State& state)
+{
+  Fixture& f = fixture(3);
+  const std::vector<Sample>& s = Inner ? f.inner_samples : f.band_samples;
+  std::size_t i = 0;
+  for(auto _ : state) {
+    const Sample& p = s[i++ % s.size()];
+    benchmark::DoNotOptimize(f.spline->evaluate(p.first, p.second, Order));
+  }
+  state.SetItemsProcessed(state.iterations());
 }
 
 void dms_deg3_P_bpatch(benchmark::State& state)
@@ -178,6 +197,9 @@ void bezier_deg3_P(benchmark::State& state)
 BENCHMARK_TEMPLATE(dms_combined, 2, 0)->Name("dms_deg2_P");
 BENCHMARK_TEMPLATE(dms_combined, 3, 0)->Name("dms_deg3_P");
 BENCHMARK_TEMPLATE(dms_combined, 3, 1)->Name("dms_deg3_PD1");
+BENCHMARK_TEMPLATE(dms_deg3_split, 0, true)->Name("dms_deg3_P_inner");
+BENCHMARK_TEMPLATE(dms_deg3_split, 0, false)->Name("dms_deg3_P_band");
+BENCHMARK_TEMPLATE(dms_deg3_split, 1, false)->Name("dms_deg3_PD1_band");
 BENCHMARK(dms_deg3_P_bpatch);
 BENCHMARK(dms_deg3_P_full);
 BENCHMARK(bezier_deg3_P);

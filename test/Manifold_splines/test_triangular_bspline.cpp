@@ -602,6 +602,88 @@ TEST(Basis, EvaluateMatchesExactSplineEverywhere)
   }
 }
 
+// evaluate() outside the inner regions splits the full recurrence (B-patch intermediates times
+// two-cloud simplex splines per edge, Triangular_bspline_2.h "fast evaluation"). Many random points
+// in the edge and vertex bands of every triangle: the value equals the exact spline, the jets equal
+// evaluate_full()'s (relative to the condition sum_k |c_k| |D N_k(x)|), evaluate(t, barycentric)
+// agrees, and after a write through control_point() (which drops the Bezier form) both paths
+// still agree with the full recurrence.
+TEST(Basis, BandEvaluationMatchesExactAndFullRecurrence)
+{
+  const Mesh<Point> mesh = make_grid(2, 0.15);
+  for(int n = 1; n <= 4; ++n) {
+    Spline s = grid_spline(n, mesh);
+    const ms_test::Exact_dms_basis ex = exact_of(s);
+    const std::vector<Value1> c = random_controls(s.number_of_basis_functions(), 315 + n);
+    s.set_control_points(c);
+    const double tol = n <= 3 ? 1e-12 : 1e-10;
+    std::mt19937 rng(316 + n);
+    double worst = 0, worst_jet = 0, worst_bary = 0;
+    int band_points = 0;
+    for(std::size_t t = 0; t < s.number_of_triangles(); ++t)
+      for(int i = 0; i < 8; ++i) {
+        const Point x = random_point_in(s, t, rng, i % 2 == 0 ? 0.01 : 0.03, i % 4 >= 2);
+        if(s.locate(x) != std::optional<std::size_t>(t) || s.in_inner_region(t, x))
+          continue;
+        ++band_points;
+        const Spline::Jet J = s.evaluate(x, 2);
+        const Spline::Jet R = s.evaluate_full(x, 2);
+        EXPECT_NEAR(J.value[0], R.value[0], tol) << "n=" << n << " triangle " << t << " x=" << x;
+        if(i == 0 || i == 2) { // against the exact spline (the slow part of the test), edge and vertex bands
+          const Qpoint qx = exact_point(x);
+          Q F(0);
+          for(std::size_t K = 0; K < s.number_of_triangles(); ++K) {
+            bool shares_vertex = false;
+            for(std::size_t v : s.triangles()[K])
+              for(std::size_t w : s.triangles()[t])
+                shares_vertex = shares_vertex || v == w;
+            if(!shares_vertex)
+              continue;
+            for(const Multi_index& beta : ms_test::Exact_dms_basis::multi_indices(n))
+              F += Q(c[s.basis_index(K, beta)][0]) * ex.basis(K, beta, qx);
+          }
+          worst = std::max(worst, std::abs(J.value[0] - CGAL::to_double(F)));
+          EXPECT_NEAR(J.value[0], CGAL::to_double(F), tol) << "n=" << n << " triangle " << t << " x=" << x;
+        }
+        std::vector<Spline::Basis_value> B;
+        s.basis_functions(x, B, 2);
+        double cond1 = 1, cond2 = 1;
+        for(const auto& bv : B) {
+          cond1 += std::abs(c[bv.index][0]) * (std::abs(bv.dx) + std::abs(bv.dy));
+          cond2 += std::abs(c[bv.index][0]) * (std::abs(bv.dxx) + std::abs(bv.dxy) + std::abs(bv.dyy));
+        }
+        const double e1 = std::max(std::abs(J.dx[0] - R.dx[0]), std::abs(J.dy[0] - R.dy[0])) / cond1;
+        const double e2 =
+          std::max({std::abs(J.dxx[0] - R.dxx[0]), std::abs(J.dxy[0] - R.dxy[0]), std::abs(J.dyy[0] - R.dyy[0])}) / cond2;
+        worst_jet = std::max({worst_jet, e1, e2});
+        EXPECT_LE(e1, 1e-12) << "n=" << n << " triangle " << t << " x=" << x;
+        EXPECT_LE(e2, 1e-12) << "n=" << n << " triangle " << t << " x=" << x;
+        const Spline::Jet J1 = s.evaluate(x, 1);
+        EXPECT_EQ(J1.value[0], J.value[0]);
+        EXPECT_EQ(J1.dxx[0], 0.0);
+        // the same point from (triangle, barycentric coordinates)
+        const Triangle& T = s.triangles()[t];
+        const Point &a = s.vertices()[T[0]], &b = s.vertices()[T[1]], &cc = s.vertices()[T[2]];
+        const double D = CGAL::to_double(CGAL::area(a, b, cc));
+        const double l0 = CGAL::to_double(CGAL::area(x, b, cc)) / D, l1 = CGAL::to_double(CGAL::area(a, x, cc)) / D;
+        const Spline::Jet Jb = s.evaluate(t, std::array<double, 3>{l0, l1, 1 - l0 - l1}, 1);
+        worst_bary = std::max(worst_bary, std::abs(Jb.value[0] - J.value[0]));
+        EXPECT_NEAR(Jb.value[0], J.value[0], 1e-10) << "n=" << n << " triangle " << t;
+      }
+    EXPECT_GE(band_points, int(s.number_of_triangles()) * 3);
+    measure(deg_str(n) + "band points: max |evaluate() - exact spline|", worst);
+    measure(deg_str(n) + "band points: max jet difference to evaluate_full (rel. to cond.)", worst_jet);
+    measure(deg_str(n) + "band points: max |evaluate(t, bary) - evaluate(x)|", worst_bary);
+    // control_point(): evaluate() falls back to the B-patch recurrence on Omega and stays exact
+    s.control_point(0, ms_test::Exact_dms_basis::multi_indices(n)[0])[0] += 0.5;
+    for(std::size_t t = 0; t < s.number_of_triangles(); ++t)
+      for(int i = 0; i < 2; ++i) {
+        const Point x = random_point_in(s, t, rng, i == 0 ? -1.0 : 0.01);
+        EXPECT_NEAR(s.evaluate(x).value[0], s.evaluate_full(x).value[0], tol) << "after control_point(), n=" << n;
+      }
+  }
+}
+
 // Degree-0 half-open indicators partition the domain: every point (also exactly on edges and at
 // vertices) lies in exactly one half-open triangle, and locate() returns that triangle.
 TEST(Basis, HalfOpenTrianglesPartitionAndLocate)

@@ -69,7 +69,7 @@ struct Hole_patch_report
   std::size_t independent_constraints = 0; ///< rows kept after the rank-revealing QR
   double constraint_residual_max = 0;   ///< max |C g - d| of the kept rows after the solve
   double kkt_residual = 0;              ///< relative residual of the KKT solve
-  double normal_constraint_max = 0;     ///< max |n . G_s|, |n . G_t| / |G_s| at the constraint samples
+  double normal_constraint_max = 0;     ///< max |n . G_s|, |n . G_t| / |G_s| at the constraint samples (derivatives from the basis of the constraint rows)
   double position_gap_max = 0;          ///< max |G - F| along the boundary, densely sampled
   double normal_deviation_max_deg = 0;  ///< max angle between the normals of G and F there
   double normal_deviation_at_constraints_max_deg = 0; ///< the same angle at the constraint samples
@@ -600,9 +600,16 @@ public:
           report_.normal_deviation_at_constraints_max_deg =
             (std::max)(report_.normal_deviation_at_constraints_max_deg, std::acos(c) * 180.0 / CGAL_PI);
         }
+        // The normal rows are measured with the basis they were assembled from (basis_functions(),
+        // the full recurrence) rather than with evaluate(): this is the residual of those rows after
+        // the solve. Next to the hole boundary the control points may cancel (sum_k |c_k| |D N_k| up
+        // to ~1e4 |G_s|) while the double-precision basis derivatives can carry a relative error of
+        // ~1e-13, so the exact G_s of the solved patch, which evaluate() approximates independently
+        // of that rounding, may miss the constraint by ~1e-10 |G_s| with the rows met to round-off.
+        const auto Gc = patch_->evaluate_full(bp.w, 1);
         report_.normal_constraint_max = (std::max)(
-          report_.normal_constraint_max, (std::max)(std::abs(n.dot(Eigen::Vector3d(Gj.dx.template head<3>()))) / Gj.dx.norm(),
-                                                    std::abs(n.dot(Eigen::Vector3d(Gj.dy.template head<3>()))) / Gj.dy.norm()));
+          report_.normal_constraint_max, (std::max)(std::abs(n.dot(Eigen::Vector3d(Gc.dx.template head<3>()))) / Gc.dx.norm(),
+                                                    std::abs(n.dot(Eigen::Vector3d(Gc.dy.template head<3>()))) / Gc.dy.norm()));
       }
     std::size_t checks = 0;
     for(Halfedge_index h : boundary_)

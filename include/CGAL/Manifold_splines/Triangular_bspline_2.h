@@ -9,6 +9,7 @@
 /// chart by chart.
 
 #include <CGAL/Manifold_splines/Exceptions.h>
+#include <CGAL/Manifold_splines/internal/Dms_fast_evaluation.h>
 #include <CGAL/Manifold_splines/internal/Dms_triangle_set.h>
 #include <CGAL/Manifold_splines/internal/Exact_predicates_2.h>
 #include <CGAL/Manifold_splines/internal/Multi_indices.h>
@@ -78,9 +79,12 @@ struct Knot_cloud_options
 /// \f$V^I_\beta\f$ collects the first \f$\beta_m + 1\f$ knots of the cloud of the m-th vertex of
 /// \f$I\f$ and \f$\Delta^I_\beta\f$ is the triangle of their last knots (the user manual).
 ///
-/// Evaluation uses the B-patch recurrence (a de Casteljau scheme with varying triangles) wherever
-/// the point lies in the inner region \f$\Omega_I = \bigcap_{|\beta| \le n} \Delta^I_\beta\f$ of its
-/// triangle, and the memoised simplex-spline recurrence elsewhere. Point location and the base case
+/// `evaluate()` uses the B-patch \f$b_I\f$ (in Bezier form, extracted once per triangle from the
+/// control points) wherever the point lies in the inner region
+/// \f$\Omega_I = \bigcap_{|\beta| \le n} \Delta^I_\beta\f$ of its triangle, and elsewhere the
+/// simplex-spline recurrence split into \f$b_I\f$ plus, per nearby edge, polynomials times simplex
+/// splines over the two knot clouds of the edge (precomputed per edge; see
+/// internal/Dms_fast_evaluation.h). `evaluate_full()` is the plain memoised recurrence (algorithm E1). Point location and the base case
 /// of the recurrence use exact predicates and a fixed half-open rule, so every point of the domain
 /// belongs to exactly one triangle. Arithmetic is done in a local frame per triangle, so the result
 /// is invariant under translations of the whole configuration to ~1e-12.
@@ -232,9 +236,18 @@ public:
         throw Manifold_splines::Invalid_input("Triangular_bspline_2::set_control_points: control point " +
                                               std::to_string(i) + " is not finite");
     cps_ = c;
+    fast_.set_control_points(dms_, cps_);
   }
   const std::vector<Value>& control_points() const { return cps_; }
-  Value& control_point(std::size_t triangle, const Multi_index& beta) { return cps_[basis_index(triangle, beta)]; }
+  /// Writable access to one control point. The Bezier form of the B-patches that `evaluate()` uses on
+  /// the inner regions is only rebuilt by `set_control_points()`; after this call `evaluate()`
+  /// runs the (slower, equal) B-patch recurrence there until the next `set_control_points()`.
+  Value& control_point(std::size_t triangle, const Multi_index& beta)
+  {
+    const std::size_t i = basis_index(triangle, beta);
+    fast_.invalidate();
+    return cps_[i];
+  }
 
   /// the blossom arguments \f$U^I_\beta = \{t_{i,0..\beta_0-1}, t_{j,0..\beta_1-1}, t_{k,0..\beta_2-1}\}\f$
   /// (n knots) of the control point \f$c_{I,\beta}\f$
@@ -302,9 +315,7 @@ public:
     check_order(derivative_order);
     const Point2d p = to_point2d(x, "query point");
     const std::size_t t = require_in_domain(p, "evaluate");
-    const Point2d xl = p - origin(t);
-    if(in_omega(t, xl)) return b_patch(t, xl, derivative_order);
-    return full(p, derivative_order);
+    return fast_.evaluate(dms_, cps_, t, p, derivative_order);
   }
 
   /// value and derivatives at the point of barycentric coordinates `barycentric` in `triangle`
@@ -314,15 +325,13 @@ public:
     check_order(derivative_order);
     check_triangle_index(triangle);
     check_barycentric(barycentric);
-    const Triangle& T = tris_[triangle];
-    const Point2d& o = origin(triangle);
-    Point2d xl{0, 0};
-    for(int m = 0; m < 3; ++m) {
-      xl.x += barycentric[m] * (verts_[T[m]].x - o.x);
-      xl.y += barycentric[m] * (verts_[T[m]].y - o.y);
-    }
-    if(in_omega(triangle, xl)) return b_patch(triangle, xl, derivative_order);
-    return full(Point2d{xl.x + o.x, xl.y + o.y}, derivative_order);
+    // normalised (they may sum to 1 +- 1e-12): the point is sum_m u_m v_m on both paths
+    const double sum = barycentric[0] + barycentric[1] + barycentric[2];
+    double u[3] = {barycentric[0], barycentric[1], barycentric[2]};
+    if(sum != 1.0)
+      for(double& w : u) w /= sum;
+    return fast_.evaluate_barycentric(dms_, cps_, triangle, u, derivative_order,
+                                      [this](const Point2d& p) { return locate_d(p); });
   }
 
   /// always the full simplex-spline recurrence (algorithm E1), for tests and benchmarks
@@ -674,7 +683,10 @@ private:
   {
     build_triangle_data();
     build_grid();
+    const Manifold_splines::internal::Dms_grid_frame grid{gx0_, gy0_, gx1_, gy1_, cellw_, cellh_, nx_, ny_};
+    fast_.build(dms_, verts_, tris_, clouds_, grid);
     cps_.assign(tris_.size() * nb_, Value::Zero());
+    fast_.set_control_points(dms_, cps_);
   }
 
   const Point2d& origin(std::size_t t) const { return dms_.anchor(t); }
@@ -749,9 +761,7 @@ private:
   }
   static std::size_t cell_index(double v, double v0, double cw, std::size_t n)
   {
-    const double f = std::floor((v - v0) / cw);
-    if(f <= 0) return 0;
-    return (std::min)(n - 1, std::size_t(f));
+    return Manifold_splines::internal::Dms_grid_frame::index(v, v0, cw, n);
   }
   const std::vector<std::uint32_t>* grid_cell(const Point2d& x) const
   {
@@ -796,6 +806,8 @@ private:
   std::size_t nx_ = 1, ny_ = 1;
   std::vector<std::vector<std::uint32_t>> grid_;
   std::vector<Value> cps_;
+  // the evaluate() fast path (Bezier form, per-edge two-cloud splines)
+  Manifold_splines::internal::Dms_fast_evaluation<Dimension, Jet> fast_;
   int stats_resampled_rounds_ = 0;
 };
 

@@ -162,6 +162,15 @@ public:
   double beta_determinant(std::size_t t, std::size_t b) const { return dbeta_[t * L_.nb + b]; }
   /// bounding box of the knots in the local frame: xmin, xmax, ymin, ymax
   const double* local_knot_bbox(std::size_t t) const { return &bbox_[4 * t]; }
+  /// the affine maps of the B-patch recurrence of t, 9 doubles per multi-index |beta| < n in the
+  /// order of `layout().map_betas`: lambda_m(x) = A[3m] x + A[3m+1] y + A[3m+2] (local frame)
+  /// w.r.t. Delta_beta; the first map (beta = 0) gives the barycentric coordinates in t
+  const double* b_patch_maps(std::size_t t) const { return &maps_[t * L_.nmaps * 9]; }
+  /// the half-planes of in_inner_region(t) (a, b, c per line: inside when a x + b y + c > 0)
+  std::vector<double> inner_region_lines(std::size_t t) const
+  {
+    return std::vector<double>(omega_lines_.begin() + 3 * omega_offset_[t], omega_lines_.begin() + 3 * omega_offset_[t + 1]);
+  }
   /// vertices of the (approximate) inner region in the local frame
   const std::vector<Point2d>& inner_region_vertices(std::size_t t) const { return omega_vertices_[t]; }
 
