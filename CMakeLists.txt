@@ -17,10 +17,16 @@ if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
 endif()
 
-option(MANIFOLD_SPLINES_BUILD_TESTS "Build the test suite" ON)
-option(MANIFOLD_SPLINES_BUILD_EXAMPLES "Build the examples" ON)
-option(MANIFOLD_SPLINES_BUILD_TOOLS "Build the command-line tool" ON)
-option(MANIFOLD_SPLINES_BUILD_BENCHMARKS "Build the benchmarks (needs libbenchmark-dev)" ON)
+# Included by another project (add_subdirectory, FetchContent), only the library is built by default.
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(_ms_top_level ON)
+else()
+  set(_ms_top_level OFF)
+endif()
+option(MANIFOLD_SPLINES_BUILD_TESTS "Build the test suite" ${_ms_top_level})
+option(MANIFOLD_SPLINES_BUILD_EXAMPLES "Build the examples" ${_ms_top_level})
+option(MANIFOLD_SPLINES_BUILD_TOOLS "Build the command-line tool" ${_ms_top_level})
+option(MANIFOLD_SPLINES_BUILD_BENCHMARKS "Build the benchmarks (needs libbenchmark-dev)" ${_ms_top_level})
 
 # CTest before CGAL: CGAL's CGAL_add_test.cmake declares BUILD_TESTING with default OFF.
 if(MANIFOLD_SPLINES_BUILD_TESTS)

@@ -7,13 +7,11 @@
 
 #include "Tool_support.h"
 
-#include <CGAL/AABB_face_graph_triangle_primitive.h>
-#include <CGAL/AABB_traits.h>
-#include <CGAL/AABB_tree.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Manifold_splines/IO/Manifold_spline_file.h>
 #include <CGAL/Manifold_splines/IO/PLY_writer.h>
 #include <CGAL/Manifold_splines/IO/Vertex_field_file.h>
+#include <CGAL/Manifold_splines/Fit_surface_quality.h>
 #include <CGAL/Manifold_splines/Manifold_spline_fitting.h>
 #include <CGAL/Manifold_splines/Mesh_validation.h>
 #include <CGAL/Surface_mesh.h>
@@ -112,22 +110,20 @@ int run_fit_dimension(const Fit_options& o, const CGAL::Surface_mesh<CGAL::Epick
   timer.stage("fit");
   const MS::Complete_tessellation<D> tess = MS::tessellate_complete(*fit, o.density);
   timer.stage("tessellate");
-  // per tessellation vertex: distance to the input surface (surfaces) or nothing (fields)
+  // per tessellation vertex: distance to the input surface (surfaces) or nothing (fields); both ways:
+  // the fit measures the input's points against the surface, this the surface against the input (a
+  // hole patch that bulges out is seen only this way)
   std::vector<double> tess_error(std::size_t(tess.values.rows()), 0.0);
-  if(D == 3) {
-    typedef CGAL::AABB_face_graph_triangle_primitive<Mesh> Primitive;
-    typedef CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>> Tree;
-    // in the unit box: the distance to a triangle squares areas, which over- or underflow in the input's units
-    const MS::Coordinate_normalization unit = MS::coordinate_normalization(input.points());
-    Mesh unit_input = input;
-    MS::internal::map_points(unit_input, [&](const std::array<double, 3>& p) { return unit.to_unit(p); });
-    Tree tree(faces(unit_input).first, faces(unit_input).second, unit_input);
-    tree.accelerate_distance_queries();
-    for(Eigen::Index i = 0; i < tess.values.rows(); ++i) {
-      const std::array<double, 3> q = unit.to_unit({{tess.values(i, 0), tess.values(i, 1), tess.values(i, 2)}});
-      tess_error[std::size_t(i)] = std::sqrt(tree.squared_distance(K::Point_3(q[0], q[1], q[2]))) * unit.scale / fit->scale;
-    }
+  std::size_t fold_triangles = 0;
+  double surface_to_input = 0;
+  if constexpr(D == 3) {
+    MS::Fit_surface_quality q = MS::measure_fit_surface(*fit, tess, input);
+    tess_error = std::move(q.vertex_distance);
+    fold_triangles = q.fold_triangles;
+    surface_to_input = q.surface_to_input_max_error;
   }
+  const double max_error = (std::max)(fit->max_error, surface_to_input);
+  const bool tolerance_met = max_error <= o.tolerance;
   const auto topo = MS::triangle_soup_topology(std::size_t(tess.values.rows()), tess.lattice.triangles);
   timer.stage("measure_tessellation");
   double gap = 0, angle = 0, kkt = 0, constraint_residual = 0, normal_constraint = 0;
@@ -221,9 +217,11 @@ int run_fit_dimension(const Fit_options& o, const CGAL::Surface_mesh<CGAL::Epick
   report["error_scale"] = D == 3 ? "bounding_box_diagonal" : "value_range";
   report["scale"] = fit->scale;
   report["rms_error"] = fit->rms_error;
-  report["max_error"] = fit->max_error;
+  report["max_error"] = max_error;
+  report["input_to_surface_max_error"] = fit->max_error;
+  if(D == 3) report["surface_to_input_max_error"] = surface_to_input;
   report["tolerance"] = o.tolerance;
-  report["tolerance_met"] = fit->tolerance_met;
+  report["tolerance_met"] = tolerance_met;
   report["fairness"] = o.fairness;
   report["control_points"] = fit->spline->number_of_control_points();
   report["hole_control_points"] = fit->total_control_points() - fit->spline->number_of_control_points();
@@ -271,7 +269,10 @@ int run_fit_dimension(const Fit_options& o, const CGAL::Surface_mesh<CGAL::Epick
   report["tessellation_genus"] = watertight ? (2 - topo.first - long(fit->form.boundary_loops)) / 2 : -1;
   report["boundary_loops"] = fit->form.boundary_loops;
   report["collar_ghost_faces"] = fit->collar.ghost_faces;
-  if(D == 3) report["tessellation_distance_max"] = *std::max_element(tess_error.begin(), tess_error.end());
+  if(D == 3) {
+    report["tessellation_distance_max"] = surface_to_input;
+    report["fold_triangles"] = fold_triangles;
+  }
   nlohmann::json ft;
   for(const auto& kv : fit->timings_s) ft[kv.first] = kv.second;
   timings["fit_stages"] = ft;
@@ -282,12 +283,15 @@ int run_fit_dimension(const Fit_options& o, const CGAL::Surface_mesh<CGAL::Epick
   std::cout << "fit: genus " << fit->form.genus << " (" << fit->form.route << " form), " << fit->patches.size()
             << " hole patches; " << fit->spline->number_of_control_points() << " control points (+"
             << fit->total_control_points() - fit->spline->number_of_control_points() << " in the patches), "
-            << fit->history.size() << " rounds; RMS " << fit->rms_error << ", max " << fit->max_error
-            << " of the " << (D == 3 ? "diagonal" : "value range") << " (tolerance " << o.tolerance << ": "
-            << (fit->tolerance_met ? "met" : "NOT met") << "); hole gap " << gap << ", normal deviation " << angle
-            << " deg\n";
+            << fit->history.size() << " rounds; RMS " << fit->rms_error << ", max " << max_error
+            << " of the " << (D == 3 ? "diagonal" : "value range");
+  if(D == 3) std::cout << " (input to surface " << fit->max_error << ", surface to input " << surface_to_input << ")";
+  std::cout << " (tolerance " << o.tolerance << ": " << (tolerance_met ? "met" : "NOT met") << "); hole gap " << gap
+            << ", normal deviation " << angle << " deg";
+  if(D == 3) std::cout << ", " << fold_triangles << " fold triangles in the holes";
+  std::cout << "\n";
   if(out.enabled()) std::cout << "outputs in " << o.output << "/\n";
-  return fit->tolerance_met ? success : tolerance_not_met;
+  return tolerance_met ? success : tolerance_not_met;
 }
 
 /// a torus of revolution (R = 2, r = 0.8) on an n x m grid: the generated default input
@@ -373,7 +377,8 @@ inline void add_fit_options(CLI::App* c, Fit_options& o)
 {
   c->add_option("--degree", o.degree, "spline degree (default 3)")->check(integer_in(2, 5));
   c->add_option("--tolerance", o.tolerance,
-                "target max error relative to the bounding-box diagonal (fields: to the value range); default 5e-3")
+                "target max error relative to the bounding-box diagonal, both ways (input to surface and surface to "
+                "input; fields: input values, relative to the value range); default 5e-3")
     ->check(finite_in(1e-12, 1));
   c->add_option("--max-control-points", o.max_control_points,
                 "budget of spline control points for the refinement (default 12000)")

@@ -8,6 +8,7 @@
 //
 // Run: bench_fitting [--data DIR] [--json FILE] [--models a,b,...] [--blended-holes]
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Manifold_splines/Fit_surface_quality.h>
 #include <CGAL/Manifold_splines/Manifold_spline_fitting.h>
 #include <CGAL/Manifold_splines/Mesh_validation.h>
 #include <CGAL/Surface_mesh.h>
@@ -41,8 +42,13 @@ nlohmann::json run(const Mesh& input, const Eigen::MatrixXd& P, MS::Manifold_spl
     j["hole_control_points"] = fit->total_control_points() - fit->spline->number_of_control_points();
     j["domain_faces"] = num_faces(fit->domain);
     j["rms_error"] = fit->rms_error;
-    j["max_error"] = fit->max_error;
-    j["tolerance_met"] = fit->tolerance_met;
+    // both ways, as the fit command reports them (complete tessellation at its default density 4)
+    const MS::Fit_surface_quality q = MS::measure_fit_surface(*fit, MS::tessellate_complete(*fit, 4), input);
+    j["input_to_surface_max_error"] = fit->max_error;
+    j["surface_to_input_max_error"] = q.surface_to_input_max_error;
+    j["max_error"] = std::max(fit->max_error, q.surface_to_input_max_error);
+    j["tolerance_met"] = std::max(fit->max_error, q.surface_to_input_max_error) <= o.tolerance;
+    j["fold_triangles"] = q.fold_triangles;
     j["rounds"] = fit->history.size();
     j["domain_attempts"] = fit->domain_attempts;
     j["hole_patches"] = fit->patches.size();

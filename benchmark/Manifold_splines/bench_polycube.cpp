@@ -41,7 +41,8 @@ const char* const default_meshes =
   "closed_g0/cgal_armadillo.off,closed_g0/c3d_horse.off,closed_g0/c3d_igea.off,closed_g1/cgal_knot1.off,"
   "closed_g1/c3d_rocker-arm.off,closed_g2/cgal_eight.off,closed_g3plus/igl_3holes.off,"
   "closed_g3plus/igl_fertility.off,closed_g3plus/mra_botijo.off,closed_g0/spot.off,closed_g0/pmp_bunny_closed.off,"
-  "closed_g2/cgal_double-torus.off,closed_g2/cgal_femur.off,closed_g3plus/hoppe_mechpart_recon.off";
+  "closed_g2/cgal_double-torus.off,closed_g2/cgal_femur.off,closed_g3plus/hoppe_mechpart_recon.off,"
+  "closed_g1/gc_bob_small.off";
 
 // The unit cube as P, and landmarks from M's vertices towards four of its corners.
 void give_cube(const Mesh& mesh, MS::Polycube_map_options& o)
@@ -135,6 +136,8 @@ nlohmann::json run(const std::string& path, int repetitions, bool sphere_route, 
       j["area_distortion_mean"] = R.area_distortion_mean;
       j["labeling_repair_rounds"] = R.labeling_repair_rounds;
       j["labeling_compactness"] = R.labeling_compactness;
+      j["labeling_attempts"] = R.labeling_attempts;
+      j["labeling_frame"] = R.labeling_frame;
       j["route"] = R.route;
       if(!R.automatic_route_failure.empty()) j["automatic_route_failure"] = R.automatic_route_failure;
       j["sphere_flipped_faces"] = R.sphere_flipped_faces;

@@ -9,6 +9,7 @@
 #include <CGAL/Manifold_splines/Domain_refinement.h>
 #include <CGAL/Manifold_splines/IO/Manifold_spline_file.h>
 #include <CGAL/Manifold_splines/Homology_basis.h>
+#include <CGAL/Manifold_splines/Fit_surface_quality.h>
 #include <CGAL/Manifold_splines/Manifold_spline_fitting.h>
 #include <CGAL/Manifold_splines/Mesh_validation.h>
 #include <CGAL/Manifold_splines/Spline_fitting.h>
@@ -260,6 +261,13 @@ TEST(Generated, PipelineTorusMeetsTolerance)
   const auto topo = MS::triangle_soup_topology(std::size_t(tess.values.rows()), tess.lattice.triangles);
   EXPECT_EQ(topo.second, 0u);
   EXPECT_EQ(topo.first, 0); // genus 1
+  // the other way: the surface's tessellation against the input meets the tolerance too, unfolded
+  const MS::Fit_surface_quality q = MS::measure_fit_surface(*fit, tess, input);
+  measure("torus: max error from the surface to the input", q.surface_to_input_max_error);
+  ASSERT_EQ(q.vertex_distance.size(), std::size_t(tess.values.rows()));
+  EXPECT_EQ(*std::max_element(q.vertex_distance.begin(), q.vertex_distance.end()), q.surface_to_input_max_error);
+  EXPECT_LE(q.surface_to_input_max_error, o.tolerance);
+  EXPECT_EQ(q.fold_triangles, 0u);
 }
 
 // Scale-free numerics: a (jittered, so that no tie depends on the rounding) torus at 1e-100, 1 and
@@ -583,6 +591,9 @@ TEST_P(RealMeshFit, FitWithHoles)
   }
   EXPECT_LE(fit->rms_error, 2e-3);
   expect_crack_free_of_the_input_topology(*fit);
+  const MS::Fit_surface_quality q = MS::measure_fit_surface(*fit, MS::tessellate_complete(*fit, 4), input);
+  std::printf("[ measure ] %s: surface to input %.3e, input to surface %.3e, %zu fold triangles\n", GetParam(),
+              q.surface_to_input_max_error, fit->max_error, q.fold_triangles);
 }
 
 // A coarse closed mesh (genus 2, 231 vertices: the domain is the mesh itself, about 3700 control

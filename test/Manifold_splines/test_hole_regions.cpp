@@ -3,6 +3,7 @@
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Manifold_splines/Cone_chart.h>
+#include <CGAL/Manifold_splines/Fit_surface_quality.h>
 #include <CGAL/Surface_mesh.h>
 
 #include <cmath>
@@ -242,4 +243,42 @@ TEST(GeneratedConeChart, PoleGivesAnExponentialChart)
   // exp of log z is z up to a constant: rings on circles |ζ| = k / 8
   for(int k = 3; k <= 8; ++k)
     for(auto v : c.ring_vertices[std::size_t(k)]) EXPECT_NEAR(std::abs(chart.vertex_coordinate(v)), k / 8., 1e-9);
+}
+
+// The fold triangles of a hole region: a 4 x 4 grid of 32 triangles over the unit square, the input
+// the square itself (normal +z). Unfolded: none. One triangle turned over: it and its three edge
+// neighbours. Outside the hole regions nothing is counted; against an input turned over, every
+// triangle of the region folds.
+TEST(GeneratedFitSurface, FoldTrianglesCounted)
+{
+  namespace MSI = CGAL::Manifold_splines::internal;
+  using P = MSI::Unit_mesh::Point;
+  std::vector<P> p;
+  for(int j = 0; j <= 4; ++j)
+    for(int i = 0; i <= 4; ++i) p.emplace_back(0.25 * i, 0.25 * j, 0.);
+  std::vector<std::array<std::uint32_t, 3>> T;
+  for(std::uint32_t j = 0; j < 4; ++j)
+    for(std::uint32_t i = 0; i < 4; ++i) {
+      const std::uint32_t a = 5 * j + i;
+      T.push_back({a, a + 1, a + 6});
+      T.push_back({a, a + 6, a + 5});
+    }
+  auto square = [](bool up) {
+    MSI::Unit_mesh m;
+    const auto a = m.add_vertex(P(-1, -1, 0)), b = m.add_vertex(P(2, -1, 0)), c = m.add_vertex(P(2, 2, 0)),
+               d = m.add_vertex(P(-1, 2, 0));
+    if(up) { m.add_face(a, b, c); m.add_face(a, c, d); }
+    else { m.add_face(a, c, b); m.add_face(a, d, c); }
+    return m;
+  };
+  const MSI::Unit_mesh up = square(true), down = square(false);
+  const MSI::Unit_tree tree_up(faces(up).first, faces(up).second, up), tree_down(faces(down).first, faces(down).second, down);
+  const std::vector<std::int32_t> hole(p.size(), 0), spline(p.size(), -1);
+  EXPECT_EQ(MSI::count_fold_triangles(T, hole, p, up, tree_up), 0u);
+  EXPECT_EQ(MSI::count_fold_triangles(T, spline, p, up, tree_up), 0u);
+  EXPECT_EQ(MSI::count_fold_triangles(T, hole, p, down, tree_down), T.size());
+  auto turned = T;
+  std::swap(turned[11][1], turned[11][2]);  // an inner triangle: three edge neighbours
+  EXPECT_EQ(MSI::count_fold_triangles(turned, hole, p, up, tree_up), 4u);
+  EXPECT_EQ(MSI::count_fold_triangles(turned, spline, p, up, tree_up), 0u);
 }
