@@ -1,7 +1,9 @@
 // Fits a cubic manifold spline surface to a dense mesh (a file given on the command line, or a
-// generated torus) to a tolerance of 0.2 % of the bounding-box diagonal, and prints the error
-// history of the adaptive refinement.
+// generated torus) to a tolerance of 0.2 % of the bounding-box diagonal, prints the error history of
+// the adaptive refinement, then measures the surface the other way (its tessellation against the
+// input) and counts the fold triangles of the hole patches.
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Manifold_splines/Fit_surface_quality.h>
 #include <CGAL/Manifold_splines/Manifold_spline_fitting.h>
 #include <CGAL/Manifold_splines/Mesh_validation.h>
 #include <CGAL/Surface_mesh.h>
@@ -48,7 +50,12 @@ int main(int argc, char** argv)
   for(const MS::Fitting_iteration& it : fit->history)
     std::cout << it.domain_faces << " domain faces, " << it.control_points << " control points: RMS " << it.rms_error
               << ", max " << it.max_error << "\n";
-  std::cout << "genus " << fit->form.genus << ", " << fit->patches.size() << " hole patches, tolerance "
-            << (fit->tolerance_met ? "met" : "not met") << "\n";
-  return fit->tolerance_met ? 0 : 2;
+  // the fit measures the input's points against the surface; a hole patch that bulges out between
+  // them is seen from the surface's side only
+  const MS::Fit_surface_quality q = MS::measure_fit_surface(*fit, MS::tessellate_complete(*fit, 4), mesh);
+  const bool met = fit->max_error <= options.tolerance && q.surface_to_input_max_error <= options.tolerance;
+  std::cout << "genus " << fit->form.genus << ", " << fit->patches.size() << " hole patches; max error input to surface "
+            << fit->max_error << ", surface to input " << q.surface_to_input_max_error << ", " << q.fold_triangles
+            << " fold triangles; tolerance " << (met ? "met" : "not met") << " both ways\n";
+  return met ? 0 : 2;
 }

@@ -1573,7 +1573,9 @@ TEST(Basis, LinearPrecisionOnKnotLinesOfJitteredDemoGrid)
         }
     }
     measure("n=3 linear precision on knot lines, min_knot_triple_sine " + std::to_string(min_sine), worst);
-    if(min_sine > 0) EXPECT_GE(flat[0].first, min_sine * (1 - 1e-9));
+    if(min_sine > 0) {
+      EXPECT_GE(flat[0].first, min_sine * (1 - 1e-9));
+    }
   }
 }
 
