@@ -870,7 +870,9 @@ TEST(RealMeshPolycube, AutomaticRoute)
       }
       EXPECT_EQ(negative, r.flipped_triangles) << rel;
       EXPECT_EQ(r.bijective(), r.flipped_triangles == 0 && r.gauss_bonnet_defect == 0 && r.failures.empty()) << rel;
-      if(must_be_bijective.count(rel)) EXPECT_TRUE(r.bijective()) << rel;
+      if(must_be_bijective.count(rel)) {
+        EXPECT_TRUE(r.bijective()) << rel;
+      }
       // the compactness kept is the given one or one of its retry multiples (twice it in a rotated frame)
       bool tried = r.route != "automatic" || r.labeling_compactness == o.labeling.compactness ||
                    (r.labeling_frame > 0 && r.labeling_compactness == 2 * o.labeling.compactness);
@@ -879,7 +881,9 @@ TEST(RealMeshPolycube, AutomaticRoute)
       EXPECT_TRUE(tried && r.labeling_attempts >= 1 &&
                   r.labeling_attempts <= int(o.compactness_retry_factors.size()) + 1 + 2 * o.rotated_frames) << rel;
       // most of the area carries the label of its normal in P's frame
-      if(r.route == "automatic") EXPECT_GT(label_agreement(mesh, pm), 0.6) << rel;
+      if(r.route == "automatic") {
+        EXPECT_GT(label_agreement(mesh, pm), 0.6) << rel;
+      }
       if(!r.bijective()) {  // the same map with the default option throws
         Mesh again;
         MS::read_triangle_mesh(path, again, MS::Mesh_reading_options());

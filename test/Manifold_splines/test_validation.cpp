@@ -949,7 +949,9 @@ void check_good_row(const std::string& dir, const std::vector<std::string>& row,
   const std::size_t unreferenced = std::stoul(row[col["unreferenced_vertices"]]);
   EXPECT_EQ(r.number_of_vertices, std::stoul(row[col["V"]]) - unreferenced);
   EXPECT_EQ(r.number_of_source_vertices, std::stoul(row[col["V"]]));
-  if(unreferenced > 0) EXPECT_EQ(r.source_vertex.size(), r.number_of_vertices);
+  if(unreferenced > 0) {
+    EXPECT_EQ(r.source_vertex.size(), r.number_of_vertices);
+  }
   EXPECT_EQ(r.number_of_faces, std::stoul(row[col["F"]]));
   EXPECT_EQ((3 * r.number_of_faces + r.number_of_boundary_edges) / 2, std::stoul(row[col["E"]]));
   EXPECT_EQ(r.number_of_components, std::stoul(row[col["components"]]));
