@@ -6,6 +6,7 @@
 #define MANIFOLD_SPLINES_COMMAND_FIT_H
 
 #include "Tool_support.h"
+#include "command_fit_polycube.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Manifold_splines/IO/Manifold_spline_file.h>
@@ -41,6 +42,8 @@ struct Fit_options
   int density = 4;
   std::uint64_t seed = 1;
   std::string field;
+  std::string atlas = "conformal";
+  Fit_polycube_options polycube;
   std::string output;
   std::string json;
   bool overwrite = false;
@@ -462,7 +465,21 @@ inline void register_fit_command(CLI::App& app, std::function<int()>& action)
            "\"tolerance_met\": false) when the tolerance is not reached within the budget.");
   c->add_option("input", o->input, "input mesh (OFF, OBJ, PLY, STL)")->required();
   add_fit_options(c, *o);
-  c->callback([o, &action] { action = [o] { return run_fit(*o); }; });
+  c->add_option("--atlas", o->atlas,
+                "conformal (default): manifold triangular B-splines over the atlas of a holomorphic 1-form; polycube: "
+                "a polycube map of the closed input, then bicubic polycube splines with a cone-chart patch at every "
+                "extraordinary corner (uses --tolerance, --max-control-points and the output options)")
+    ->check(CLI::IsMember({"conformal", "polycube"}));
+  c->add_option("--labels", o->polycube.labels,
+                "--atlas polycube: per-face labels instead of the automatic labeling (one integer per face, 0..5 = "
+                "+X -X +Y -Y +Z -Z)");
+  c->add_option("--lattice", o->polycube.lattice,
+                "--atlas polycube: lattice units across the polycube (default: the largest of 16, 12, 8, 6, 4 whose "
+                "coarsest spline fits --max-control-points)")
+    ->check(integer_in(1, 256));
+  c->callback([o, &action] {
+    action = [o] { return o->atlas == "polycube" ? run_fit_polycube(*o, o->polycube) : run_fit(*o); };
+  });
 }
 
 } // namespace ms_tool

@@ -46,7 +46,7 @@ ms_add_ctest(manifold_spline.generated manifold_spline "Generated*")
 ms_add_ctest(manifold_spline.real_meshes manifold_spline "*RealMesh*")
 ms_add_ctest(fitting.generated fitting "Generated*")
 ms_add_ctest(fitting.real_meshes fitting "*RealMesh*")
-ms_add_test(polycube test_polycube.cpp test_polycube_sphere.cpp)
+ms_add_test(polycube test_polycube.cpp test_polycube_sphere.cpp test_polycube_spline.cpp)
 ms_add_ctest(polycube.generated polycube "Generated*")
 ms_add_ctest(polycube.real_meshes polycube "RealMesh*")
 
@@ -84,6 +84,11 @@ if(TARGET manifold_splines)
     -DMESHES=${MANIFOLD_SPLINES_CGAL_DATA_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/tool_polycube
     -P ${CMAKE_CURRENT_SOURCE_DIR}/run_tool_polycube.cmake)
   set_tests_properties(tool.polycube PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
+  # fit --atlas polycube on CGAL's eight.off: outputs and JSON, exit code matching tolerance_met; open mesh exits 1
+  add_test(NAME tool.fit_polycube COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:manifold_splines>
+    -DMESHES=${MANIFOLD_SPLINES_CGAL_DATA_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/tool_fit_polycube
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/run_tool_fit_polycube.cmake)
+  set_tests_properties(tool.fit_polycube PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
   # a numerical self-check failure (spurious zero clusters left on cgal_femur.off): exit 3, no output folder
   add_test(NAME tool.one_form_self_check COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:manifold_splines>
     -DDATA=${MANIFOLD_SPLINES_DATA_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/tool_one_form_self_check -DCASE=self_check
