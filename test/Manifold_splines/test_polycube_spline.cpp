@@ -260,10 +260,42 @@ TEST(RealMeshPolycubeSpline, RockerArmWatertightAndSmooth)
   EXPECT_LE(r.control_points, 6000u);
   EXPECT_LE(r.hole_normal_deviation_max_deg, 0.5);
   EXPECT_LE(r.hole_position_gap_max, 1e-9);
-  // measured at this budget (no local refinement yet): about 1 % of the diagonal both ways
-  EXPECT_LT(r.max_error, 0.03);
+  // measured at this budget: 0.77 % input to surface, 0.59 % surface to input
+  EXPECT_LT(r.max_error, 0.015);
   EXPECT_GT(r.max_error, 0.0);
   std::cout << "rocker arm: " << r.control_points << " control points, rms " << r.rms_error << ", input to surface "
             << r.input_to_surface_max_error << ", surface to input " << r.surface_to_input_max_error << ", folds "
             << r.fold_triangles << ", corner angle " << r.hole_normal_deviation_max_deg << " deg\n";
+}
+
+TEST(RealMeshPolycubeSpline, ToleranceMetBothWaysOnSpotAnd3holes)
+{
+  // the lattice is the finest of 16, 12, 8 whose coarsest spline fits the budget, as the command picks it
+  const std::pair<const char*, int> cases[] = {{"closed_g0/spot.off", 8}, {"closed_g3plus/igl_3holes.off", 12}};
+  int ran = 0;
+  for(const auto& [rel, lattice] : cases) {
+    const std::string path = ms_test::data_file(rel);
+    if(path.empty()) continue;
+    ++ran;
+    Mesh mesh;
+    MS::read_triangle_mesh(path, mesh, MS::Mesh_reading_options());
+    MS::Polycube_map_options o;
+    o.lattice_resolution = lattice;
+    const CGAL::Polycube_map<Mesh> map(mesh, o);
+    MS::Polycube_spline_fit_options fo;
+    fo.max_control_points = 6000;
+    const auto fit = MS::fit_polycube_spline(mesh, map, fo);
+    const auto& r = fit.report;
+    EXPECT_TRUE(r.tolerance_met) << rel;
+    EXPECT_LE(r.input_to_surface_max_error, 5e-3) << rel;
+    EXPECT_LE(r.surface_to_input_max_error, 5e-3) << rel;
+    EXPECT_LE(r.control_points, 6000u) << rel;
+    EXPECT_LE(r.hole_normal_deviation_max_deg, 0.5) << rel;
+    EXPECT_LE(r.hole_position_gap_max, 1e-9) << rel;
+    expect_watertight_of_genus(fit.tessellation, std::string(rel).find("3holes") != std::string::npos ? 3 : 0);
+    std::cout << rel << ": " << r.control_points << " control points, rms " << r.rms_error << ", input to surface "
+              << r.input_to_surface_max_error << ", surface to input " << r.surface_to_input_max_error << ", folds "
+              << r.fold_triangles << "\n";
+  }
+  if(ran == 0) GTEST_SKIP() << "real meshes not found under '" << ms_test::data_dir() << "' (set MANIFOLD_SPLINES_DATA_DIR)";
 }

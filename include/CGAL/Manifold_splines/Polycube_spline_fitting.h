@@ -19,6 +19,7 @@
 #include <CGAL/Manifold_splines/internal/Surface_distance.h>
 
 #include <CGAL/Named_function_parameters.h>
+#include <CGAL/boost/graph/properties.h>
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
@@ -59,6 +60,11 @@ struct Polycube_spline_fit_options
   int corner_corrections = 3;
   /// tessellation vertices per knot interval of the finest level (at most 32 per lattice unit)
   int tessellation_density = 2;
+  /// the centroid of every face is a sample too (with the vertices), so that between the vertices
+  /// of a coarse input the surface follows its faces
+  bool face_samples = true;
+  /// fit S and the corner polynomials in one least-squares problem (see `fit_surface_jointly`)
+  bool joint_fit = true;
   /// hierarchical refinement rounds at most
   int max_refinements = 6;
 };
@@ -292,6 +298,140 @@ inline void fit_corner_patch(Polycube_spline_3& S, int p, const std::vector<Poly
   }
 }
 
+// The unknowns F depends on at (s, a, b), with their weights: the spline's control points (weight
+// (1 − β) R_i) and the coefficients of the corner polynomial (weight β ζ^(i, j)), numbered after the
+// control points, `nb` per corner patch.
+inline void surface_terms(const Polycube_spline_3& S, int s, double a, double b, std::size_t nb,
+                          std::vector<std::pair<Eigen::Index, double>>& out)
+{
+  thread_local std::vector<Polycube_spline_3::Basis_term> terms;
+  out.clear();
+  const auto cc = S.cone_coordinates(s, a, b);
+  double beta = 0;
+  if(cc.patch >= 0) beta = Polycube_spline_3::blend(cc.rho, S.corner_patches()[cc.patch].core_ratio).first;
+  if(beta < 1 && S.basis(s, a, b, terms) > 0)
+    for(const auto& t : terms) out.push_back({Eigen::Index(t.index), (1 - beta) * t.value});
+  if(beta > 0) {
+    const Eigen::Index base = Eigen::Index(S.number_of_control_points() + std::size_t(cc.patch) * nb);
+    Eigen::Index col = 0;
+    const int degree = S.corner_patches()[cc.patch].degree;
+    for(int d = 0; d <= degree; ++d)
+      for(int j = 0; j <= d; ++j)
+        out.push_back({base + col++, beta * std::pow(cc.zeta.real(), d - j) * std::pow(cc.zeta.imag(), j)});
+  }
+}
+
+// One least-squares problem for the whole surface F = β G + (1 − β) S: every vertex at its parameter;
+// thin plate on S outside the corner disks (analytic second derivatives), on F in the blend rings
+// (second differences, so that a mismatch of G and S there is penalized like any other bending), and
+// on G in ζ inside the cores.
+inline void fit_surface_jointly(Polycube_spline_3& S, const std::vector<Polycube_sample>& at,
+                                const std::vector<std::array<double, 3>>& x, double fairness, int degree,
+                                double corner_smoothing)
+{
+  using Triplet = Eigen::Triplet<double>;
+  const auto& P = S.square_complex();
+  const int n = S.subdivisions();
+  const std::size_t nb = Polycube_spline_3::corner_polynomial_size(degree);
+  for(auto& cp : S.corner_patches()) {
+    cp.degree = degree;
+    cp.coefficients.assign(nb, {0, 0, 0});
+  }
+  const std::size_t nc = S.number_of_control_points();
+  const Eigen::Index unknowns = Eigen::Index(nc + nb * S.corner_patches().size());
+  std::vector<Triplet> A;
+  std::vector<std::array<double, 3>> rhs;
+  std::vector<std::pair<Eigen::Index, double>> f;
+  std::vector<double> disk_data(S.corner_patches().size(), 0);
+  int row = 0;
+  for(std::size_t v = 0; v < at.size(); ++v) {
+    surface_terms(S, at[v].square, at[v].a, at[v].b, nb, f);
+    if(f.empty()) continue;
+    for(const auto& [c, w] : f) A.emplace_back(row, c, w);
+    rhs.push_back(x[v]);
+    ++row;
+    const auto cc = S.cone_coordinates(at[v].square, at[v].a, at[v].b);
+    if(cc.patch >= 0) disk_data[std::size_t(cc.patch)] += 1;
+  }
+  const int data_rows = row;
+  const double g[2] = {0.5 - 0.5 / std::sqrt(3.), 0.5 + 0.5 / std::sqrt(3.)};
+  const double d2 = 1.0 / (double(n) * n);
+  const double scale = fairness * double(std::max(data_rows, 1)) / double(P.number_of_squares());
+  std::vector<Polycube_spline_3::Basis_term> terms;
+  std::vector<std::pair<Eigen::Index, double>> stencil[9];
+  for(int s = 0; s < P.number_of_squares(); ++s) {
+    const int m = S.finest_level(s);
+    const double w = std::sqrt(scale / (4.0 * m * m));
+    const double h = 0.2 / m;  // second differences inside the square
+    for(int i = 0; i < m; ++i)
+      for(int j = 0; j < m; ++j)
+        for(double gi : g)
+          for(double gj : g) {
+            const double a = (i + gi) / m, b = (j + gj) / m;
+            const auto cc = S.cone_coordinates(s, a, b);
+            const double beta =
+              cc.patch < 0 ? 0 : Polycube_spline_3::blend(cc.rho, S.corner_patches()[cc.patch].core_ratio).first;
+            if(beta >= 1) continue;  // the core: G's thin plate in ζ below
+            if(beta == 0) {
+              if(S.basis(s, a, b, terms) <= 0) continue;
+              for(const auto& t : terms) {
+                A.emplace_back(row, t.index, w * d2 * t.d_aa);
+                A.emplace_back(row + 1, t.index, w * d2 * std::sqrt(2.) * t.d_ab);
+                A.emplace_back(row + 2, t.index, w * d2 * t.d_bb);
+              }
+            } else {
+              if(a - h < 0 || a + h > 1 || b - h < 0 || b + h > 1) continue;
+              for(int k = 0; k < 9; ++k) surface_terms(S, s, a + (k % 3 - 1) * h, b + (k / 3 - 1) * h, nb, stencil[k]);
+              const double e = w * d2 / (h * h);
+              // F_aa: k = 3, 4, 5; F_bb: k = 1, 4, 7; F_ab: corners 0, 2, 6, 8
+              const int aa[3] = {3, 4, 5}, bb[3] = {1, 4, 7};
+              const double c2[3] = {1, -2, 1};
+              for(int q = 0; q < 3; ++q) {
+                for(const auto& [c, v] : stencil[aa[q]]) A.emplace_back(row, c, e * c2[q] * v);
+                for(const auto& [c, v] : stencil[bb[q]]) A.emplace_back(row + 2, c, e * c2[q] * v);
+              }
+              const int ab[4] = {8, 6, 2, 0};
+              const double cab[4] = {0.25, -0.25, -0.25, 0.25};
+              for(int q = 0; q < 4; ++q)
+                for(const auto& [c, v] : stencil[ab[q]]) A.emplace_back(row + 1, c, e * std::sqrt(2.) * cab[q] * v);
+            }
+            for(int k = 0; k < 3; ++k) rhs.push_back({0, 0, 0});
+            row += 3;
+          }
+  }
+  Eigen::SparseMatrix<double> M(row, unknowns);
+  M.setFromTriplets(A.begin(), A.end());
+  Eigen::MatrixXd B(row, 3);
+  for(int r = 0; r < row; ++r) B.row(r) << rhs[std::size_t(r)][0], rhs[std::size_t(r)][1], rhs[std::size_t(r)][2];
+  Eigen::SparseMatrix<double> N = M.transpose() * M;
+  // G's thin plate on the ζ-disk, weighted by the data of its disk
+  const Eigen::MatrixXd T = corner_thin_plate(degree);
+  std::vector<Triplet> tp;
+  for(std::size_t p = 0; p < S.corner_patches().size(); ++p) {
+    const double wt = corner_smoothing * std::max(1.0, disk_data[p]);
+    const Eigen::Index base = Eigen::Index(nc + p * nb);
+    for(Eigen::Index r = 0; r < T.rows(); ++r)
+      for(Eigen::Index c = 0; c < T.cols(); ++c)
+        if(T(r, c) != 0) tp.emplace_back(base + r, base + c, wt * T(r, c));
+  }
+  double trace = 0;
+  for(Eigen::Index i = 0; i < unknowns; ++i) trace += N.coeff(i, i);
+  for(Eigen::Index i = 0; i < unknowns; ++i) tp.emplace_back(i, i, 1e-10 * trace / double(std::max<Eigen::Index>(unknowns, 1)));
+  Eigen::SparseMatrix<double> E(unknowns, unknowns);
+  E.setFromTriplets(tp.begin(), tp.end());
+  N += E;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(N);
+  if(ldlt.info() != Eigen::Success) throw Numerical_failure("polycube spline fit: the normal equations are singular");
+  const Eigen::MatrixXd X = ldlt.solve(M.transpose() * B);
+  for(std::size_t i = 0; i < nc; ++i)
+    S.control_points()[i] = {X(Eigen::Index(i), 0), X(Eigen::Index(i), 1), X(Eigen::Index(i), 2)};
+  for(std::size_t p = 0; p < S.corner_patches().size(); ++p)
+    for(std::size_t j = 0; j < nb; ++j) {
+      const Eigen::Index r = Eigen::Index(nc + p * nb + j);
+      S.corner_patches()[p].coefficients[j] = {X(r, 0), X(r, 1), X(r, 2)};
+    }
+}
+
 inline double normal_angle_deg(const std::array<double, 3>& u, const std::array<double, 3>& v)
 {
   const double d = std::clamp(u[0] * v[0] + u[1] * v[1] + u[2] * v[2], -1.0, 1.0);
@@ -437,6 +577,34 @@ void measure_polycube_fit(const TriangleMesh& tm, VertexPointMap vpm, const Coor
   rep.fold_triangles = count_fold_triangles(T.triangles, T.region, p, input, tree);
 }
 
+// The centroid of every face of M as one more sample, at the centroid of its image (the map is
+// affine on each face): between a coarse input's vertices the surface then follows its faces.
+template <class TriangleMesh, class PolycubeMap>
+void add_face_samples(const TriangleMesh& tm, const PolycubeMap& map, const Polycube_square_complex& P,
+                      std::vector<std::array<double, 3>>& x, std::vector<Polycube_sample>& at)
+{
+  const auto vimap = CGAL::get_initialized_vertex_index_map(tm);
+  std::vector<std::size_t> order;
+  std::size_t i = 0;
+  for(auto v : vertices(tm)) {
+    const std::size_t k = std::size_t(get(vimap, v));
+    if(order.size() <= k) order.resize(k + 1);
+    order[k] = i++;
+  }
+  for(auto f : faces(tm)) {
+    std::array<double, 3> c{0, 0, 0}, q{0, 0, 0};
+    for(auto v : vertices_around_face(halfedge(f, tm), tm)) {
+      const auto img = map.image(v);
+      const auto& y = x[order[std::size_t(get(vimap, v))]];
+      for(int d = 0; d < 3; ++d) { c[d] += y[d] / 3; q[d] += img[d] / 3; }
+    }
+    const auto loc = P.locate(map.label(f), q, 1e-6);
+    if(!loc) continue;  // cannot happen for a bijective map; a missing sample only weakens the fit
+    x.push_back(c);
+    at.push_back({loc->first, loc->second[0], loc->second[1]});
+  }
+}
+
 } // namespace internal
 
 /// \ingroup PkgManifoldSplinesPolycube
@@ -490,6 +658,7 @@ Polycube_spline_fit fit_polycube_spline(const TriangleMesh& tm, const PolycubeMa
     at.push_back({loc->first, loc->second[0], loc->second[1]});
     ++vi;
   }
+  if(options.face_samples) add_face_samples(tm, map, *P, x, at);
   lap("parameters");
   // hierarchical refinement: while the error (both ways) is above the tolerance, the squares whose
   // data are farthest get the next finer level of functions, as long as the budget allows
@@ -504,9 +673,13 @@ Polycube_spline_fit fit_polycube_spline(const TriangleMesh& tm, const PolycubeMa
   fit.spline = spline;
   fit.report.subdivisions = n0;
   for(int round = 0;; ++round) {
-    internal::fit_spline_part(*spline, at, x, options.fairness);
-    for(int p = 0; p < int(spline->corner_patches().size()); ++p)
-      internal::fit_corner_patch(*spline, p, at, x, options.corner_degree, options.corner_smoothing, options.corner_corrections);
+    if(options.joint_fit) {
+      internal::fit_surface_jointly(*spline, at, x, options.fairness, options.corner_degree, options.corner_smoothing);
+    } else {
+      internal::fit_spline_part(*spline, at, x, options.fairness);
+      for(int p = 0; p < int(spline->corner_patches().size()); ++p)
+        internal::fit_corner_patch(*spline, p, at, x, options.corner_degree, options.corner_smoothing, options.corner_corrections);
+    }
     lap("least squares");
     int finest = n0;
     for(int s = 0; s < P->number_of_squares(); ++s) finest = std::max(finest, spline->finest_level(s));
