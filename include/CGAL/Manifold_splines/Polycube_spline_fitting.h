@@ -5,12 +5,12 @@
 
 /// \file Polycube_spline_fitting.h
 /// `fit_polycube_spline()`: a triangle mesh M and a polycube map f: M → P in, a
-/// `Polycube_spline_3` out, fitted to M's vertices at their images f(v) by least squares with
-/// thin-plate fairness; the corner patches fitted to the spline around them and to the data
-/// inside; the spline refined hierarchically (the squares with the largest errors get the functions
-/// of the next finer knot level) while the error exceeds the tolerance and the budget allows; the result tessellated and measured both ways (input to
-/// surface and surface to input), with its folds and its smoothness across every boundary of the
-/// corner disks.
+/// `Polycube_spline_3` out. M's vertices and face centroids are samples at their images on P; the
+/// whole surface, spline and corner patches, is one least-squares problem with thin-plate fairness;
+/// the spline is refined hierarchically (the squares with the largest errors get the functions of
+/// the next finer knot level) while the error exceeds the tolerance and the budget allows; the
+/// result is tessellated and measured both ways (input to surface and surface to input), with its
+/// folds and its smoothness across every boundary of the corner disks.
 
 #include <CGAL/Manifold_splines/Coordinate_normalization.h>
 #include <CGAL/Manifold_splines/Exceptions.h>
@@ -54,17 +54,13 @@ struct Polycube_spline_fit_options
   double fairness = 1e-2;
   /// total degree of the corner polynomials G
   int corner_degree = 4;
-  /// weight of G's thin-plate energy on the disk |ζ| < 1 against its samples
+  /// weight of G's thin-plate energy on the disk |ζ| < 1, per sample in the disk
   double corner_smoothing = 1e-4;
-  /// parameter-correction rounds of the corner fits (the data's ζ moved to the closest point of G)
-  int corner_corrections = 3;
   /// tessellation vertices per knot interval of the finest level (at most 32 per lattice unit)
   int tessellation_density = 2;
   /// the centroid of every face is a sample too (with the vertices), so that between the vertices
   /// of a coarse input the surface follows its faces
   bool face_samples = true;
-  /// fit S and the corner polynomials in one least-squares problem (see `fit_surface_jointly`)
-  bool joint_fit = true;
   /// hierarchical refinement rounds at most
   int max_refinements = 6;
 };
@@ -129,69 +125,6 @@ inline std::array<double, 2> corner_local(int c, double x, double y)
   return {r[0] + (c == 1 || c == 2 ? 1. : 0.), r[1] + (c >= 2 ? 1. : 0.)};
 }
 
-// Least squares for the spline's control points: data outside the corner cores, thin plate over P.
-inline void fit_spline_part(Polycube_spline_3& S, const std::vector<Polycube_sample>& at,
-                            const std::vector<std::array<double, 3>>& x, double fairness)
-{
-  using Triplet = Eigen::Triplet<double>;
-  const auto& P = S.square_complex();
-  const int n = S.subdivisions();
-  std::vector<Triplet> A;
-  std::vector<std::array<double, 3>> rhs;
-  std::vector<Polycube_spline_3::Basis_term> terms;
-  auto in_core = [&](int s, double a, double b) {
-    const auto cc = S.cone_coordinates(s, a, b);
-    return cc.patch >= 0 && cc.rho <= S.corner_patches()[cc.patch].core_ratio;
-  };
-  int row = 0;
-  for(std::size_t v = 0; v < at.size(); ++v) {
-    if(in_core(at[v].square, at[v].a, at[v].b) || S.basis(at[v].square, at[v].a, at[v].b, terms) <= 0) continue;
-    for(const auto& t : terms) A.emplace_back(row, t.index, t.value);
-    rhs.push_back(x[v]);
-    ++row;
-  }
-  const int data_rows = row;
-  // thin plate over P in knot-interval units of the base level, 2 × 2 Gauss points per knot cell of
-  // each square's finest level, weighted by area so that λ depends neither on the sample counts nor
-  // on the refinement
-  const double g[2] = {0.5 - 0.5 / std::sqrt(3.), 0.5 + 0.5 / std::sqrt(3.)};
-  const double d2 = 1.0 / (double(n) * n);
-  const double scale = fairness * double(std::max(data_rows, 1)) / double(P.number_of_squares());
-  for(int s = 0; s < P.number_of_squares(); ++s) {
-    const int m = S.finest_level(s);
-    const double w = std::sqrt(scale / (4.0 * m * m));
-    for(int i = 0; i < m; ++i)
-      for(int j = 0; j < m; ++j)
-        for(double gi : g)
-          for(double gj : g) {
-            const double a = (i + gi) / m, b = (j + gj) / m;
-            if(in_core(s, a, b) || S.basis(s, a, b, terms) <= 0) continue;
-            for(const auto& t : terms) {
-              A.emplace_back(row, t.index, w * d2 * t.d_aa);
-              A.emplace_back(row + 1, t.index, w * d2 * std::sqrt(2.) * t.d_ab);
-              A.emplace_back(row + 2, t.index, w * d2 * t.d_bb);
-            }
-            for(int k = 0; k < 3; ++k) rhs.push_back({0, 0, 0});
-            row += 3;
-          }
-  }
-  const Eigen::Index nc = Eigen::Index(S.number_of_control_points());
-  Eigen::SparseMatrix<double> M(row, nc);
-  M.setFromTriplets(A.begin(), A.end());
-  Eigen::MatrixXd B(row, 3);
-  for(int r = 0; r < row; ++r) B.row(r) << rhs[r][0], rhs[r][1], rhs[r][2];
-  Eigen::SparseMatrix<double> N = M.transpose() * M;
-  double trace = 0;
-  for(Eigen::Index i = 0; i < nc; ++i) trace += N.coeff(i, i);
-  Eigen::SparseMatrix<double> I(nc, nc);
-  I.setIdentity();
-  N += (1e-10 * trace / double(std::max<Eigen::Index>(nc, 1))) * I;  // knots no sample reaches
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(N);
-  if(ldlt.info() != Eigen::Success) throw Numerical_failure("polycube spline fit: the normal equations are singular");
-  const Eigen::MatrixXd X = ldlt.solve(M.transpose() * B);
-  for(Eigen::Index i = 0; i < nc; ++i) S.control_points()[std::size_t(i)] = {X(i, 0), X(i, 1), X(i, 2)};
-}
-
 // The thin-plate energy ∫_{|ζ|<1} G_ss² + 2 G_st² + G_tt² of G's monomials, as a Gram matrix.
 inline Eigen::MatrixXd corner_thin_plate(int degree)
 {
@@ -214,88 +147,6 @@ inline Eigen::MatrixXd corner_thin_plate(int degree)
       T += dA * (hss * hss.transpose() + 2 * hst * hst.transpose() + htt * htt.transpose());
     }
   return T;
-}
-
-// G from weighted samples (ζ, y): least squares plus `smoothing` × (total weight) × thin plate.
-inline void solve_corner_polynomial(Polycube_corner_patch& cp, const std::vector<std::complex<double>>& zs,
-                                    const std::vector<std::array<double, 3>>& ys, const std::vector<double>& ws,
-                                    const Eigen::MatrixXd& T, double smoothing)
-{
-  const Eigen::Index nb = T.rows();
-  Eigen::MatrixXd N = Eigen::MatrixXd::Zero(nb, nb), R = Eigen::MatrixXd::Zero(nb, 3);
-  Eigen::VectorXd row(nb);
-  double total = 0;
-  for(std::size_t r = 0; r < zs.size(); ++r) {
-    Eigen::Index col = 0;
-    for(int d = 0; d <= cp.degree; ++d)
-      for(int j = 0; j <= d; ++j) row(col++) = std::pow(zs[r].real(), d - j) * std::pow(zs[r].imag(), j);
-    N += ws[r] * row * row.transpose();
-    for(int k = 0; k < 3; ++k) R.col(k) += ws[r] * ys[r][k] * row;
-    total += ws[r];
-  }
-  N += smoothing * total * T;
-  N.diagonal().array() += 1e-12 * N.diagonal().mean();
-  const Eigen::MatrixXd C = N.ldlt().solve(R);
-  cp.coefficients.clear();
-  for(Eigen::Index i = 0; i < nb; ++i) cp.coefficients.push_back({C(i, 0), C(i, 1), C(i, 2)});
-}
-
-// G of corner patch p: the spline on the blend ring and the data inside the disk, with parameter
-// correction of the data (their ζ moved to the closest point of G, inside the disk).
-inline void fit_corner_patch(Polycube_spline_3& S, int p, const std::vector<Polycube_sample>& at,
-                             const std::vector<std::array<double, 3>>& x, int degree, double smoothing, int corrections,
-                             double ring_weight = 10)
-{
-  Polycube_corner_patch& cp = S.corner_patches()[p];
-  cp.degree = degree;
-  std::vector<std::complex<double>> zs;
-  std::vector<std::array<double, 3>> ys;
-  std::vector<double> ws;
-  for(std::size_t v = 0; v < at.size(); ++v) {  // the data of the core: S holds the others
-    const auto cc = S.cone_coordinates(at[v].square, at[v].a, at[v].b);
-    if(cc.patch != p || cc.rho > cp.core_ratio) continue;
-    zs.push_back(cc.zeta);
-    ys.push_back(x[v]);
-    ws.push_back(1);
-  }
-  const std::size_t data = zs.size();
-  const int m = 12;
-  for(const auto& [s, c] : S.corner_fan(p))
-    for(int i = 0; i <= m; ++i)
-      for(int j = 0; j <= m; ++j) {
-        const double px = cp.radius * i / m, py = cp.radius * j / m, rho = std::hypot(px, py) / cp.radius;
-        if(rho < cp.core_ratio || rho >= 1) continue;
-        const auto ab = corner_local(c, px, py);
-        std::array<double, 3> y, ya, yb;
-        if(!S.evaluate_spline(s, ab[0], ab[1], y, ya, yb)) continue;
-        zs.push_back(S.cone_coordinates(s, ab[0], ab[1]).zeta);
-        ys.push_back(y);
-        ws.push_back(0);
-      }
-  // G must agree with S on the blend ring, or β' (G − S) folds the blend: the ring weighs
-  // `ring_weight` times the core's data (at least one sample's worth each)
-  const double ring = std::max(1.0, ring_weight * double(data) / double(std::max<std::size_t>(zs.size() - data, 1)));
-  for(std::size_t r = data; r < zs.size(); ++r) ws[r] = ring;
-  const Eigen::MatrixXd T = corner_thin_plate(degree);
-  solve_corner_polynomial(cp, zs, ys, ws, T, smoothing);
-  for(int round = 0; round < corrections; ++round) {
-    for(std::size_t r = 0; r < data; ++r) {  // one Gauss–Newton step per datum
-      Polycube_spline_3::Point G, Gs, Gt;
-      Polycube_spline_3::corner_polynomial(cp, zs[r], G, Gs, Gt);
-      double a11 = 0, a12 = 0, a22 = 0, b1 = 0, b2 = 0;
-      for(int k = 0; k < 3; ++k) {
-        const double e = ys[r][k] - G[k];
-        a11 += Gs[k] * Gs[k]; a12 += Gs[k] * Gt[k]; a22 += Gt[k] * Gt[k];
-        b1 += Gs[k] * e; b2 += Gt[k] * e;
-      }
-      const double det = a11 * a22 - a12 * a12;
-      if(!(det > 1e-14 * (a11 * a22 + 1e-300))) continue;
-      std::complex<double> z = zs[r] + std::complex<double>((a22 * b1 - a12 * b2) / det, (a11 * b2 - a12 * b1) / det);
-      if(std::abs(z) > 0.999) z *= 0.999 / std::abs(z);
-      zs[r] = z;
-    }
-    solve_corner_polynomial(cp, zs, ys, ws, T, smoothing);
-  }
 }
 
 // The unknowns F depends on at (s, a, b), with their weights: the spline's control points (weight
@@ -321,108 +172,124 @@ inline void surface_terms(const Polycube_spline_3& S, int s, double a, double b,
   }
 }
 
-// One least-squares problem for the whole surface F = β G + (1 − β) S: every vertex at its parameter;
-// thin plate on S outside the corner disks (analytic second derivatives), on F in the blend rings
-// (second differences, so that a mismatch of G and S there is penalized like any other bending), and
-// on G in ζ inside the cores.
+// The rows of a sparse least-squares problem with three right-hand sides.
+struct Least_squares_rows
+{
+  std::vector<Eigen::Triplet<double>> entries;
+  std::vector<std::array<double, 3>> rhs;
+  int rows = 0;
+
+  void add(const std::vector<std::pair<Eigen::Index, double>>& terms, double w, const std::array<double, 3>& y)
+  {
+    for(const auto& [c, v] : terms) entries.emplace_back(rows, c, w * v);
+    rhs.push_back({w * y[0], w * y[1], w * y[2]});
+    ++rows;
+  }
+};
+
+// The thin plate |F_aa|² + 2|F_ab|² + |F_bb|² at (s, a, b) as three rows of weight w (in knot-interval
+// units through d2): analytic on S outside the corner disks, second differences of F (step h, inside
+// the square) in the blend rings; nothing in the cores, where G's thin plate in ζ stands instead.
+inline void add_thin_plate_rows(const Polycube_spline_3& S, int s, double a, double b, double h, double w, double d2,
+                                std::size_t nb, Least_squares_rows& L)
+{
+  thread_local std::vector<Polycube_spline_3::Basis_term> terms;
+  thread_local std::vector<std::pair<Eigen::Index, double>> stencil[9], row[3];
+  const auto cc = S.cone_coordinates(s, a, b);
+  const double beta = cc.patch < 0 ? 0 : Polycube_spline_3::blend(cc.rho, S.corner_patches()[cc.patch].core_ratio).first;
+  if(beta >= 1) return;
+  for(auto& r : row) r.clear();
+  if(beta == 0) {
+    if(S.basis(s, a, b, terms) <= 0) return;
+    for(const auto& t : terms) {
+      row[0].push_back({t.index, t.d_aa});
+      row[1].push_back({t.index, std::sqrt(2.) * t.d_ab});
+      row[2].push_back({t.index, t.d_bb});
+    }
+  } else {
+    if(a - h < 0 || a + h > 1 || b - h < 0 || b + h > 1) return;
+    for(int k = 0; k < 9; ++k) surface_terms(S, s, a + (k % 3 - 1) * h, b + (k / 3 - 1) * h, nb, stencil[k]);
+    const double e = 1 / (h * h), c2[3] = {1, -2, 1};  // F_aa: k = 3, 4, 5; F_bb: k = 1, 4, 7
+    for(int q = 0; q < 3; ++q) {
+      for(const auto& [c, v] : stencil[3 + q]) row[0].push_back({c, e * c2[q] * v});
+      for(const auto& [c, v] : stencil[1 + 3 * q]) row[2].push_back({c, e * c2[q] * v});
+    }
+    const int ab[4] = {8, 6, 2, 0};  // F_ab from the four diagonal neighbours
+    const double cab[4] = {0.25, -0.25, -0.25, 0.25};
+    for(int q = 0; q < 4; ++q)
+      for(const auto& [c, v] : stencil[ab[q]]) row[1].push_back({c, e * std::sqrt(2.) * cab[q] * v});
+  }
+  for(auto& r : row) L.add(r, w * d2, {0, 0, 0});
+}
+
+// Solves the rows plus G's thin plate in ζ for every corner patch (weighted by the samples of its disk)
+// and a tiny Tikhonov term (the functions that no sample or quadrature point reaches).
+inline Eigen::MatrixXd solve_rows(const Least_squares_rows& L, Eigen::Index unknowns, std::size_t first_corner_unknown,
+                                  std::size_t nb, int degree, const std::vector<double>& corner_weight)
+{
+  using Triplet = Eigen::Triplet<double>;
+  Eigen::SparseMatrix<double> M(L.rows, unknowns);
+  M.setFromTriplets(L.entries.begin(), L.entries.end());
+  Eigen::MatrixXd B(L.rows, 3);
+  for(int r = 0; r < L.rows; ++r) B.row(r) << L.rhs[std::size_t(r)][0], L.rhs[std::size_t(r)][1], L.rhs[std::size_t(r)][2];
+  Eigen::SparseMatrix<double> N = M.transpose() * M;
+  const Eigen::MatrixXd T = corner_thin_plate(degree);
+  std::vector<Triplet> extra;
+  for(std::size_t p = 0; p < corner_weight.size(); ++p) {
+    const Eigen::Index base = Eigen::Index(first_corner_unknown + p * nb);
+    for(Eigen::Index r = 0; r < T.rows(); ++r)
+      for(Eigen::Index c = 0; c < T.cols(); ++c)
+        if(T(r, c) != 0) extra.emplace_back(base + r, base + c, corner_weight[p] * T(r, c));
+  }
+  double trace = 0;
+  for(Eigen::Index i = 0; i < unknowns; ++i) trace += N.coeff(i, i);
+  for(Eigen::Index i = 0; i < unknowns; ++i) extra.emplace_back(i, i, 1e-10 * trace / double(std::max<Eigen::Index>(unknowns, 1)));
+  Eigen::SparseMatrix<double> E(unknowns, unknowns);
+  E.setFromTriplets(extra.begin(), extra.end());
+  N += E;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(N);
+  if(ldlt.info() != Eigen::Success) throw Numerical_failure("polycube spline fit: the normal equations are singular");
+  return ldlt.solve(M.transpose() * B);
+}
+
+// One least-squares problem for the whole surface F = β G + (1 − β) S: every sample at its parameter,
+// the thin plate of `add_thin_plate_rows` at 2 × 2 Gauss points of every knot cell (weighted by area,
+// so that λ depends neither on the sample counts nor on the refinement), and G's thin plate in ζ.
 inline void fit_surface_jointly(Polycube_spline_3& S, const std::vector<Polycube_sample>& at,
                                 const std::vector<std::array<double, 3>>& x, double fairness, int degree,
                                 double corner_smoothing)
 {
-  using Triplet = Eigen::Triplet<double>;
   const auto& P = S.square_complex();
-  const int n = S.subdivisions();
   const std::size_t nb = Polycube_spline_3::corner_polynomial_size(degree);
   for(auto& cp : S.corner_patches()) {
     cp.degree = degree;
     cp.coefficients.assign(nb, {0, 0, 0});
   }
   const std::size_t nc = S.number_of_control_points();
-  const Eigen::Index unknowns = Eigen::Index(nc + nb * S.corner_patches().size());
-  std::vector<Triplet> A;
-  std::vector<std::array<double, 3>> rhs;
+  Least_squares_rows L;
   std::vector<std::pair<Eigen::Index, double>> f;
-  std::vector<double> disk_data(S.corner_patches().size(), 0);
-  int row = 0;
+  std::vector<double> corner_weight(S.corner_patches().size(), 0);
   for(std::size_t v = 0; v < at.size(); ++v) {
     surface_terms(S, at[v].square, at[v].a, at[v].b, nb, f);
     if(f.empty()) continue;
-    for(const auto& [c, w] : f) A.emplace_back(row, c, w);
-    rhs.push_back(x[v]);
-    ++row;
+    L.add(f, 1, x[v]);
     const auto cc = S.cone_coordinates(at[v].square, at[v].a, at[v].b);
-    if(cc.patch >= 0) disk_data[std::size_t(cc.patch)] += 1;
+    if(cc.patch >= 0) corner_weight[std::size_t(cc.patch)] += 1;
   }
-  const int data_rows = row;
   const double g[2] = {0.5 - 0.5 / std::sqrt(3.), 0.5 + 0.5 / std::sqrt(3.)};
-  const double d2 = 1.0 / (double(n) * n);
-  const double scale = fairness * double(std::max(data_rows, 1)) / double(P.number_of_squares());
-  std::vector<Polycube_spline_3::Basis_term> terms;
-  std::vector<std::pair<Eigen::Index, double>> stencil[9];
+  const double d2 = 1.0 / (double(S.subdivisions()) * S.subdivisions());
+  const double scale = fairness * double(std::max(L.rows, 1)) / double(P.number_of_squares());
   for(int s = 0; s < P.number_of_squares(); ++s) {
     const int m = S.finest_level(s);
     const double w = std::sqrt(scale / (4.0 * m * m));
-    const double h = 0.2 / m;  // second differences inside the square
     for(int i = 0; i < m; ++i)
       for(int j = 0; j < m; ++j)
         for(double gi : g)
-          for(double gj : g) {
-            const double a = (i + gi) / m, b = (j + gj) / m;
-            const auto cc = S.cone_coordinates(s, a, b);
-            const double beta =
-              cc.patch < 0 ? 0 : Polycube_spline_3::blend(cc.rho, S.corner_patches()[cc.patch].core_ratio).first;
-            if(beta >= 1) continue;  // the core: G's thin plate in ζ below
-            if(beta == 0) {
-              if(S.basis(s, a, b, terms) <= 0) continue;
-              for(const auto& t : terms) {
-                A.emplace_back(row, t.index, w * d2 * t.d_aa);
-                A.emplace_back(row + 1, t.index, w * d2 * std::sqrt(2.) * t.d_ab);
-                A.emplace_back(row + 2, t.index, w * d2 * t.d_bb);
-              }
-            } else {
-              if(a - h < 0 || a + h > 1 || b - h < 0 || b + h > 1) continue;
-              for(int k = 0; k < 9; ++k) surface_terms(S, s, a + (k % 3 - 1) * h, b + (k / 3 - 1) * h, nb, stencil[k]);
-              const double e = w * d2 / (h * h);
-              // F_aa: k = 3, 4, 5; F_bb: k = 1, 4, 7; F_ab: corners 0, 2, 6, 8
-              const int aa[3] = {3, 4, 5}, bb[3] = {1, 4, 7};
-              const double c2[3] = {1, -2, 1};
-              for(int q = 0; q < 3; ++q) {
-                for(const auto& [c, v] : stencil[aa[q]]) A.emplace_back(row, c, e * c2[q] * v);
-                for(const auto& [c, v] : stencil[bb[q]]) A.emplace_back(row + 2, c, e * c2[q] * v);
-              }
-              const int ab[4] = {8, 6, 2, 0};
-              const double cab[4] = {0.25, -0.25, -0.25, 0.25};
-              for(int q = 0; q < 4; ++q)
-                for(const auto& [c, v] : stencil[ab[q]]) A.emplace_back(row + 1, c, e * std::sqrt(2.) * cab[q] * v);
-            }
-            for(int k = 0; k < 3; ++k) rhs.push_back({0, 0, 0});
-            row += 3;
-          }
+          for(double gj : g) add_thin_plate_rows(S, s, (i + gi) / m, (j + gj) / m, 0.2 / m, w, d2, nb, L);
   }
-  Eigen::SparseMatrix<double> M(row, unknowns);
-  M.setFromTriplets(A.begin(), A.end());
-  Eigen::MatrixXd B(row, 3);
-  for(int r = 0; r < row; ++r) B.row(r) << rhs[std::size_t(r)][0], rhs[std::size_t(r)][1], rhs[std::size_t(r)][2];
-  Eigen::SparseMatrix<double> N = M.transpose() * M;
-  // G's thin plate on the ζ-disk, weighted by the data of its disk
-  const Eigen::MatrixXd T = corner_thin_plate(degree);
-  std::vector<Triplet> tp;
-  for(std::size_t p = 0; p < S.corner_patches().size(); ++p) {
-    const double wt = corner_smoothing * std::max(1.0, disk_data[p]);
-    const Eigen::Index base = Eigen::Index(nc + p * nb);
-    for(Eigen::Index r = 0; r < T.rows(); ++r)
-      for(Eigen::Index c = 0; c < T.cols(); ++c)
-        if(T(r, c) != 0) tp.emplace_back(base + r, base + c, wt * T(r, c));
-  }
-  double trace = 0;
-  for(Eigen::Index i = 0; i < unknowns; ++i) trace += N.coeff(i, i);
-  for(Eigen::Index i = 0; i < unknowns; ++i) tp.emplace_back(i, i, 1e-10 * trace / double(std::max<Eigen::Index>(unknowns, 1)));
-  Eigen::SparseMatrix<double> E(unknowns, unknowns);
-  E.setFromTriplets(tp.begin(), tp.end());
-  N += E;
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(N);
-  if(ldlt.info() != Eigen::Success) throw Numerical_failure("polycube spline fit: the normal equations are singular");
-  const Eigen::MatrixXd X = ldlt.solve(M.transpose() * B);
+  for(double& w : corner_weight) w = corner_smoothing * std::max(1.0, w);
+  const Eigen::MatrixXd X =
+    solve_rows(L, Eigen::Index(nc + nb * S.corner_patches().size()), nc, nb, degree, corner_weight);
   for(std::size_t i = 0; i < nc; ++i)
     S.control_points()[i] = {X(Eigen::Index(i), 0), X(Eigen::Index(i), 1), X(Eigen::Index(i), 2)};
   for(std::size_t p = 0; p < S.corner_patches().size(); ++p)
@@ -609,9 +476,12 @@ void add_face_samples(const TriangleMesh& tm, const PolycubeMap& map, const Poly
 
 /// \ingroup PkgManifoldSplinesPolycube
 /// Fits a polycube spline to the triangle mesh `tm` through the polycube map `map` of `tm`
-/// (a model of `PolycubeMap`, e.g. `Polycube_map<TriangleMesh>`): every vertex v is a sample at its
-/// image f(v) on P. Named parameters: `vertex_point_map` of `tm` (the one the map was built with).
-/// \throws Unsupported_configuration when P's squares do not form a closed embedded surface;
+/// (a model of `PolycubeMap`, e.g. `Polycube_map<TriangleMesh>`; used: `polycube_squares()`,
+/// `label(f)`, `image(v)`): every vertex v is a sample at its image f(v) on P, every face centroid at
+/// the centroid of its image. Named parameters: `vertex_point_map` of `tm` (the one the map was
+/// built with).
+/// \throws Invalid_input (bad options, a budget below the coarsest spline, a mesh with no extent);
+///         Unsupported_configuration when P's squares do not form a closed embedded surface;
 ///         Numerical_failure when a vertex's image is not on P
 template <class TriangleMesh, class PolycubeMap, class NamedParameters = parameters::Default_named_parameters>
 Polycube_spline_fit fit_polycube_spline(const TriangleMesh& tm, const PolycubeMap& map,
@@ -673,13 +543,7 @@ Polycube_spline_fit fit_polycube_spline(const TriangleMesh& tm, const PolycubeMa
   fit.spline = spline;
   fit.report.subdivisions = n0;
   for(int round = 0;; ++round) {
-    if(options.joint_fit) {
-      internal::fit_surface_jointly(*spline, at, x, options.fairness, options.corner_degree, options.corner_smoothing);
-    } else {
-      internal::fit_spline_part(*spline, at, x, options.fairness);
-      for(int p = 0; p < int(spline->corner_patches().size()); ++p)
-        internal::fit_corner_patch(*spline, p, at, x, options.corner_degree, options.corner_smoothing, options.corner_corrections);
-    }
+    internal::fit_surface_jointly(*spline, at, x, options.fairness, options.corner_degree, options.corner_smoothing);
     lap("least squares");
     int finest = n0;
     for(int s = 0; s < P->number_of_squares(); ++s) finest = std::max(finest, spline->finest_level(s));
