@@ -16,11 +16,12 @@
 /// the point-based form S = Σ P_i B_i / Σ B_i restores the partition of unity.
 ///
 /// Next to an extraordinary corner w of k squares S is not smooth (Σ B_i → 0 at w). There the
-/// surface is a polynomial G in the cone coordinate ζ = (z / R)^(4/k), where z is the developed
-/// coordinate around w (the k quadrants laid side by side, total angle kπ/2) and R the corner
-/// disk's radius: ζ turns the neighbourhood of w into a flat disk and is a smooth function of z
-/// away from w. The surface is F = β G + (1 − β) S with a C² step β(|ζ|^(k/4)) that is 1 inside
-/// the core |z| ≤ ρ₁ R and 0 outside |z| ≥ R, so F is as smooth as G and S, with no constraint to
+/// surface is a polynomial G in the cone coordinate ζ = ρ^α e^{i 4φ/k}, where z = ρ R e^{iφ} is the
+/// developed coordinate around w (the k quadrants laid side by side, φ ∈ [0, kπ/2)) and R the corner
+/// disk's radius: ζ turns the neighbourhood of w into a flat disk and is a smooth function of z away
+/// from w (α = 1 by default; α = 4/k gives the conformal ζ = (z/R)^(4/k)). The surface is
+/// F = β G + (1 − β) S with a C² step β(ρ) that is 1 inside the core ρ ≤ ρ₁ and 0 outside ρ ≥ 1, so
+/// F is as smooth as G and S, with no constraint to
 /// sample. The manual's section "Polycube splines" shows the construction.
 
 #include <CGAL/Manifold_splines/Exceptions.h>
