@@ -244,6 +244,12 @@ TEST(GeneratedPolycubeSpline, BudgetBelowTheCoarsestSplineIsRefused)
   MS::Polycube_spline_fit_options fo;
   fo.max_control_points = 50;
   EXPECT_THROW(MS::fit_polycube_spline(mesh, map, fo), MS::Invalid_input);
+  MS::Polycube_spline_fit_options bad;
+  bad.fairness = -1;
+  EXPECT_THROW(MS::fit_polycube_spline(mesh, map, bad), MS::Invalid_input);
+  bad = MS::Polycube_spline_fit_options();
+  bad.tolerance = 0;
+  EXPECT_THROW(MS::fit_polycube_spline(mesh, map, bad), MS::Invalid_input);
 }
 
 TEST(RealMeshPolycubeSpline, RockerArmWatertightAndSmooth)

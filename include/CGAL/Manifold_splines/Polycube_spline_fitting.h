@@ -496,6 +496,9 @@ Polycube_spline_fit fit_polycube_spline(const TriangleMesh& tm, const PolycubeMa
     t = now;
   };
   if(!(options.tolerance > 0)) throw Invalid_input("polycube spline fit: the tolerance must be > 0");
+  if(!(options.fairness >= 0) || !(options.corner_smoothing >= 0))
+    throw Invalid_input("polycube spline fit: the fairness and corner smoothing weights must be >= 0");
+  if(options.max_refinements < 0) throw Invalid_input("polycube spline fit: max_refinements must be >= 0");
   if(options.corner_degree < 1 || options.corner_degree > 8)
     throw Invalid_input("polycube spline fit: corner degree " + std::to_string(options.corner_degree) + " is not in 1..8");
   const auto vpm = internal::vertex_point_map_of(tm, np);
