@@ -3,7 +3,7 @@
 # each one in turn, single process, for the given number of seconds (default 600) over a copy of its
 # seed corpus (test/Manifold_splines/fuzz/corpus/<harness>/, copied to build-fuzz/corpus/<harness>/),
 # then prints executions, speed, coverage, corpus size and crashes per harness.
-#   bash scripts/fuzz.sh [seconds] [harness...]     harnesses: off ply obj stl field msp pipeline
+#   bash scripts/fuzz.sh [seconds] [harness...]     harnesses: off ply obj stl field msp psp pipeline
 # A crash stops its harness; the input is in build-fuzz/artifacts/<harness>/ (replay it with
 # `build-fuzz/bin/fuzz_<harness> FILE`), the log in build-fuzz/logs/<harness>.log.
 # FUZZ_NO_BUILD=1 skips the build; FUZZ_BIN=DIR runs the fuzzers found in DIR (default build-fuzz/bin).
@@ -12,7 +12,7 @@ cd "$(dirname "$0")/.."
 seconds=${1:-600}
 shift || true
 harnesses=("$@")
-[ ${#harnesses[@]} -gt 0 ] || harnesses=(off ply obj stl field msp pipeline)
+[ ${#harnesses[@]} -gt 0 ] || harnesses=(off ply obj stl field msp psp pipeline)
 
 command -v clang++ >/dev/null || { echo "fuzz.sh: clang++ not found (apt-get install -y clang libclang-rt-14-dev)" >&2; exit 1; }
 B=build-fuzz

@@ -1,7 +1,7 @@
 // `manifold_splines fit INPUT --atlas polycube [--labels FILE] [--lattice N] [--tolerance T]
 // [--max-control-points N] [--output DIR] [--json FILE]`: a polycube map of the closed input, then a
-// polycube spline fitted to it (`fit_polycube_spline()`); writes the tessellation with per-vertex
-// error, the control points, the extraordinary corners, the corner patches and a JSON report.
+// polycube spline fitted to it (`fit_polycube_spline()`); writes the spline (`.psp`), the
+// tessellation with per-vertex error, the control points, the extraordinary corners, the corner patches and a JSON report.
 #ifndef MANIFOLD_SPLINES_COMMAND_FIT_POLYCUBE_H
 #define MANIFOLD_SPLINES_COMMAND_FIT_POLYCUBE_H
 
@@ -10,6 +10,7 @@
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Manifold_splines/IO/PLY_writer.h>
+#include <CGAL/Manifold_splines/IO/Polycube_spline_file.h>
 #include <CGAL/Manifold_splines/Mesh_validation.h>
 #include <CGAL/Manifold_splines/Polycube_map.h>
 #include <CGAL/Manifold_splines/Polycube_spline_fitting.h>
@@ -21,6 +22,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -37,34 +39,6 @@ namespace fit_polycube_detail {
 namespace MS = CGAL::Manifold_splines;
 using Mesh = CGAL::Surface_mesh<CGAL::Epick::Point_3>;
 using Map = CGAL::Polycube_map<Mesh>;
-
-// the coarsest spline's size: 16 knots per unit square and the corner coefficients
-inline std::size_t coarsest_control_points(const Map& pm, int corner_degree)
-{
-  return 16 * pm.polycube_squares().size() +
-         pm.corners().size() * MS::Polycube_spline_3::corner_polynomial_size(corner_degree);
-}
-
-// A map whose coarsest spline fits the budget: the given lattice, or the finest candidate that fits.
-inline std::pair<std::unique_ptr<Map>, int> map_within_budget(const Mesh& tm, MS::Polycube_map_options po, int lattice,
-                                                              std::size_t budget, int corner_degree)
-{
-  std::vector<int> candidates = lattice > 0 ? std::vector<int>{lattice} : std::vector<int>{16, 12, 8, 6, 4};
-  std::string last;
-  for(int r : candidates) {
-    po.lattice_resolution = r;
-    try {
-      auto pm = std::make_unique<Map>(tm, po);
-      if(lattice > 0 || coarsest_control_points(*pm, corner_degree) <= budget) return {std::move(pm), r};
-      last = "at lattice " + std::to_string(r) + " the coarsest spline has " +
-             std::to_string(coarsest_control_points(*pm, corner_degree)) + " control points";
-    } catch(const MS::Polycube_map_failure& e) {
-      last = std::string("at lattice ") + std::to_string(r) + ": " + e.what();
-    }
-  }
-  throw MS::Unsupported_configuration("fit --atlas polycube: no polycube map within the budget of " +
-                                      std::to_string(budget) + " control points (" + last + ")");
-}
 
 inline MS::IO::Attributed_mesh surface_mesh(const MS::Polycube_spline_tessellation& T, bool corners_only)
 {
@@ -148,7 +122,15 @@ int run_fit_polycube(const FitOptions& o, const Fit_polycube_options& po_cli)
   MS::Polycube_map_options po;
   po.validate_input = false;  // done by read_triangle_mesh
   if(!po_cli.labels.empty()) po.labels = MS::read_polycube_labels(po_cli.labels, num_faces(tm));
-  const auto [pm, lattice] = map_within_budget(tm, po, po_cli.lattice, fo.max_control_points, fo.corner_degree);
+  // a given lattice is used as it is (a budget below its coarsest spline is then bad input)
+  std::unique_ptr<Map> pm;
+  int lattice = po_cli.lattice;
+  if(lattice > 0) {
+    po.lattice_resolution = lattice;
+    pm = std::make_unique<Map>(tm, po);
+  } else {
+    std::tie(pm, lattice) = MS::polycube_map_within_budget<Map>(tm, po, fo);
+  }
   timer.stage("polycube_map");
   const MS::Polycube_spline_fit fit = MS::fit_polycube_spline(tm, *pm, fo);
   for(const auto& [stage, s] : fit.report.timings_s) timings["fit_" + stage] = s;
@@ -178,12 +160,14 @@ int run_fit_polycube(const FitOptions& o, const Fit_polycube_options& po_cli)
   report["corner_coefficients"] = r.corner_coefficients;
   report["dropped_functions"] = r.dropped_functions;
   report["fold_triangles"] = r.fold_triangles;
+  report["corner_fold_triangles"] = r.corner_fold_triangles;
   report["hole_normal_deviation_max_deg"] = r.hole_normal_deviation_max_deg;
   report["hole_position_gap_max"] = r.hole_position_gap_max;
   nlohmann::json history = nlohmann::json::array();
   for(const auto& [n, e] : r.error_history) history.push_back({{"control_points", n}, {"max_error", e}});
   report["error_history"] = history;
   if(out.enabled()) {
+    MS::IO::write_polycube_spline(out.file("spline.psp"), *fit.spline);
     MS::IO::write_PLY(out.file("surface.ply"), surface_mesh(fit.tessellation, false));
     MS::IO::write_PLY(out.file("hole_patches.ply"), surface_mesh(fit.tessellation, true));
     MS::IO::write_PLY(out.file("control_net.ply"), point_set(fit.spline->control_points(), "", {}));
@@ -197,7 +181,7 @@ int run_fit_polycube(const FitOptions& o, const Fit_polycube_options& po_cli)
     char title[160];
     std::snprintf(title, sizeof title, "polycube spline: %zu control points, max error %.2g", r.control_points, r.max_error);
     write_fit_preview(out.file("preview.svg"), tm, *fit.spline, title);
-    report["outputs"] = {"surface.ply", "hole_patches.ply", "control_net.ply", "singular_points.ply", "preview.svg"};
+    report["outputs"] = {"spline.psp", "surface.ply", "hole_patches.ply", "control_net.ply", "singular_points.ply", "preview.svg"};
     timer.stage("write");
   }
   timer.finish();

@@ -8,9 +8,11 @@
 //
 // With --atlas polycube, instead: the polycube route (`fit --atlas polycube`: the map at the finest
 // lattice of 16, 12, 8, 6, 4 whose coarsest spline fits the budget, then `fit_polycube_spline()`) at
-// budgets of 3000, 6000 and 12000 control points: error against control points for that atlas.
+// budgets of 3000, 6000 and 12000 control points: error against control points for that atlas
+// (--corner-agreement W sets `Polycube_spline_fit_options::corner_agreement`).
 //
-// Run: bench_fitting [--data DIR] [--json FILE] [--models a,b,...] [--blended-holes | --atlas polycube]
+// Run: bench_fitting [--data DIR] [--json FILE] [--models a,b,...] [--blended-holes | --atlas polycube
+//      [--corner-agreement W]]
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Manifold_splines/Fit_surface_quality.h>
 #include <CGAL/Manifold_splines/Manifold_spline_fitting.h>
@@ -77,48 +79,39 @@ nlohmann::json run(const Mesh& input, const Eigen::MatrixXd& P, MS::Manifold_spl
   }
   return j;
 }
-// The polycube route at one budget, with the lattice rule of `fit --atlas polycube`.
-nlohmann::json run_polycube(const Mesh& input, std::size_t budget)
+// The polycube route at one budget, with the lattice rule of `fit --atlas polycube` (`polycube_map_within_budget()`).
+nlohmann::json run_polycube(const Mesh& input, std::size_t budget, double corner_agreement)
 {
   const auto t0 = std::chrono::steady_clock::now();
   nlohmann::json j;
   MS::Polycube_spline_fit_options fo;
   fo.max_control_points = budget;
-  const std::size_t corner = MS::Polycube_spline_3::corner_polynomial_size(fo.corner_degree);
-  std::string why = "no lattice";
-  for(int lattice : {16, 12, 8, 6, 4}) {
-    try {
-      MS::Polycube_map_options po;
-      po.lattice_resolution = lattice;
-      const CGAL::Polycube_map<Mesh> map(input, po);
-      if(16 * map.polycube_squares().size() + corner * map.corners().size() > budget) {
-        why = "coarsest spline above the budget at every lattice";
-        continue;
-      }
-      const auto t1 = std::chrono::steady_clock::now();
-      const auto fit = MS::fit_polycube_spline(input, map, fo);
-      const auto& r = fit.report;
-      j["lattice_resolution"] = lattice;
-      j["polycube_squares"] = map.polycube_squares().size();
-      j["map_seconds"] = std::chrono::duration<double>(t1 - t0).count();
-      j["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      j["control_points"] = r.control_points;
-      j["hole_control_points"] = r.corner_coefficients;
-      j["rms_error"] = r.rms_error;
-      j["input_to_surface_max_error"] = r.input_to_surface_max_error;
-      j["surface_to_input_max_error"] = r.surface_to_input_max_error;
-      j["max_error"] = r.max_error;
-      j["tolerance_met"] = r.tolerance_met;
-      j["fold_triangles"] = r.fold_triangles;
-      j["hole_normal_deviation_max_deg"] = r.hole_normal_deviation_max_deg;
-      j["hole_position_gap_max"] = r.hole_position_gap_max;
-      for(const auto& kv : r.timings_s) j["timings_s"][kv.first] = kv.second;
-      return j;
-    } catch(const std::exception& e) {
-      why = e.what();
-    }
+  fo.corner_agreement = corner_agreement;
+  try {
+    const auto [map, lattice] = MS::polycube_map_within_budget<CGAL::Polycube_map<Mesh>>(input, MS::Polycube_map_options(), fo);
+    const auto t1 = std::chrono::steady_clock::now();
+    const auto fit = MS::fit_polycube_spline(input, *map, fo);
+    const auto& r = fit.report;
+    j["lattice_resolution"] = lattice;
+    j["polycube_squares"] = map->polycube_squares().size();
+    j["map_seconds"] = std::chrono::duration<double>(t1 - t0).count();
+    j["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    j["control_points"] = r.control_points;
+    j["hole_control_points"] = r.corner_coefficients;
+    j["rms_error"] = r.rms_error;
+    j["input_to_surface_max_error"] = r.input_to_surface_max_error;
+    j["surface_to_input_max_error"] = r.surface_to_input_max_error;
+    j["max_error"] = r.max_error;
+    j["tolerance_met"] = r.tolerance_met;
+    j["fold_triangles"] = r.fold_triangles;
+    j["corner_fold_triangles"] = r.corner_fold_triangles;
+    j["hole_normal_deviation_max_deg"] = r.hole_normal_deviation_max_deg;
+    j["hole_position_gap_max"] = r.hole_position_gap_max;
+    for(const auto& kv : r.timings_s) j["timings_s"][kv.first] = kv.second;
+    return j;
+  } catch(const std::exception& e) {
+    j["failed"] = e.what();
   }
-  j["failed"] = why;
   j["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return j;
 }
@@ -127,6 +120,7 @@ nlohmann::json run_polycube(const Mesh& input, std::size_t budget)
 int main(int argc, char** argv)
 {
   std::string data = MS_BENCH_DATA_DIR_DEFAULT, json;
+  double corner_agreement = MS::Polycube_spline_fit_options().corner_agreement;
   bool blended = false;
   bool polycube = false;
   for(int i = 1; i < argc; ++i) blended = blended || std::string(argv[i]) == "--blended-holes";
@@ -143,6 +137,7 @@ int main(int argc, char** argv)
     if(a == "--atlas") continue;  // its value was read above
     if(a == "--data") data = argv[i + 1];
     else if(a == "--json") json = argv[i + 1];
+    else if(a == "--corner-agreement") corner_agreement = std::stod(argv[i + 1]);
     else if(a == "--models") {
       models.clear();
       std::stringstream ss(argv[i + 1]);
@@ -167,8 +162,9 @@ int main(int argc, char** argv)
     model["faces"] = num_faces(input);
     if(polycube) {
       for(std::size_t budget : {3000, 6000, 12000}) {
-        nlohmann::json j = run_polycube(input, budget);
+        nlohmann::json j = run_polycube(input, budget, corner_agreement);
         j["budget"] = budget;
+        j["corner_agreement"] = corner_agreement;
         std::cerr << m << " polycube @" << budget << ": " << j.dump() << "\n";
         model["polycube"].push_back(j);
       }

@@ -39,7 +39,8 @@ if(BUILD_TESTING)
   endif()
   # a polycube spline on CGAL's eight.off (genus 2)
   if(MANIFOLD_SPLINES_CGAL_DATA_DIR AND EXISTS "${MANIFOLD_SPLINES_CGAL_DATA_DIR}/eight.off")
-    add_test(NAME example.polycube_spline COMMAND polycube_spline "${MANIFOLD_SPLINES_CGAL_DATA_DIR}/eight.off")
+    add_test(NAME example.polycube_spline COMMAND polycube_spline "${MANIFOLD_SPLINES_CGAL_DATA_DIR}/eight.off"
+             "${CMAKE_CURRENT_BINARY_DIR}/eight.psp")
   endif()
   # a rounded L through the L polycube; CGAL's ellipsoid through its bounding box
   add_test(NAME example.polycube_given COMMAND polycube_given)

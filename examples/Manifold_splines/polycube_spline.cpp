@@ -1,7 +1,9 @@
 // A polycube spline fitted to a closed mesh (CGAL's eight.off by default, or an OFF file as argument):
 // the polycube map, then bicubic splines over its atlas with a cone-chart patch at every extraordinary
-// corner, measured both ways against the input.
+// corner, measured both ways against the input. With a second argument, the spline is written there
+// (`.psp`) and read back.
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Manifold_splines/IO/Polycube_spline_file.h>
 #include <CGAL/Manifold_splines/Mesh_validation.h>
 #include <CGAL/Manifold_splines/Polycube_map.h>
 #include <CGAL/Manifold_splines/Polycube_spline_fitting.h>
@@ -46,5 +48,12 @@ int main(int argc, char** argv)
     std::cout << "vertex 0 at " << mesh.point(v) << ", surface there " << e.value[0] << ' ' << e.value[1] << ' '
               << e.value[2] << "\n";
   }
-  return r.hole_normal_deviation_max_deg <= 0.5 ? 0 : 1;
+  bool same = true;
+  if(argc > 2) {  // the spline file: the surface read back is the same
+    MS::IO::write_polycube_spline(argv[2], *fit.spline);
+    const auto back = MS::IO::read_polycube_spline(argv[2]);
+    same = back->evaluate(0, 0.5, 0.5).value == fit.spline->evaluate(0, 0.5, 0.5).value;
+    std::cout << "written to " << argv[2] << " and read back: " << (same ? "same surface" : "different surface") << "\n";
+  }
+  return r.hole_normal_deviation_max_deg <= 0.5 && same ? 0 : 1;
 }

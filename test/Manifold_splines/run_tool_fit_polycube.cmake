@@ -1,5 +1,5 @@
 # `manifold_splines fit --atlas polycube` on CGAL's eight.off (genus 2): exit 0 or 2 (tolerance met or
-# not, outputs written either way), all outputs, the JSON keys with sane values (a watertight surface is
+# not, outputs written either way), all outputs (the spline file's header and size), the JSON keys with sane values (a watertight surface is
 # checked by the library tests). An open mesh exits 1 and leaves no output folder.
 if(NOT MESHES OR NOT EXISTS "${MESHES}/eight.off")
   message("SKIPPED: CGAL example meshes not installed (apt-get install libcgal-demo)")
@@ -12,7 +12,7 @@ execute_process(COMMAND "${TOOL}" fit "${MESHES}/eight.off" --atlas polycube --o
 if(NOT (rc EQUAL 0 OR rc EQUAL 2))
   message(FATAL_ERROR "fit --atlas polycube on eight.off should exit 0 or 2, got ${rc}:\n${err}")
 endif()
-foreach(f surface.ply hole_patches.ply control_net.ply singular_points.ply preview.svg)
+foreach(f spline.psp surface.ply hole_patches.ply control_net.ply singular_points.ply preview.svg)
   if(NOT EXISTS "${OUT}/a/${f}")
     message(FATAL_ERROR "fit --atlas polycube did not write ${f}")
   endif()
@@ -29,6 +29,13 @@ if(NOT atlas STREQUAL "polycube" OR cps GREATER 12000 OR squares LESS 6 OR angle
 endif()
 if((met AND NOT rc EQUAL 0) OR (NOT met AND NOT rc EQUAL 2))
   message(FATAL_ERROR "eight.off: tolerance_met ${met} but exit ${rc}")
+endif()
+# the spline file: its header and as many control points as the report says
+file(STRINGS "${OUT}/a/spline.psp" header LIMIT_COUNT 1)
+string(JSON spline_cps GET "${a}" spline_control_points)
+file(STRINGS "${OUT}/a/spline.psp" count_line REGEX "^control_points ")
+if(NOT header STREQUAL "POLYCUBE_SPLINE 1" OR NOT count_line STREQUAL "control_points ${spline_cps}")
+  message(FATAL_ERROR "spline.psp: header '${header}', '${count_line}' (report: ${spline_cps} spline control points)")
 endif()
 message("eight.off --atlas polycube: exit ${rc}, ${cps} control points, max error ${max_error}")
 # an open mesh: exit 1, no output folder

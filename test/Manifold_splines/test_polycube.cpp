@@ -8,6 +8,7 @@
 #include <CGAL/Manifold_splines/Affine_atlas_traits.h>
 #include <CGAL/Manifold_splines/Mesh_validation.h>
 #include <CGAL/Manifold_splines/Polycube_map.h>
+#include <CGAL/Manifold_splines/Polycube_spline_fitting.h>
 #include <CGAL/Manifold_splines/Polycube_torus_route.h>
 #include <CGAL/Manifold_splines/internal/Foldover_free_untangling.h>
 #include <CGAL/Manifold_splines/internal/Polycube_frames.h>
@@ -423,6 +424,7 @@ void check_polycube_map_concept(const PolycubeMap& pm, const Mesh& mesh)
     const int c = pm.polycube_face(f), l = pm.polycube_face_label(c);
     ASSERT_GE(c, 0);
     ASSERT_LT(c, pm.number_of_polycube_faces());
+    EXPECT_EQ(pm.label(f), l);
     int k = 0;
     for(auto h : halfedges_around_face(halfedge(f, mesh), mesh)) {
       const auto p = MS::internal::polycube_chart_coordinates(l, pm.image(source(h, mesh)));
@@ -441,6 +443,15 @@ void check_polycube_map_concept(const PolycubeMap& pm, const Mesh& mesh)
   const int chi = int(num_vertices(mesh)) - int(num_edges(mesh)) + int(num_faces(mesh));
   EXPECT_EQ(defect, 4 * chi);
   EXPECT_EQ(faces_checked, int(num_faces(mesh)));
+  // the unit squares form a closed surface with P's corners (k != 4) at its extraordinary vertices
+  const MS::internal::Polycube_square_complex P(pm.polycube_squares());
+  std::map<std::array<double, 3>, int> extraordinary;
+  for(const auto& v : P.vertices())
+    if(v.k() != 4) extraordinary[{double(v.point[0]), double(v.point[1]), double(v.point[2])}] = v.k();
+  std::map<std::array<double, 3>, int> corners;
+  for(const auto& corner : pm.corners())
+    if(corner.k != 4) corners[{corner.point[0], corner.point[1], corner.point[2]}] = corner.k;
+  EXPECT_EQ(extraordinary, corners);
 }
 
 // A minimal stand-in model of PolycubeMap: the identity map of an axis-aligned unit cube mesh onto
@@ -461,6 +472,7 @@ public:
       const auto p = image(v);
       if((p[0] == 0 || p[0] == 1) && (p[1] == 0 || p[1] == 1) && (p[2] == 0 || p[2] == 1)) corners_.push_back({v, p, 3});
     }
+    for(int l = 0; l < 6; ++l) squares_.push_back(face_square(l));
   }
   int number_of_polycube_faces() const { return 6; }
   int polycube_face_label(int c) const { return c; }
@@ -480,7 +492,9 @@ public:
       q[k++] = MS::internal::polycube_chart_coordinates(polycube_face(f), image(source(h, m_)));
     return q;
   }
+  int label(face_descriptor f) const { return polycube_face(f); }
   const std::vector<Corner>& corners() const { return corners_; }
+  const std::vector<std::array<std::array<long long, 3>, 4>>& polycube_squares() const { return squares_; }
   std::optional<std::pair<face_descriptor, std::array<double, 3>>> locate(int c, const Chart_point& p) const
   {
     for(auto f : faces(m_)) {
@@ -498,8 +512,32 @@ public:
   }
 
 private:
+  // the face of label l of the unit cube as a square from its corner of smallest chart coordinates
+  static std::array<std::array<long long, 3>, 4> face_square(int l)
+  {
+    std::array<std::array<long long, 3>, 4> q;
+    const int axis = l / 2;
+    const long long side = l % 2 == 0 ? 1 : 0;
+    std::vector<std::array<long long, 3>> on;
+    for(int c = 0; c < 8; ++c) {
+      const std::array<long long, 3> p = {c & 1, (c >> 1) & 1, (c >> 2) & 1};
+      if(p[axis] == side) on.push_back(p);
+    }
+    auto chart = [&](const std::array<long long, 3>& p) {
+      return MS::internal::polycube_chart_coordinates(l, {double(p[0]), double(p[1]), double(p[2])});
+    };
+    std::array<double, 2> lo = chart(on[0]);
+    for(const auto& p : on) lo = {std::min(lo[0], chart(p)[0]), std::min(lo[1], chart(p)[1])};
+    const std::array<double, 2> at[4] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    for(int k = 0; k < 4; ++k)
+      for(const auto& p : on)
+        if(chart(p)[0] == lo[0] + at[k][0] && chart(p)[1] == lo[1] + at[k][1]) q[std::size_t(k)] = p;
+    return q;
+  }
+
   const Mesh& m_;
   std::vector<Corner> corners_;
+  std::vector<std::array<std::array<long long, 3>, 4>> squares_;
 };
 
 } // namespace
@@ -515,6 +553,30 @@ TEST(GeneratedPolycubeMap, ConceptRequirements)
   ms_test::perturb(s, 0.01, 9);
   const auto pm = map_of(s, ring);
   check_polycube_map_concept(pm, ring);
+}
+
+// What the fit uses of a PolycubeMap is in the concept: a polycube spline through the stand-in model.
+TEST(GeneratedPolycubeMap, StandInModelCarriesASplineFit)
+{
+  Mesh cube;
+  ms_test::soup_to_mesh(ms_test::box(1, 1, 1, 6), cube);
+  const Cube_identity_map map(cube);
+  MS::Polycube_spline_fit_options o;
+  o.max_refinements = 0;
+  const auto fit = MS::fit_polycube_spline(cube, map, o);
+  EXPECT_EQ(fit.spline->square_complex().number_of_squares(), 6);
+  EXPECT_EQ(fit.report.corner_patches, 8);
+  // the surface rounds the cube's edges and corners: near the input, not on it
+  EXPECT_LT(fit.report.max_error, 0.1);
+  double far = 0;
+  for(auto f : faces(cube)) {
+    const auto x = MS::evaluate_polycube_spline(*fit.spline, cube, map, f, {1. / 3, 1. / 3, 1. / 3}).value;
+    // the map is the identity: the face's centroid is the image of its centroid
+    const CGAL::Epick::Point_3 c = CGAL::centroid(cube.point(source(halfedge(f, cube), cube)), cube.point(target(halfedge(f, cube), cube)),
+                                            cube.point(target(next(halfedge(f, cube), cube), cube)));
+    far = std::max(far, std::sqrt(CGAL::squared_distance(c, CGAL::Epick::Point_3(x[0], x[1], x[2]))));
+  }
+  EXPECT_LT(far, 0.1 * std::sqrt(3.));
 }
 
 // The inverse query finds the face and barycentric coordinates of points of P.

@@ -1,18 +1,22 @@
 // Tests of the polycube splines: the square complex of P and its exact unfoldings, the basis (the
 // dropped functions are exactly those next to extraordinary corners, partition of unity, linear
-// precision on a face, chart independence), the cone coordinates of the corner disks, and fits on a
-// generated sphere (Surface_mesh and Polyhedron_3, any units) and on a real mesh (skipped without data).
+// precision on a face, chart independence), the cone coordinates of the corner disks, the `.psp` file
+// round trip and its refusals, and fits on a generated sphere (Surface_mesh and Polyhedron_3, any
+// units) and on real meshes (skipped without data).
 #include "polycube_shapes.h"
 #include "test_support.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Manifold_splines/IO/Polycube_spline_file.h>
 #include <CGAL/Manifold_splines/Mesh_validation.h>
 #include <CGAL/Manifold_splines/Polycube_map.h>
 #include <CGAL/Manifold_splines/Polycube_spline_fitting.h>
+#include <CGAL/Manifold_splines/Polycube_spline_rank.h>
 #include <CGAL/Polyhedron_3.h>
 #include <CGAL/Surface_mesh.h>
 
 #include <cmath>
+#include <fstream>
 #include <map>
 #include <random>
 #include <set>
@@ -234,6 +238,185 @@ TEST(GeneratedPolycubeSpline, SphereFitsBothWaysSmoothAndFoldFree)
   EXPECT_EQ(other.report.fold_triangles, 0u);
 }
 
+namespace {
+
+std::string read_text(const std::string& file)
+{
+  std::ifstream is(file);
+  return std::string(std::istreambuf_iterator<char>(is), std::istreambuf_iterator<char>());
+}
+
+void write_text(const std::string& file, const std::string& text)
+{
+  std::ofstream(file) << text;
+}
+
+// `text` with the first occurrence of `from` replaced by `to`
+std::string replaced(std::string text, const std::string& from, const std::string& to)
+{
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if(at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+} // namespace
+
+TEST(GeneratedPolycubeSpline, FileRoundTripIsExact)
+{
+  // a refined spline with random control points and corner polynomials
+  const auto P = complex_of(ms_test::box(2, 3, 4, 1));
+  MS::Polycube_spline_3 S(P, 4);
+  S.refine({0, 5, 11});
+  S.refine({0, 7});
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for(auto& c : S.control_points()) c = {u(rng), u(rng), u(rng)};
+  for(auto& cp : S.corner_patches()) {
+    cp.coefficients.resize(MS::Polycube_spline_3::corner_polynomial_size(cp.degree));
+    for(auto& c : cp.coefficients) c = {u(rng), u(rng), u(rng)};
+  }
+  S.corner_patches()[1].coefficients.clear();  // an unset patch stays unset
+  const std::string file = ::testing::TempDir() + "/round_trip.psp";
+  MS::IO::write_polycube_spline(file, S);
+  const auto R = MS::IO::read_polycube_spline(file);
+  ASSERT_EQ(R->number_of_control_points(), S.number_of_control_points());
+  EXPECT_EQ(R->control_points(), S.control_points());
+  EXPECT_EQ(R->knots(), S.knots());
+  EXPECT_EQ(R->function_levels(), S.function_levels());
+  EXPECT_EQ(R->refinements(), S.refinements());
+  ASSERT_EQ(R->corner_patches().size(), S.corner_patches().size());
+  for(std::size_t i = 0; i < S.corner_patches().size(); ++i)
+    EXPECT_EQ(R->corner_patches()[i].coefficients, S.corner_patches()[i].coefficients);
+  int compared = 0;
+  std::uniform_real_distribution<double> w(0, 1);
+  for(int trial = 0; trial < 500; ++trial) {
+    const int s = int(rng() % unsigned(P->number_of_squares()));
+    const double a = w(rng), b = w(rng);
+    const bool unset = S.cone_coordinates(s, a, b).patch == 1;
+    if(unset) {  // the patch without coefficients: S alone, which is undefined at the corner
+      EXPECT_EQ(R->cone_coordinates(s, a, b).patch, 1);
+      continue;
+    }
+    const auto x = S.evaluate(s, a, b), y = R->evaluate(s, a, b);
+    EXPECT_EQ(x.value, y.value);
+    EXPECT_EQ(x.normal, y.normal);
+    ++compared;
+  }
+  EXPECT_GT(compared, 400);
+  // writing what was read gives the same bytes
+  const std::string again = ::testing::TempDir() + "/round_trip_again.psp";
+  MS::IO::write_polycube_spline(again, *R);
+  EXPECT_EQ(read_text(again), read_text(file));
+}
+
+TEST(GeneratedPolycubeSpline, MalformedFilesAreRefusedWithTheirLine)
+{
+  const auto P = complex_of(ms_test::box(1, 1, 2, 1));
+  MS::Polycube_spline_3 S(P, 4);
+  S.refine({2});
+  for(std::size_t i = 0; i < S.number_of_control_points(); ++i) S.control_points()[i] = S.knots()[i];
+  for(auto& cp : S.corner_patches()) cp.coefficients.assign(MS::Polycube_spline_3::corner_polynomial_size(cp.degree), {0, 0, 0});
+  const std::string good = ::testing::TempDir() + "/good.psp", bad = ::testing::TempDir() + "/bad.psp";
+  MS::IO::write_polycube_spline(good, S);
+  const std::string text = read_text(good);
+  ASSERT_NO_THROW(MS::IO::read_polycube_spline(good));
+  const std::string squares = "squares " + std::to_string(P->number_of_squares()) + "\n";
+  const std::string first_square = text.substr(text.find(squares) + squares.size(),
+                                               text.find('\n', text.find(squares) + squares.size()) + 1 -
+                                                 text.find(squares) - squares.size());
+  const std::string controls = "control_points " + std::to_string(S.number_of_control_points()) + "\n";
+  const std::size_t first_control = text.find(controls) + controls.size();
+  const std::string one_control = text.substr(first_control, text.find('\n', first_control) + 1 - first_control);
+  const std::string patches = "corner_patches " + std::to_string(S.corner_patches().size()) + "\n";
+  const std::string first_patch = std::to_string(S.corner_patches().front().vertex);
+  const std::vector<std::pair<std::string, std::string>> cases = {
+    {"header", replaced(text, "POLYCUBE_SPLINE", "MANIFOLD_SPLINE")},
+    {"version", replaced(text, "POLYCUBE_SPLINE 1", "POLYCUBE_SPLINE 2")},
+    {"subdivisions", replaced(text, "subdivisions 4", "subdivisions 3")},
+    {"huge count", replaced(text, squares, "squares 99999999999\n")},
+    {"not an integer", replaced(text, first_square, "0.5" + first_square.substr(1))},
+    {"P not closed", replaced(replaced(text, squares + first_square, squares), squares,
+                              "squares " + std::to_string(P->number_of_squares() - 1) + "\n")},
+    {"square index", replaced(text, "refinements 1\n1 2\n", "refinements 1\n1 " + std::to_string(P->number_of_squares()) + "\n")},
+    {"refinements missing", replaced(text, "refinements 1\n1 2\n", "refinements 0\n")},
+    {"control point missing", replaced(replaced(text, controls + one_control, controls), controls,
+                                       "control_points " + std::to_string(S.number_of_control_points() - 1) + "\n")},
+    {"not finite", replaced(text, controls + one_control, controls + "nan 0 0\n")},
+    {"left over value", replaced(text, controls + one_control, controls + one_control.substr(0, one_control.size() - 1) + " 7\n")},
+    {"corner valence", replaced(text, patches + first_patch + " 3 ", patches + first_patch + " 4 ")},
+    {"coefficient count", replaced(text, " 4 1 15 ", " 4 1 14 ")},
+    {"after end", text + "squares 1\n"},
+    {"truncated", text.substr(0, text.size() / 2)},
+  };
+  for(const auto& [what, contents] : cases) {
+    write_text(bad, contents);
+    try {
+      MS::IO::read_polycube_spline(bad);
+      ADD_FAILURE() << what << ": read";
+    } catch(const MS::Invalid_input& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("read_polycube_spline: '" + bad + "' line "), std::string::npos) << what << ": " << m;
+    }
+  }
+  EXPECT_THROW(MS::IO::read_polycube_spline(::testing::TempDir() + "/absent.psp"), MS::Invalid_input);
+}
+
+TEST(GeneratedPolycubeSpline, EvaluationAtInputPointsIsChartIndependent)
+{
+  Mesh mesh;
+  ms_test::soup_to_mesh(sphere_soup(8, 2), mesh);
+  MS::Polycube_map_options o;
+  o.lattice_resolution = 4;
+  const CGAL::Polycube_map<Mesh> map(mesh, o);
+  const auto fit = MS::fit_polycube_spline(mesh, map);
+  // a vertex seen from each of its faces: one point, although the faces lie on up to 3 faces of P
+  std::map<Mesh::Vertex_index, std::vector<std::array<double, 3>>> seen;
+  for(auto f : faces(mesh)) {
+    int k = 0;
+    for(auto v : vertices_around_face(halfedge(f, mesh), mesh)) {
+      std::array<double, 3> b{0, 0, 0};
+      b[k++] = 1;
+      seen[v].push_back(MS::evaluate_polycube_spline(*fit.spline, mesh, map, f, b).value);
+    }
+  }
+  double spread = 0, far = 0;
+  for(const auto& [v, values] : seen) {
+    for(const auto& x : values) spread = std::max(spread, dist(x, values.front()));
+    const auto& p = mesh.point(v);
+    far = std::max(far, dist(values.front(), {p.x(), p.y(), p.z()}));
+  }
+  EXPECT_LE(spread, 1e-12 * fit.report.diagonal);
+  // the surface at a vertex's image is near the vertex (a residual of the fit, not a distance)
+  EXPECT_LE(far, 0.02 * fit.report.diagonal);
+  const auto f = *faces(mesh).begin();
+  EXPECT_THROW(MS::evaluate_polycube_spline(*fit.spline, mesh, map, f, {0.5, 0.6, -0.1}), MS::Invalid_input);
+  EXPECT_THROW(MS::evaluate_polycube_spline(*fit.spline, mesh, map, f, {0.5, 0.6, 0.0}), MS::Invalid_input);
+}
+
+TEST(GeneratedPolycubeSpline, RankTestFlagsTheDependentHierarchicalBasis)
+{
+  const auto P = complex_of(ms_test::box(1, 1, 3, 1));
+  MS::Polycube_spline_3 S(P, 4);
+  const auto base = MS::polycube_spline_collocation_rank(S);
+  EXPECT_EQ(base.functions, S.number_of_control_points());
+  EXPECT_TRUE(base.independent()) << base.rank << " of " << base.functions;
+  // a square away from the corners: the next level there holds the 5 × 5 children of each of the
+  // 3 × 3 coarse knots inside it, so those 9 coarse functions are combinations of finer ones
+  int s = 0;
+  auto regular = [&](int q) {
+    for(int k = 0; k < 4; ++k)
+      if(P->vertices()[std::size_t(P->vertex(q, k))].k() != 4) return false;
+    return true;
+  };
+  while(!regular(s)) ++s;
+  S.refine({s});
+  const auto refined = MS::polycube_spline_collocation_rank(S);
+  EXPECT_EQ(refined.functions, S.number_of_control_points());
+  EXPECT_FALSE(refined.independent());
+  EXPECT_EQ(refined.functions - refined.rank, 9u);
+}
+
 TEST(GeneratedPolycubeSpline, BudgetBelowTheCoarsestSplineIsRefused)
 {
   Mesh mesh;
@@ -250,6 +433,49 @@ TEST(GeneratedPolycubeSpline, BudgetBelowTheCoarsestSplineIsRefused)
   bad = MS::Polycube_spline_fit_options();
   bad.tolerance = 0;
   EXPECT_THROW(MS::fit_polycube_spline(mesh, map, bad), MS::Invalid_input);
+}
+
+TEST(GeneratedPolycubeSpline, LatticeWithinTheBudget)
+{
+  Mesh mesh;
+  ms_test::soup_to_mesh(sphere_soup(12, 1), mesh);
+  MS::Polycube_map_options o;
+  o.lattice_resolution = 4;
+  const CGAL::Polycube_map<Mesh> map(mesh, o);
+  ASSERT_EQ(map.corners().size(), 8u);
+  MS::Polycube_spline_fit_options fo;
+  const std::size_t size = MS::coarsest_polycube_spline_size(map, fo);
+  // 16 knots per square and 2 more (genus 0), less 1 + 2·3 at each corner, and 15 coefficients there
+  EXPECT_EQ(size, 16 * map.polycube_squares().size() + 2 - 8 * 7 + 8 * 15);
+  // the choice of the lattice, through a stand-in map: a 1 × 1 × r/4 box at lattice r, none at 12
+  struct Cube_map
+  {
+    struct Options { int lattice_resolution = 0; };
+    Cube_map(const Mesh&, const Options& o)
+    {
+      if(o.lattice_resolution == 12) throw MS::Numerical_failure("not bijective at 12");
+      const int a = o.lattice_resolution / 4;
+      squares = complex_of(ms_test::box(1, 1, a, 1))->squares();
+    }
+    const std::vector<MS::internal::Polycube_square>& polycube_squares() const { return squares; }
+    std::vector<MS::internal::Polycube_square> squares;
+  };
+  const Cube_map at8(mesh, {8}), at16(mesh, {16});
+  const std::size_t size8 = MS::coarsest_polycube_spline_size(at8, fo), size16 = MS::coarsest_polycube_spline_size(at16, fo);
+  ASSERT_LT(size8, size16);
+  fo.max_control_points = size16 - 1;  // 16 is too large, 12 fails, 8 fits
+  const auto [fits, lattice] = MS::polycube_map_within_budget<Cube_map>(mesh, Cube_map::Options(), fo, {16, 12, 8, 4});
+  EXPECT_EQ(lattice, 8);
+  EXPECT_EQ(fits->polycube_squares().size(), 4u * 2 + 2);
+  fo.max_control_points = size16;
+  EXPECT_EQ(MS::polycube_map_within_budget<Cube_map>(mesh, Cube_map::Options(), fo, {16, 12, 8}).second, 16);
+  fo.max_control_points = MS::coarsest_polycube_spline_size(Cube_map(mesh, {4}), fo) - 1;
+  try {
+    MS::polycube_map_within_budget<Cube_map>(mesh, Cube_map::Options(), fo, {16, 12, 8, 4});
+    ADD_FAILURE() << "a budget below every lattice's coarsest spline was accepted";
+  } catch(const MS::Unsupported_configuration& e) {
+    EXPECT_NE(std::string(e.what()).find("at lattice 4 the coarsest spline has"), std::string::npos) << e.what();
+  }
 }
 
 TEST(RealMeshPolycubeSpline, RockerArmWatertightAndSmooth)

@@ -43,6 +43,8 @@ public:
   int polycube_face_label(int c) const;
   /// the face of P that holds face `f` of M
   int polycube_face(face_descriptor f) const;
+  /// the label (0..5) of the face of P that holds face `f` of M
+  int label(face_descriptor f) const;
   /// f(v), in lattice coordinates
   Lattice_point image(vertex_descriptor v) const;
   /// the chart coordinates of the three corners of `f`: corner `k` is the source of the `k`-th
@@ -50,6 +52,11 @@ public:
   std::array<Chart_point, 3> chart_coordinates(face_descriptor f) const;
   /// the corners of P
   const std::vector<Corner>& corners() const;
+  /// the unit squares of P, each as its 4 lattice corners (`std::array<std::array<long long, 3>, 4>`),
+  /// counterclockwise seen from outside and starting at the corner of smallest chart coordinates,
+  /// so that its first edge runs along the chart's first axis (what `fit_polycube_spline()` builds
+  /// its knots on)
+  const std::vector<std::array<std::array<long long, 3>, 4>>& polycube_squares() const;
   /// the inverse map: the face of M and the barycentric coordinates of the point `p` of face `c` of
   /// P, or nothing if `p` is not on that face
   std::optional<std::pair<face_descriptor, std::array<double, 3>>> locate(int c, const Chart_point& p) const;

@@ -132,8 +132,12 @@ public:
       add_knots(squares[i], level[i]);
       finest_[squares[i]] = std::max(finest_[squares[i]], level[i]);
     }
+    refinements_.push_back(squares);
     return anchors_.size() - before;
   }
+  /// the arguments of every `refine()` call so far, in order: replaying them on a spline built with
+  /// the same square complex and subdivisions gives the same functions in the same order
+  const std::vector<std::vector<int>>& refinements() const { return refinements_; }
   /// the number of functions `refine({s})` would add at most
   std::size_t refinement_size(int s) const { return std::size_t(2 * finest_[s] + 1) * std::size_t(2 * finest_[s] + 1); }
   /// the knot-grid neighbours (i, j) of the control net: knots one interval apart on P
@@ -428,6 +432,7 @@ private:
   std::map<std::pair<int, internal::Lattice_point_3>, int> knots_;  // (level, n × lattice point) → function or −1
   std::vector<int> levels_, finest_;
   std::vector<std::pair<int, int>> net_edges_;
+  std::vector<std::vector<int>> refinements_;
   std::vector<Polycube_corner_patch> patches_;
   std::vector<std::array<int, 4>> corner_patch_, sector_;
 };

@@ -56,6 +56,9 @@ struct Polycube_spline_fit_options
   int corner_degree = 4;
   /// weight of G's thin-plate energy on the disk |ζ| < 1, per sample in the disk
   double corner_smoothing = 1e-4;
+  /// weight of ∫ |G − S|² over the blend rings of the corner disks, relative to the data (scaled like
+  /// the fairness): where G and S part, the step β folds the blend F = β G + (1 − β) S
+  double corner_agreement = 1;
   /// tessellation vertices per knot interval of the finest level (at most 32 per lattice unit)
   int tessellation_density = 2;
   /// the centroid of every face is a sample too (with the vertices), so that between the vertices
@@ -81,7 +84,10 @@ struct Polycube_spline_fit_report
   std::size_t dropped_functions = 0;        ///< knots with no function (next to corners)
   int corner_patches = 0;
   int subdivisions = 0;                     ///< knot intervals per lattice unit
-  std::size_t fold_triangles = 0;           ///< in the corner disks (see `Fit_surface_quality`)
+  /// tessellation triangles anywhere on the surface whose normal is opposite to a neighbour's or to
+  /// the input's closest face (the test of `Fit_surface_quality`, applied to every triangle)
+  std::size_t fold_triangles = 0;
+  std::size_t corner_fold_triangles = 0;    ///< those of `fold_triangles` with a vertex in a corner disk
   /// the largest normal angle (degrees) and position gap (relative) across the boundaries of the
   /// corner disks: the square edges through a corner, the core circle and the outer circle
   double hole_normal_deviation_max_deg = 0;
@@ -222,6 +228,39 @@ inline void add_thin_plate_rows(const Polycube_spline_3& S, int s, double a, dou
   for(auto& r : row) L.add(r, w * d2, {0, 0, 0});
 }
 
+// G − S at (s, a, b) in a blend ring: +ζ^(i, j) on the patch's coefficients, −R_i on the control points.
+inline bool agreement_terms(const Polycube_spline_3& S, int s, double a, double b, std::size_t nb,
+                            std::vector<std::pair<Eigen::Index, double>>& out)
+{
+  thread_local std::vector<Polycube_spline_3::Basis_term> terms;
+  out.clear();
+  const auto cc = S.cone_coordinates(s, a, b);
+  if(cc.patch < 0 || cc.rho <= S.corner_patches()[cc.patch].core_ratio || S.basis(s, a, b, terms) <= 0) return false;
+  for(const auto& t : terms) out.push_back({Eigen::Index(t.index), -t.value});
+  const Eigen::Index base = Eigen::Index(S.number_of_control_points() + std::size_t(cc.patch) * nb);
+  Eigen::Index col = 0;
+  const int degree = S.corner_patches()[cc.patch].degree;
+  for(int d = 0; d <= degree; ++d)
+    for(int j = 0; j <= d; ++j) out.push_back({base + col++, std::pow(cc.zeta.real(), d - j) * std::pow(cc.zeta.imag(), j)});
+  return true;
+}
+
+// ∫ |G − S|² over every blend ring, at 8 × 8 points of the R × R corner of each square around the
+// corner, weighted by area (`scale` per unit area of P, like the thin plate).
+inline void add_agreement_rows(const Polycube_spline_3& S, std::size_t nb, double scale, Least_squares_rows& L)
+{
+  std::vector<std::pair<Eigen::Index, double>> terms;
+  for(std::size_t p = 0; p < S.corner_patches().size(); ++p) {
+    const double R = S.corner_patches()[p].radius, w = std::sqrt(scale * R * R / 64);
+    for(const auto& [sq, c] : S.corner_fan(int(p)))
+      for(int i = 0; i < 8; ++i)
+        for(int j = 0; j < 8; ++j) {
+          const auto ab = corner_local(c, (i + 0.5) / 8 * R, (j + 0.5) / 8 * R);
+          if(agreement_terms(S, sq, ab[0], ab[1], nb, terms)) L.add(terms, w, {0, 0, 0});
+        }
+  }
+}
+
 // Solves the rows plus G's thin plate in ζ for every corner patch (weighted by the samples of its disk)
 // and a tiny Tikhonov term (the functions that no sample or quadrature point reaches).
 inline Eigen::MatrixXd solve_rows(const Least_squares_rows& L, Eigen::Index unknowns, std::size_t first_corner_unknown,
@@ -257,7 +296,7 @@ inline Eigen::MatrixXd solve_rows(const Least_squares_rows& L, Eigen::Index unkn
 // so that λ depends neither on the sample counts nor on the refinement), and G's thin plate in ζ.
 inline void fit_surface_jointly(Polycube_spline_3& S, const std::vector<Polycube_sample>& at,
                                 const std::vector<std::array<double, 3>>& x, double fairness, int degree,
-                                double corner_smoothing)
+                                double corner_smoothing, double corner_agreement)
 {
   const auto& P = S.square_complex();
   const std::size_t nb = Polycube_spline_3::corner_polynomial_size(degree);
@@ -278,7 +317,8 @@ inline void fit_surface_jointly(Polycube_spline_3& S, const std::vector<Polycube
   }
   const double g[2] = {0.5 - 0.5 / std::sqrt(3.), 0.5 + 0.5 / std::sqrt(3.)};
   const double d2 = 1.0 / (double(S.subdivisions()) * S.subdivisions());
-  const double scale = fairness * double(std::max(L.rows, 1)) / double(P.number_of_squares());
+  const double per_area = double(std::max(L.rows, 1)) / double(P.number_of_squares());  // samples per unit area of P
+  const double scale = fairness * per_area;
   for(int s = 0; s < P.number_of_squares(); ++s) {
     const int m = S.finest_level(s);
     const double w = std::sqrt(scale / (4.0 * m * m));
@@ -287,6 +327,7 @@ inline void fit_surface_jointly(Polycube_spline_3& S, const std::vector<Polycube
         for(double gi : g)
           for(double gj : g) add_thin_plate_rows(S, s, (i + gi) / m, (j + gj) / m, 0.2 / m, w, d2, nb, L);
   }
+  add_agreement_rows(S, nb, corner_agreement * per_area, L);
   for(double& w : corner_weight) w = corner_smoothing * std::max(1.0, w);
   const Eigen::MatrixXd X =
     solve_rows(L, Eigen::Index(nc + nb * S.corner_patches().size()), nc, nb, degree, corner_weight);
@@ -441,7 +482,8 @@ void measure_polycube_fit(const TriangleMesh& tm, VertexPointMap vpm, const Coor
   }
   rep.rms_error = std::sqrt(sum / double(std::max<std::size_t>(num_vertices(input), 1)));
   rep.max_error = std::max(rep.input_to_surface_max_error, rep.surface_to_input_max_error);
-  rep.fold_triangles = count_fold_triangles(T.triangles, T.region, p, input, tree);
+  rep.corner_fold_triangles = count_fold_triangles(T.triangles, T.region, p, input, tree);
+  rep.fold_triangles = count_fold_triangles(T.triangles, std::vector<std::int32_t>(T.region.size(), 0), p, input, tree);
 }
 
 // The centroid of every face of M as one more sample, at the centroid of its image (the map is
@@ -496,8 +538,8 @@ Polycube_spline_fit fit_polycube_spline(const TriangleMesh& tm, const PolycubeMa
     t = now;
   };
   if(!(options.tolerance > 0)) throw Invalid_input("polycube spline fit: the tolerance must be > 0");
-  if(!(options.fairness >= 0) || !(options.corner_smoothing >= 0))
-    throw Invalid_input("polycube spline fit: the fairness and corner smoothing weights must be >= 0");
+  if(!(options.fairness >= 0) || !(options.corner_smoothing >= 0) || !(options.corner_agreement >= 0))
+    throw Invalid_input("polycube spline fit: the fairness, corner smoothing and corner agreement weights must be >= 0");
   if(options.max_refinements < 0) throw Invalid_input("polycube spline fit: max_refinements must be >= 0");
   if(options.corner_degree < 1 || options.corner_degree > 8)
     throw Invalid_input("polycube spline fit: corner degree " + std::to_string(options.corner_degree) + " is not in 1..8");
@@ -546,7 +588,8 @@ Polycube_spline_fit fit_polycube_spline(const TriangleMesh& tm, const PolycubeMa
   fit.spline = spline;
   fit.report.subdivisions = n0;
   for(int round = 0;; ++round) {
-    internal::fit_surface_jointly(*spline, at, x, options.fairness, options.corner_degree, options.corner_smoothing);
+    internal::fit_surface_jointly(*spline, at, x, options.fairness, options.corner_degree, options.corner_smoothing,
+                                  options.corner_agreement);
     lap("least squares");
     int finest = n0;
     for(int s = 0; s < P->number_of_squares(); ++s) finest = std::max(finest, spline->finest_level(s));
@@ -581,6 +624,83 @@ Polycube_spline_fit fit_polycube_spline(const TriangleMesh& tm, const PolycubeMa
   fit.report.tolerance_met = fit.report.max_error <= options.tolerance;
   lap("measures");
   return fit;
+}
+
+/// \ingroup PkgManifoldSplinesPolycube
+/// The surface `spline` (fitted through `map`, a model of `PolycubeMap` of `tm`) at the point of face
+/// `f` of `tm` with barycentric coordinates `barycentric` (with respect to the sources of the
+/// halfedges of `f` from `halfedge(f, tm)`): the same barycentric combination of the corners' images,
+/// which lie on one face of P, then `Polycube_spline_3::evaluate()` there. A point on an edge of P
+/// gives the same value from the faces of either side (to round-off).
+/// \throws Invalid_input when the coordinates are not finite, non-negative and of sum 1 (to 1e-9);
+///         Numerical_failure when the image is not on P (not for the map the spline was fitted with);
+///         Out_of_domain at an extraordinary corner with no patch
+template <class TriangleMesh, class PolycubeMap>
+Polycube_spline_3::Evaluation
+evaluate_polycube_spline(const Polycube_spline_3& spline, const TriangleMesh& tm, const PolycubeMap& map,
+                         typename boost::graph_traits<TriangleMesh>::face_descriptor f,
+                         const std::array<double, 3>& barycentric)
+{
+  double sum = 0;
+  for(double b : barycentric) {
+    if(!(b >= 0 && b <= 1)) throw Invalid_input("evaluate_polycube_spline: barycentric coordinate " + std::to_string(b) + " is not in [0, 1]");
+    sum += b;
+  }
+  if(std::abs(sum - 1) > 1e-9) throw Invalid_input("evaluate_polycube_spline: barycentric coordinates of sum " + std::to_string(sum));
+  std::array<double, 3> q{0, 0, 0};
+  int k = 0;
+  for(auto v : vertices_around_face(halfedge(f, tm), tm)) {
+    const auto img = map.image(v);
+    for(int d = 0; d < 3; ++d) q[d] += barycentric[k] * double(img[d]);
+    ++k;
+  }
+  const auto at = spline.square_complex().locate(map.label(f), q, 1e-9);
+  if(!at) throw Numerical_failure("evaluate_polycube_spline: the image of the point is not on the spline's polycube");
+  return spline.evaluate(at->first, at->second[0], at->second[1]);
+}
+
+/// \ingroup PkgManifoldSplinesPolycube
+/// The size of the spline `fit_polycube_spline()` starts from on the polycube of `map` (a model of
+/// `PolycubeMap`): the functions at `options.initial_subdivisions` knot intervals per lattice unit
+/// plus the coefficients of every corner polynomial. A fit within `options.max_control_points`
+/// needs at least that many.
+template <class PolycubeMap>
+std::size_t coarsest_polycube_spline_size(const PolycubeMap& map, const Polycube_spline_fit_options& options = {})
+{
+  const auto P = std::make_shared<const internal::Polycube_square_complex>(map.polycube_squares());
+  const Polycube_spline_3 S(P, std::max(4, options.initial_subdivisions));
+  return S.number_of_control_points() +
+         S.corner_patches().size() * Polycube_spline_3::corner_polynomial_size(options.corner_degree);
+}
+
+/// \ingroup PkgManifoldSplinesPolycube
+/// A polycube map of `tm` for a fit within `options.max_control_points`: the map at the finest of
+/// the lattice resolutions `lattices` (tried in order, finest first) that builds and whose coarsest
+/// spline (`coarsest_polycube_spline_size()`) fits the budget; a finer lattice gives more, smaller
+/// squares and so a P closer to M, but a larger coarsest spline. `PolycubeMap` is constructible
+/// from `(tm, map_options)`, and `map_options.lattice_resolution` is set to each candidate in turn.
+/// Returns the map and its lattice resolution.
+/// \throws Unsupported_configuration when no candidate works, naming why the last one failed
+template <class PolycubeMap, class TriangleMesh, class PolycubeMapOptions>
+std::pair<std::unique_ptr<PolycubeMap>, int>
+polycube_map_within_budget(const TriangleMesh& tm, PolycubeMapOptions map_options,
+                           const Polycube_spline_fit_options& options = {},
+                           const std::vector<int>& lattices = {16, 12, 8, 6, 4})
+{
+  std::string last = "no lattice resolution to try";
+  for(int r : lattices) {
+    map_options.lattice_resolution = r;
+    try {
+      auto map = std::make_unique<PolycubeMap>(tm, map_options);
+      const std::size_t size = coarsest_polycube_spline_size(*map, options);
+      if(size <= options.max_control_points) return {std::move(map), r};
+      last = "at lattice " + std::to_string(r) + " the coarsest spline has " + std::to_string(size) + " control points";
+    } catch(const Numerical_failure& e) {  // no bijective map at this lattice: try a coarser one
+      last = "at lattice " + std::to_string(r) + ": " + e.what();
+    }
+  }
+  throw Unsupported_configuration("polycube map: none within the budget of " + std::to_string(options.max_control_points) +
+                                  " control points (" + last + ")");
 }
 
 } // namespace Manifold_splines

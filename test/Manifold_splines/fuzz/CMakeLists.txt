@@ -1,4 +1,4 @@
-# Fuzz harnesses of the readers (OFF, PLY, OBJ, STL, per-vertex field, .msp) and of the fit pipeline on
+# Fuzz harnesses of the readers (OFF, PLY, OBJ, STL, per-vertex field, .msp, .psp) and of the fit pipeline on
 # tiny meshes. Two uses:
 # - in the test suite (any compiler): `fuzz_replay` runs every file of each seed corpus
 #   (corpus/<harness>/) through its harness; ctest entries fuzz_replay.<harness>;
@@ -9,7 +9,7 @@
 if(TARGET ms_fuzz_harnesses OR TARGET fuzz_replay)
   return()
 endif()
-set(MS_FUZZ_HARNESSES off ply obj stl field msp pipeline)
+set(MS_FUZZ_HARNESSES off ply obj stl field msp psp pipeline)
 set(MS_FUZZ_CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
 
 if(MANIFOLD_SPLINES_BUILD_FUZZERS)

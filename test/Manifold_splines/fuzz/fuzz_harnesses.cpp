@@ -8,6 +8,7 @@
 #include "fuzz_mesh_readers.h"
 #include "fuzz_msp.h"
 #include "fuzz_pipeline.h"
+#include "fuzz_psp.h"
 
 int ms_fuzz_off(const std::uint8_t* d, std::size_t s) { return ms_fuzz::fuzz_off(d, s); }
 int ms_fuzz_ply(const std::uint8_t* d, std::size_t s) { return ms_fuzz::fuzz_ply(d, s); }
@@ -15,4 +16,5 @@ int ms_fuzz_obj(const std::uint8_t* d, std::size_t s) { return ms_fuzz::fuzz_obj
 int ms_fuzz_stl(const std::uint8_t* d, std::size_t s) { return ms_fuzz::fuzz_stl(d, s); }
 int ms_fuzz_field(const std::uint8_t* d, std::size_t s) { return ms_fuzz::fuzz_field(d, s); }
 int ms_fuzz_msp(const std::uint8_t* d, std::size_t s) { return ms_fuzz::fuzz_msp(d, s); }
+int ms_fuzz_psp(const std::uint8_t* d, std::size_t s) { return ms_fuzz::fuzz_psp(d, s); }
 int ms_fuzz_pipeline(const std::uint8_t* d, std::size_t s) { return ms_fuzz::fuzz_pipeline(d, s); }

@@ -13,6 +13,7 @@
 #include "fuzz_mesh_readers.h"
 #include "fuzz_msp.h"
 #include "fuzz_pipeline.h"
+#include "fuzz_psp.h"
 
 #include <algorithm>
 #include <filesystem>
@@ -29,6 +30,7 @@ const std::map<std::string, Harness>& harnesses()
   static const std::map<std::string, Harness> h{{"off", &ms_fuzz::fuzz_off},       {"ply", &ms_fuzz::fuzz_ply},
                                                 {"obj", &ms_fuzz::fuzz_obj},       {"stl", &ms_fuzz::fuzz_stl},
                                                 {"field", &ms_fuzz::fuzz_field},   {"msp", &ms_fuzz::fuzz_msp},
+                                                {"psp", &ms_fuzz::fuzz_psp},
                                                 {"pipeline", &ms_fuzz::fuzz_pipeline}};
   return h;
 }
@@ -39,7 +41,7 @@ int main(int argc, char** argv)
 {
   namespace fs = std::filesystem;
   if(argc < 3 || harnesses().count(argv[1]) == 0) {
-    std::cerr << "usage: fuzz_replay off|ply|obj|stl|field|msp|pipeline FILE_OR_FOLDER...\n";
+    std::cerr << "usage: fuzz_replay off|ply|obj|stl|field|msp|psp|pipeline FILE_OR_FOLDER...\n";
     return 1;
   }
   const Harness run = harnesses().at(argv[1]);

@@ -35,6 +35,7 @@
 #include <CGAL/Manifold_splines/Affine_atlas.h>
 #include <CGAL/Manifold_splines/Exceptions.h>
 #include <CGAL/Manifold_splines/Triangular_bspline_3.h>
+#include <CGAL/Manifold_splines/internal/Line_reader.h>
 
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <CGAL/Surface_mesh.h>
@@ -82,95 +83,6 @@ struct Manifold_spline_bundle
   std::unique_ptr<Spline> spline;
 };
 
-namespace internal {
-inline void write_number(std::ostream& os, double v) { os << std::setprecision(17) << v; }
-
-// Reads one record (line) at a time, naming the file and line in errors. Every value must be a whole
-// token (`1.5` is not an index, `1x` not a number), every record must end after its values, and every
-// announced count must be explained by the file size before anything is allocated for it.
-class Line_reader
-{
-public:
-  Line_reader(std::istream& is, const std::string& name, std::size_t file_size)
-    : is_(is), name_(name), file_size_(file_size) {}
-  std::istringstream next(const char* what)
-  {
-    std::string line;
-    do {
-      if(!std::getline(is_, line)) fail(std::string("unexpected end of file, expected ") + what);
-      ++line_;
-    } while(line.find_first_not_of(" \t\r") == std::string::npos);
-    return std::istringstream(line);
-  }
-  [[noreturn]] void fail(const std::string& why) const
-  {
-    throw Invalid_input("read_manifold_spline: '" + name_ + "' line " + std::to_string(line_) + ": " + why);
-  }
-  template <class T>
-  T number(std::istringstream& s, const char* what)
-  {
-    std::string t;
-    if(!(s >> t)) fail(std::string("missing ") + what);
-    const char* b = t.c_str();
-    char* e = nullptr;
-    errno = 0;
-    if constexpr(std::is_floating_point<T>::value) {
-      const double v = std::strtod(b, &e);
-      if(e == b || *e != '\0') fail(std::string(what) + " '" + t + "' is not a number");
-      // an overflow is infinite; an underflow (a tiny number) is read as such
-      if(!std::isfinite(v)) fail(std::string(what) + " '" + t + "' is not finite");
-      return T(v);
-    } else {
-      const long long v = std::strtoll(b, &e, 10);
-      if(e == b || *e != '\0') fail(std::string(what) + " '" + t + "' is not an integer");
-      if(errno == ERANGE || v < static_cast<long long>(std::numeric_limits<T>::min()) ||
-         v > static_cast<long long>(std::numeric_limits<T>::max()))
-        fail(std::string(what) + " '" + t + "' is out of range");
-      return T(v);
-    }
-  }
-  // The record must hold nothing after its values.
-  void end_of_record(std::istringstream& s, const char* what)
-  {
-    std::string t;
-    if(s >> t) fail(std::string("unexpected value '") + t + "' after " + what);
-  }
-  // `keyword <count>`; a record of the section takes at least `min_bytes` bytes of the file.
-  std::size_t keyword_count(const std::string& keyword, std::size_t min_bytes)
-  {
-    std::istringstream s = next(keyword.c_str());
-    std::string k;
-    s >> k;
-    if(k != keyword) fail("expected '" + keyword + "', found '" + k + "'");
-    const long long n = number<long long>(s, "count");
-    end_of_record(s, "the count");
-    if(n < 0) fail("negative count " + std::to_string(n));
-    if(std::size_t(n) > file_size_ / min_bytes)
-      fail("'" + keyword + "' announces " + std::to_string(n) + " records (at least " + std::to_string(min_bytes) +
-           " bytes each) but the file has only " + std::to_string(file_size_) + " bytes");
-    return std::size_t(n);
-  }
-  // `keyword <value>` for a small integer in [lo, hi].
-  int keyword_value(const std::string& keyword, int lo, int hi)
-  {
-    std::istringstream s = next(keyword.c_str());
-    std::string k;
-    s >> k;
-    if(k != keyword) fail("expected '" + keyword + "', found '" + k + "'");
-    const int v = number<int>(s, keyword.c_str());
-    end_of_record(s, keyword.c_str());
-    if(v < lo || v > hi)
-      fail(keyword + " " + std::to_string(v) + " out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-    return v;
-  }
-
-private:
-  std::istream& is_;
-  std::string name_;
-  std::size_t file_size_;
-  std::size_t line_ = 0;
-};
-} // namespace internal
 
 /// \ingroup PkgManifoldSplinesIO
 /// Writes `spline` (a `Triangular_bspline_3` over a mesh whose vertex points have `x()`, `y()`,
@@ -265,22 +177,9 @@ template <class Point_3, int Dimension>
 void read_manifold_spline(const std::string& filename, Manifold_spline_bundle<Point_3, Dimension>& out)
 {
   typedef Manifold_spline_bundle<Point_3, Dimension> Bundle;
-  std::ifstream is(filename, std::ios::binary);
-  if(!is) throw Invalid_input("read_manifold_spline: cannot open '" + filename + "'");
-  is.seekg(0, std::ios::end);
-  const std::streamoff file_size = is.tellg();
-  is.seekg(0, std::ios::beg);
-  if(file_size < 0) throw Invalid_input("read_manifold_spline: cannot read '" + filename + "'");
-  internal::Line_reader in(is, filename, std::size_t(file_size));
-  {
-    std::istringstream s = in.next("header");
-    std::string magic;
-    s >> magic;
-    if(magic != "MANIFOLD_SPLINE") in.fail("not a manifold spline file (header '" + magic + "')");
-    const int version = in.number<int>(s, "version");
-    in.end_of_record(s, "the version");
-    if(version != 1) in.fail("unsupported version " + std::to_string(version) + " (this reader reads version 1)");
-  }
+  internal::Record_file file(filename, "read_manifold_spline", "MANIFOLD_SPLINE", "manifold spline", 1);
+  internal::Line_reader& in = file.reader();
+  std::istream& is = file.stream();
   const int degree = in.keyword_value("degree", 1, 5);
   const int dim = in.keyword_value("dimension", 1, 1000);
   if(dim != Dimension) in.fail("dimension " + std::to_string(dim) + " but the reader expects " + std::to_string(Dimension));

@@ -83,6 +83,7 @@ public:
     build_fans();
   }
 
+  const std::vector<Polycube_square>& squares() const { return squares_; }
   int number_of_squares() const { return int(squares_.size()); }
   const Polycube_square& square(int s) const { return squares_[s]; }
   /// the label 0..5 (+X −X +Y −Y +Z −Z) of square `s`: its outward normal
