@@ -210,6 +210,7 @@ inline nlohmann::json report_json(const MS::Polycube_map_report& r)
   j["area_distortion_mean"] = r.area_distortion_mean;
   j["area_distortion_max"] = r.area_distortion_max;
   j["labeling_repair_rounds"] = r.labeling_repair_rounds;
+  j["labeling_escalations"] = r.labeling_escalations;
   j["labeling_compactness"] = r.labeling_compactness;
   j["labeling_attempts"] = r.labeling_attempts;
   j["labeling_frame"] = r.labeling_frame;

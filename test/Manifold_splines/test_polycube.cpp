@@ -940,8 +940,11 @@ TEST(RealMeshPolycube, AutomaticRoute)
                    (r.labeling_frame > 0 && r.labeling_compactness == 2 * o.labeling.compactness);
       for(double f : o.compactness_retry_factors)
         tried = tried || (r.labeling_frame == 0 && r.labeling_compactness == f * o.labeling.compactness);
+      // the input's axes at every compactness, twice in the rotated frames, and the input's axes again
+      // with the local escalation
       EXPECT_TRUE(tried && r.labeling_attempts >= 1 &&
-                  r.labeling_attempts <= int(o.compactness_retry_factors.size()) + 1 + 2 * o.rotated_frames) << rel;
+                  r.labeling_attempts <= 2 * (int(o.compactness_retry_factors.size()) + 1) + 2 * o.rotated_frames)
+        << rel;
       // most of the area carries the label of its normal in P's frame
       if(r.route == "automatic") {
         EXPECT_GT(label_agreement(mesh, pm), 0.6) << rel;

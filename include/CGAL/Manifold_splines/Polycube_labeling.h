@@ -68,6 +68,15 @@ struct Polycube_labeling_options
   int max_sweeps = 6;
   /// at most this many rounds of repairs of rule violations
   int max_repair_rounds = 30;
+  /// when the repairs leave violations, the compactness weight of the edges near them (within
+  /// `escalation_rings` rings of faces) is multiplied by `escalation_factor` and the α-expansion and
+  /// repairs are run again, at most this many times (0: no escalation). Features too small or too
+  /// thin for the mesh's resolution to carry a valid set of charts (tips of thin limbs, ears, the
+  /// rims of thin sheets) thus end up merged into their neighbours' charts, while the rest of the
+  /// labeling keeps the global compactness.
+  int max_escalations = 3;
+  double escalation_factor = 4.0;
+  int escalation_rings = 3;
 };
 
 /// \ingroup PkgManifoldSplinesPolycube
@@ -703,6 +712,7 @@ struct Polycube_labeling_result
   std::vector<int> labels;                 ///< per face, 0..5
   std::vector<double> energy_history;      ///< α-expansion energy before the first sweep and after each one
   int repair_rounds = 0;                   ///< rounds of repairs needed
+  int escalations = 0;                     ///< runs again with the compactness raised near violations
   Polycube_labeling_violations violations; ///< what is left (empty for a valid labeling)
 };
 
@@ -735,23 +745,72 @@ inline Polycube_labeling_result repair_polycube_labeling(const internal::Indexed
   return r;
 }
 
+namespace internal {
+
+// The faces next to the violations left in `r` (their faces, or the faces around their vertices),
+// grown by `rings` rings of faces.
+inline std::vector<char> faces_near_violations(const Indexed_mesh& m, const Polycube_labeling_result& r, int rings)
+{
+  const Polycube_label_graph G(m, r.labels);
+  std::vector<char> near(m.nf, 0);
+  auto mark_vertex = [&](int v) {
+    int h = m.vertex_out[v];
+    const int h0 = h;
+    do {
+      if(m.face(h) >= 0) near[m.face(h)] = 1;
+      h = m.rotate_ccw(h);
+    } while(h != h0);
+  };
+  const Polycube_labeling_violations& V = r.violations;
+  for(int e : V.opposite_edges) { mark_vertex(m.source(2 * e)); mark_vertex(m.target(2 * e)); }
+  for(int c : V.charts_with_few_neighbours) for(int f : G.chart_faces(c)) near[f] = 1;
+  for(int c : V.charts_with_handles) for(int f : G.chart_faces(c)) near[f] = 1;
+  for(int v : V.corners_missing_an_axis) mark_vertex(v);
+  for(int b : V.turning_boundaries) for(int h : G.boundaries()[b].halfedges) mark_vertex(m.source(h));
+  for(int v : V.corners_with_a_flat_sector) mark_vertex(v);
+  for(int f : V.ear_faces) near[f] = 1;
+  if(V.gauss_bonnet_defect != 0) for(int v : G.corners()) mark_vertex(v);
+  for(int ring = 0; ring < rings; ++ring) {
+    const std::vector<char> seed = near;
+    for(int f = 0; f < m.nf; ++f)
+      if(seed[f]) for(int k = 0; k < 3; ++k) mark_vertex(m.face_vertex(f, k));
+  }
+  return near;
+}
+
+} // namespace internal
+
 /// \ingroup PkgManifoldSplinesPolycube
 /// Labels the faces of the closed mesh `m`: closest label to the normal, α-expansion sweeps, then up
 /// to `options.max_repair_rounds` rounds of repairs of the violations `check_polycube_labeling()`
-/// finds; the rounds stop as soon as the labeling is valid or a round changes nothing (the result's
-/// `violations` then says what is left).
+/// finds; the rounds stop as soon as the labeling is valid or a round changes nothing. When
+/// violations are left, the compactness near them is raised and the whole labeling run again, at
+/// most `options.max_escalations` times (the result's `violations` then says what is left).
 inline Polycube_labeling_result compute_polycube_labeling(const internal::Indexed_mesh& m,
                                                           const Polycube_labeling_options& options = {})
 {
   internal::Labeling_energy E(m, options);
   Polycube_labeling_result r;
-  r.labels.resize(m.nf);
   std::vector<std::array<double, 3>> n;
   std::vector<double> area;
   internal::face_normals_and_areas(m, n, area);
-  for(int f = 0; f < m.nf; ++f) r.labels[f] = internal::closest_label(n[f]);
-  r.energy_history = internal::alpha_expansion(E, r.labels, options.max_sweeps);
-  internal::repair_polycube_labeling(E, r, options.max_repair_rounds);
+  std::vector<int> initial(m.nf);
+  for(int f = 0; f < m.nf; ++f) initial[f] = internal::closest_label(n[f]);
+  for(int escalation = 0;; ++escalation) {
+    r.labels = initial;
+    const std::vector<double> history = internal::alpha_expansion(E, r.labels, options.max_sweeps);
+    if(escalation == 0) r.energy_history = history;
+    internal::repair_polycube_labeling(E, r, options.max_repair_rounds);
+    r.escalations = escalation;
+    if(r.violations.empty() || escalation >= options.max_escalations) break;
+    // the edges near what is left weigh more in the next run
+    const std::vector<char> near = internal::faces_near_violations(m, r, options.escalation_rings);
+    for(int e = 0; e < m.ne; ++e) {
+      const int f = m.face(2 * e), g = m.face(2 * e + 1);
+      if((f >= 0 && near[f]) || (g >= 0 && near[g])) E.edge_weight[e] *= options.escalation_factor;
+    }
+    r.repair_rounds = 0;
+  }
   return r;
 }
 

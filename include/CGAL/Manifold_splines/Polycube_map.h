@@ -121,6 +121,7 @@ struct Polycube_map_report
   double area_distortion_mean = 0;
   double area_distortion_max = 0;
   int labeling_repair_rounds = 0;
+  int labeling_escalations = 0;         ///< of the compactness near violations (`Polycube_labeling_options::max_escalations`)
   double labeling_compactness = 0;      ///< the compactness of the labeling kept (automatic route)
   int labeling_attempts = 0;            ///< runs of the automatic route (1 + retries)
   /// 0: P's axes are the input's; i > 0: the i-th rotated frame of `Polycube_map_options::rotated_frames`
@@ -411,11 +412,15 @@ private:
     int failed = 0;              // attempts that gave no polycube
     int mapped_frame = -1;       // the first attempt that gave a map (not bijective): its frame
     double mapped_compactness = 0;
-    bool last_is_mapped = false;  // the current state is that map
+    bool mapped_escalated = false;  // ... and whether it came with the compactness escalation
+    bool last_is_mapped = false;    // the current state is that map
+    bool escalated = false;         // the attempts now run with the escalation
   };
 
-  // The input's axes at each compactness, then rotated frames (unless the genus-0 fallback applies);
-  // the first bijective map is kept, else the first map found, else the fallback or the first failure.
+  // The input's axes at each compactness, then rotated frames (unless the genus-0 fallback applies),
+  // then, if no bijective map came out, the input's axes again with the labeling's local escalation of the
+  // compactness; the first bijective map is kept, else the first map found, else the fallback or
+  // the first failure.
   template <class Lap>
   void run_automatic_route(const TriangleMesh& tm, const internal::Indexed_mesh& m,
                            const Polycube_map_options& options, Lap& lap)
@@ -425,17 +430,27 @@ private:
     if(options.labels.empty())
       for(double f : options.compactness_retry_factors) compactness.push_back(f * c);
     Attempts a;
+    // the local escalation of the compactness is the last resort: it costs a few more labeling runs
+    // per attempt, which the meshes that map without it do not pay
+    Polycube_map_options plain = options;
+    plain.labeling.max_escalations = 0;
     std::vector<internal::Rotation_3> frames{internal::identity_rotation()};
-    if(try_frame(m, options, frames, 0, compactness, lap, a)) return;
+    if(try_frame(m, plain, frames, 0, compactness, lap, a)) return;
     const bool fallback = options.bounding_box_fallback && options.labels.empty() && m.nv - m.ne + m.nf == 2;
     if(options.labels.empty() && !fallback && options.rotated_frames > 0) {
       const auto more = internal::polycube_frame_candidates(m, options.rotated_frames);
       frames.insert(frames.end(), more.begin(), more.end());
       for(int i = 1; i < int(frames.size()); ++i)
-        if(try_frame(m, options, frames, i, {c, 2 * c}, lap, a)) return;
+        if(try_frame(m, plain, frames, i, {c, 2 * c}, lap, a)) return;
+    }
+    const bool escalate = options.labels.empty() && options.labeling.max_escalations > 0;
+    if(escalate) {
+      a.escalated = true;
+      if(try_frame(m, options, frames, 0, compactness, lap, a)) return;
     }
     if(a.mapped_frame >= 0) {  // report the first map found
-      if(!a.last_is_mapped) build_in_frame(m, options, frames, a.mapped_frame, a.mapped_compactness, lap);
+      if(!a.last_is_mapped)
+        build_in_frame(m, a.mapped_escalated ? options : plain, frames, a.mapped_frame, a.mapped_compactness, lap);
       return;
     }
     const std::string what = a.failed == 1 ? a.first_failure
@@ -460,6 +475,7 @@ private:
         if(a.mapped_frame < 0) {
           a.mapped_frame = i;
           a.mapped_compactness = c;
+          a.mapped_escalated = a.escalated;
           a.last_is_mapped = true;
         }
       } catch(const Unsupported_configuration& e) {
@@ -540,6 +556,7 @@ private:
     labels_ = std::move(r.labels);
     report_.labeling_energy = r.energy_history;
     report_.labeling_repair_rounds = r.repair_rounds;
+    report_.labeling_escalations = r.escalations;
   }
 
   void check_bijectivity()

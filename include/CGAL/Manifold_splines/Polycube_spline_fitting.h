@@ -34,6 +34,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -659,6 +660,42 @@ evaluate_polycube_spline(const Polycube_spline_3& spline, const TriangleMesh& tm
   return spline.evaluate(at->first, at->second[0], at->second[1]);
 }
 
+namespace internal {
+
+// The labeling does not depend on the lattice, and it is most of the time of an automatic map: the
+// coarser lattices reuse the labels of the first automatic map in the input's axes, for maps and
+// options that expose them (`labels()`, `report().route`, `report().labeling_frame`; `labels`).
+template <class Map, class Options, class = void>
+struct Has_reusable_labels : std::false_type {};
+template <class Map, class Options>
+struct Has_reusable_labels<Map, Options,
+                           std::void_t<decltype(std::declval<const Map&>().labels()),
+                                       decltype(std::declval<const Map&>().report().route),
+                                       decltype(std::declval<const Map&>().report().labeling_frame),
+                                       decltype(std::declval<Options&>().labels)>> : std::true_type {};
+
+template <class Map, class Options>
+std::vector<int> reusable_labels(const Map& map, const Options& options)
+{
+  if constexpr(Has_reusable_labels<Map, Options>::value) {
+    if(options.labels.empty() && map.report().route == "automatic" && map.report().labeling_frame == 0)
+      return std::vector<int>(map.labels().begin(), map.labels().end());
+  }
+  (void)map;
+  (void)options;
+  return {};
+}
+
+// The map with the given labels (called only for maps whose labels are reusable).
+template <class Map, class TriangleMesh, class Options>
+std::unique_ptr<Map> map_with_labels(const TriangleMesh& tm, Options options, const std::vector<int>& labels)
+{
+  if constexpr(Has_reusable_labels<Map, Options>::value) options.labels = labels;
+  return std::make_unique<Map>(tm, options);
+}
+
+} // namespace internal
+
 /// \ingroup PkgManifoldSplinesPolycube
 /// The size of the spline `fit_polycube_spline()` starts from on the polycube of `map` (a model of
 /// `PolycubeMap`): the functions at `options.initial_subdivisions` knot intervals per lattice unit
@@ -676,7 +713,9 @@ std::size_t coarsest_polycube_spline_size(const PolycubeMap& map, const Polycube
 /// \ingroup PkgManifoldSplinesPolycube
 /// A polycube map of `tm` for a fit within `options.max_control_points`: the map at the finest of
 /// the lattice resolutions `lattices` (tried in order, finest first) that builds and whose coarsest
-/// spline (`coarsest_polycube_spline_size()`) fits the budget; a finer lattice gives more, smaller
+/// spline (`coarsest_polycube_spline_size()`) fits the budget (when the map type exposes its labels,
+/// the coarser lattices reuse those of the first automatic map, which is most of its time: a lattice
+/// where they give no bijective map is skipped); a finer lattice gives more, smaller
 /// squares and so a P closer to M, but a larger coarsest spline. `PolycubeMap` is constructible
 /// from `(tm, map_options)`, and `map_options.lattice_resolution` is set to each candidate in turn.
 /// Returns the map and its lattice resolution.
@@ -688,10 +727,13 @@ polycube_map_within_budget(const TriangleMesh& tm, PolycubeMapOptions map_option
                            const std::vector<int>& lattices = {16, 12, 8, 6, 4})
 {
   std::string last = "no lattice resolution to try";
+  std::vector<int> labels;  // of the first automatic map, for the coarser lattices (see below)
   for(int r : lattices) {
     map_options.lattice_resolution = r;
     try {
-      auto map = std::make_unique<PolycubeMap>(tm, map_options);
+      std::unique_ptr<PolycubeMap> map = labels.empty() ? std::make_unique<PolycubeMap>(tm, map_options)
+                                                        : internal::map_with_labels<PolycubeMap>(tm, map_options, labels);
+      if(labels.empty()) labels = internal::reusable_labels(*map, map_options);
       const std::size_t size = coarsest_polycube_spline_size(*map, options);
       if(size <= options.max_control_points) return {std::move(map), r};
       last = "at lattice " + std::to_string(r) + " the coarsest spline has " + std::to_string(size) + " control points";

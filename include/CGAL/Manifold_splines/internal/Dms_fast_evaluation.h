@@ -1001,6 +1001,7 @@ private:
     for(int i = 1; i <= n_; ++i) { X[i] = X[i - 1] * xe.x; Y[i] = Y[i - 1] * xe.y; }
     const double* g = &edge_poly_[e * poly_stride_];
     Poly_jet G;
+    set_zero(G, 2);  // every member set: the order-dependent updates below leave the others as they are
     for(int p = 0; p <= n_; ++p)
       for(int q = 0; p + q <= n_; ++q) {
         if(p + q == 0) continue;
@@ -1077,6 +1078,7 @@ private:
     const Point2d xe = x - E.anchor;
     const int np1 = n_ + 1;
     Poly_jet G;
+    set_zero(G, 2);  // every member set: the order-dependent updates below leave the others as they are
     for(int p = 0; p <= n_; ++p)
       for(int q = 0; p + q <= n_; ++q) {
         if(p + q == 0) continue;

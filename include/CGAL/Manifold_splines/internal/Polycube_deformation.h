@@ -504,7 +504,9 @@ private:
     const double s = std::sqrt(chart_area / input_area);
     for(auto& r : p.reference)
       for(auto& q : r) { q[0] *= s; q[1] *= s; }
-    untangle_triangulation_2(p);
+    // the barrier method needs more rounds on large charts (60 rounds leave ~8% of a 20k-triangle
+    // chart folded where 400 unfold all but a few)
+    untangle_triangulation_2(p, (std::max)(60, int(p.triangles.size()) / 50));
     const int a = polycube_label_axis(l), b = (a + 1) % 3, cc = (a + 2) % 3;
     for(std::size_t i = 0; i < global.size(); ++i) {
       if(p.fixed[i]) continue;
