@@ -18,6 +18,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <random>
 #include <set>
 
@@ -46,6 +47,15 @@ ms_test::Triangle_soup sphere_soup(int n, double r)
     p = {r * x / l, r * y / l, r * z / l};
   }
   return s;
+}
+
+// the automatic map of a sphere of radius r (a subdivided box projected outward) at lattice 4
+std::unique_ptr<CGAL::Polycube_map<Mesh>> sphere_map(Mesh& mesh, int n, double r)
+{
+  ms_test::soup_to_mesh(sphere_soup(n, r), mesh);
+  MS::Polycube_map_options o;
+  o.lattice_resolution = 4;
+  return std::make_unique<CGAL::Polycube_map<Mesh>>(mesh, o);
 }
 
 double dist(const std::array<double, 3>& a, const std::array<double, 3>& b)
@@ -365,10 +375,8 @@ TEST(GeneratedPolycubeSpline, MalformedFilesAreRefusedWithTheirLine)
 TEST(GeneratedPolycubeSpline, EvaluationAtInputPointsIsChartIndependent)
 {
   Mesh mesh;
-  ms_test::soup_to_mesh(sphere_soup(8, 2), mesh);
-  MS::Polycube_map_options o;
-  o.lattice_resolution = 4;
-  const CGAL::Polycube_map<Mesh> map(mesh, o);
+  const auto sphere = sphere_map(mesh, 8, 2);
+  const CGAL::Polycube_map<Mesh>& map = *sphere;
   const auto fit = MS::fit_polycube_spline(mesh, map);
   // a vertex seen from each of its faces: one point, although the faces lie on up to 3 faces of P
   std::map<Mesh::Vertex_index, std::vector<std::array<double, 3>>> seen;
@@ -420,10 +428,8 @@ TEST(GeneratedPolycubeSpline, RankTestFlagsTheDependentHierarchicalBasis)
 TEST(GeneratedPolycubeSpline, BudgetBelowTheCoarsestSplineIsRefused)
 {
   Mesh mesh;
-  ms_test::soup_to_mesh(sphere_soup(6, 1), mesh);
-  MS::Polycube_map_options o;
-  o.lattice_resolution = 4;
-  const CGAL::Polycube_map<Mesh> map(mesh, o);
+  const auto sphere = sphere_map(mesh, 6, 1);
+  const CGAL::Polycube_map<Mesh>& map = *sphere;
   MS::Polycube_spline_fit_options fo;
   fo.max_control_points = 50;
   EXPECT_THROW(MS::fit_polycube_spline(mesh, map, fo), MS::Invalid_input);
@@ -438,10 +444,8 @@ TEST(GeneratedPolycubeSpline, BudgetBelowTheCoarsestSplineIsRefused)
 TEST(GeneratedPolycubeSpline, LatticeWithinTheBudget)
 {
   Mesh mesh;
-  ms_test::soup_to_mesh(sphere_soup(12, 1), mesh);
-  MS::Polycube_map_options o;
-  o.lattice_resolution = 4;
-  const CGAL::Polycube_map<Mesh> map(mesh, o);
+  const auto sphere = sphere_map(mesh, 12, 1);
+  const CGAL::Polycube_map<Mesh>& map = *sphere;
   ASSERT_EQ(map.corners().size(), 8u);
   MS::Polycube_spline_fit_options fo;
   const std::size_t size = MS::coarsest_polycube_spline_size(map, fo);
