@@ -63,14 +63,14 @@ public:
 
   /// \name Operations
   /// @{
-  Construct_point_2 construct_point_2_object() const;
-  Compute_coordinates_2 compute_coordinates_2_object() const;
-  Apply_transition_2 apply_transition_2_object() const;
-  Compose_transitions_2 compose_transitions_2_object() const;
-  Inverse_transition_2 inverse_transition_2_object() const;
-  Identity_transition_2 identity_transition_2_object() const;
-  Transition_residual_2 transition_residual_2_object() const;
-  Compute_transition_2 compute_transition_2_object() const;
-  Orientation_2 orientation_2_object() const;
+  Construct_point_2 construct_point_2_object() const; ///< an instance of `Construct_point_2`
+  Compute_coordinates_2 compute_coordinates_2_object() const; ///< an instance of `Compute_coordinates_2`
+  Apply_transition_2 apply_transition_2_object() const; ///< an instance of `Apply_transition_2`
+  Compose_transitions_2 compose_transitions_2_object() const; ///< an instance of `Compose_transitions_2`
+  Inverse_transition_2 inverse_transition_2_object() const; ///< an instance of `Inverse_transition_2`
+  Identity_transition_2 identity_transition_2_object() const; ///< an instance of `Identity_transition_2`
+  Transition_residual_2 transition_residual_2_object() const; ///< an instance of `Transition_residual_2`
+  Compute_transition_2 compute_transition_2_object() const; ///< an instance of `Compute_transition_2`
+  Orientation_2 orientation_2_object() const; ///< an instance of `Orientation_2`
   /// @}
 };

@@ -89,37 +89,45 @@ public:
   /// `(x, y) ↦ Point_2`
   struct Construct_point_2
   {
+    /// the point `(x, y)`
     Point_2 operator()(FT x, FT y) const { return {x, y}; }
   };
   /// `Point_2 ↦ (x, y)`
   struct Compute_coordinates_2
   {
+    /// the coordinates `(x, y)` of `p`
     std::array<FT, 2> operator()(const Point_2& p) const { return p; }
   };
   /// `T(p)`
   struct Apply_transition_2
   {
+    /// the image `T(p)` of `p`
     Point_2 operator()(const Transition& T, const Point_2& p) const { return {p[0] + T.t[0], p[1] + T.t[1]}; }
   };
   /// `a ∘ b` (first `b`, then `a`)
   struct Compose_transitions_2
   {
+    /// the transition `a ∘ b`
     Transition operator()(const Transition& a, const Transition& b) const
     { return Transition{{a.t[0] + b.t[0], a.t[1] + b.t[1]}}; }
   };
   /// `T⁻¹`
   struct Inverse_transition_2
   {
+    /// the inverse of `T`
     Transition operator()(const Transition& T) const { return Transition{{-T.t[0], -T.t[1]}}; }
   };
   /// the identity transition
   struct Identity_transition_2
   {
+    /// the identity
     Transition operator()() const { return Transition(); }
   };
   /// `max_i |T(p_i) − q_i|` over pairs `(p_i, q_i)`
   struct Transition_residual_2
   {
+    /// the largest distance `|T(p_i) − q_i|` over the pairs of `[first, beyond)` (value type
+    /// `std::pair<Point_2, Point_2>`); 0 for no pairs
     template <class InputIterator>
     FT operator()(const Transition& T, InputIterator first, InputIterator beyond) const
     {
@@ -136,6 +144,7 @@ public:
   /// One pair suffices; with several, `t` is their mean displacement.
   struct Compute_transition_2
   {
+    /// the transition fitted to the pairs of `[first, beyond)`, or nothing (see above)
     template <class InputIterator>
     std::optional<Transition> operator()(InputIterator first, InputIterator beyond, FT relative_tolerance) const
     {
@@ -157,21 +166,22 @@ public:
   /// exact orientation of three chart points
   struct Orientation_2
   {
+    /// `CGAL::LEFT_TURN`, `CGAL::RIGHT_TURN` or `CGAL::COLLINEAR` for `p, q, r`, exactly
     CGAL::Orientation operator()(const Point_2& p, const Point_2& q, const Point_2& r) const
     { return Manifold_splines::internal::atlas_orientation(p, q, r); }
   };
 
   /// \name Function objects
   /// @{
-  Construct_point_2 construct_point_2_object() const { return {}; }
-  Compute_coordinates_2 compute_coordinates_2_object() const { return {}; }
-  Apply_transition_2 apply_transition_2_object() const { return {}; }
-  Compose_transitions_2 compose_transitions_2_object() const { return {}; }
-  Inverse_transition_2 inverse_transition_2_object() const { return {}; }
-  Identity_transition_2 identity_transition_2_object() const { return {}; }
-  Transition_residual_2 transition_residual_2_object() const { return {}; }
-  Compute_transition_2 compute_transition_2_object() const { return {}; }
-  Orientation_2 orientation_2_object() const { return {}; }
+  Construct_point_2 construct_point_2_object() const { return {}; } ///< an instance of `Construct_point_2`
+  Compute_coordinates_2 compute_coordinates_2_object() const { return {}; } ///< an instance of `Compute_coordinates_2`
+  Apply_transition_2 apply_transition_2_object() const { return {}; } ///< an instance of `Apply_transition_2`
+  Compose_transitions_2 compose_transitions_2_object() const { return {}; } ///< an instance of `Compose_transitions_2`
+  Inverse_transition_2 inverse_transition_2_object() const { return {}; } ///< an instance of `Inverse_transition_2`
+  Identity_transition_2 identity_transition_2_object() const { return {}; } ///< an instance of `Identity_transition_2`
+  Transition_residual_2 transition_residual_2_object() const { return {}; } ///< an instance of `Transition_residual_2`
+  Compute_transition_2 compute_transition_2_object() const { return {}; } ///< an instance of `Compute_transition_2`
+  Orientation_2 orientation_2_object() const { return {}; } ///< an instance of `Orientation_2`
   /// @}
 };
 
@@ -203,16 +213,19 @@ public:
   /// `(x, y) ↦ Point_2`
   struct Construct_point_2
   {
+    /// the point `(x, y)`
     Point_2 operator()(FT x, FT y) const { return {x, y}; }
   };
   /// `Point_2 ↦ (x, y)`
   struct Compute_coordinates_2
   {
+    /// the coordinates `(x, y)` of `p`
     std::array<FT, 2> operator()(const Point_2& p) const { return p; }
   };
   /// `T(p) = R^q p + t`
   struct Apply_transition_2
   {
+    /// the image `T(p)` of `p`
     Point_2 operator()(const Transition& T, const Point_2& p) const
     {
       const Point_2 r = Manifold_splines::internal::quarter_turn(T.q, p);
@@ -222,6 +235,7 @@ public:
   /// `a ∘ b`: `x ↦ R^{qa+qb} x + R^{qa} t_b + t_a`
   struct Compose_transitions_2
   {
+    /// the transition `a ∘ b`
     Transition operator()(const Transition& a, const Transition& b) const
     {
       const Point_2 r = Manifold_splines::internal::quarter_turn(a.q, b.t);
@@ -234,6 +248,7 @@ public:
   /// `T⁻¹: y ↦ R^{−q} (y − t)`
   struct Inverse_transition_2
   {
+    /// the inverse of `T`
     Transition operator()(const Transition& T) const
     {
       Transition I;
@@ -246,11 +261,14 @@ public:
   /// the identity transition
   struct Identity_transition_2
   {
+    /// the identity
     Transition operator()() const { return Transition(); }
   };
   /// `max_i |T(p_i) − q_i|`
   struct Transition_residual_2
   {
+    /// the largest distance `|T(p_i) − q_i|` over the pairs of `[first, beyond)` (value type
+    /// `std::pair<Point_2, Point_2>`); 0 for no pairs
     template <class InputIterator>
     FT operator()(const Transition& T, InputIterator first, InputIterator beyond) const
     {
@@ -270,6 +288,7 @@ public:
   /// smallest residual is kept if it is within the tolerance.
   struct Compute_transition_2
   {
+    /// the transition fitted to the pairs of `[first, beyond)`, or nothing (see above)
     template <class InputIterator>
     std::optional<Transition> operator()(InputIterator first, InputIterator beyond, FT relative_tolerance) const
     {
@@ -304,21 +323,22 @@ public:
   /// exact orientation of three chart points
   struct Orientation_2
   {
+    /// `CGAL::LEFT_TURN`, `CGAL::RIGHT_TURN` or `CGAL::COLLINEAR` for `p, q, r`, exactly
     CGAL::Orientation operator()(const Point_2& p, const Point_2& q, const Point_2& r) const
     { return Manifold_splines::internal::atlas_orientation(p, q, r); }
   };
 
   /// \name Function objects
   /// @{
-  Construct_point_2 construct_point_2_object() const { return {}; }
-  Compute_coordinates_2 compute_coordinates_2_object() const { return {}; }
-  Apply_transition_2 apply_transition_2_object() const { return {}; }
-  Compose_transitions_2 compose_transitions_2_object() const { return {}; }
-  Inverse_transition_2 inverse_transition_2_object() const { return {}; }
-  Identity_transition_2 identity_transition_2_object() const { return {}; }
-  Transition_residual_2 transition_residual_2_object() const { return {}; }
-  Compute_transition_2 compute_transition_2_object() const { return {}; }
-  Orientation_2 orientation_2_object() const { return {}; }
+  Construct_point_2 construct_point_2_object() const { return {}; } ///< an instance of `Construct_point_2`
+  Compute_coordinates_2 compute_coordinates_2_object() const { return {}; } ///< an instance of `Compute_coordinates_2`
+  Apply_transition_2 apply_transition_2_object() const { return {}; } ///< an instance of `Apply_transition_2`
+  Compose_transitions_2 compose_transitions_2_object() const { return {}; } ///< an instance of `Compose_transitions_2`
+  Inverse_transition_2 inverse_transition_2_object() const { return {}; } ///< an instance of `Inverse_transition_2`
+  Identity_transition_2 identity_transition_2_object() const { return {}; } ///< an instance of `Identity_transition_2`
+  Transition_residual_2 transition_residual_2_object() const { return {}; } ///< an instance of `Transition_residual_2`
+  Compute_transition_2 compute_transition_2_object() const { return {}; } ///< an instance of `Compute_transition_2`
+  Orientation_2 orientation_2_object() const { return {}; } ///< an instance of `Orientation_2`
   /// @}
 };
 

@@ -21,6 +21,7 @@ namespace Manifold_splines {
 class Error : public std::runtime_error
 {
 public:
+  /// the exception with message `what` (returned by `what()`)
   explicit Error(const std::string& what) : std::runtime_error(what) {}
 };
 
@@ -30,6 +31,7 @@ public:
 class Invalid_input : public Error
 {
 public:
+  /// the exception with message `what` (returned by `what()`)
   explicit Invalid_input(const std::string& what) : Error(what) {}
 };
 
@@ -60,6 +62,7 @@ private:
 class Out_of_domain : public Error
 {
 public:
+  /// the exception with message `what` (returned by `what()`)
   explicit Out_of_domain(const std::string& what) : Error(what) {}
 };
 
@@ -69,6 +72,7 @@ public:
 class Numerical_failure : public Error
 {
 public:
+  /// the exception with message `what` (returned by `what()`)
   explicit Numerical_failure(const std::string& what) : Error(what) {}
 };
 
@@ -81,6 +85,7 @@ public:
 class Unsupported_configuration : public Numerical_failure
 {
 public:
+  /// the exception with message `what` (returned by `what()`)
   explicit Unsupported_configuration(const std::string& what) : Numerical_failure(what) {}
 };
 
@@ -91,6 +96,7 @@ public:
 class Singular_neighbourhood_failure : public Unsupported_configuration
 {
 public:
+  /// the exception with message `what`, for the cluster of index `cluster`
   Singular_neighbourhood_failure(const std::string& what, std::size_t cluster)
     : Unsupported_configuration(what), cluster_(cluster) {}
   /// index of the cluster (in the list given to the atlas, after merging neighbourhoods that touch)

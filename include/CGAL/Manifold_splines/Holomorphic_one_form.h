@@ -49,6 +49,7 @@ namespace Manifold_splines {
 class No_holomorphic_one_form : public Invalid_input
 {
 public:
+  /// the message `what`, the genus and the number of boundary loops of the input
   No_holomorphic_one_form(const std::string& what, long genus, std::size_t boundary_loops)
     : Invalid_input(what), genus_(genus), boundary_loops_(boundary_loops) {}
   /// genus of the input
@@ -80,7 +81,7 @@ enum class Form_selection
 struct Holomorphic_one_form_options
 {
   Homology_options homology;                ///< generators (short by default)
-  Form_selection selection = Form_selection::MINIMAL_DISTORTION;
+  Form_selection selection = Form_selection::MINIMAL_DISTORTION; ///< how the form is chosen
   std::vector<double> coefficients;         ///< `c ∈ ℝ^{2g}` in the basis `φ_k` (USER_COEFFICIENTS)
   /// total budget of energy evaluations of the selection (Nelder–Mead, split among the starts)
   int max_energy_evaluations = 160;
@@ -122,8 +123,13 @@ struct Holomorphic_one_form_options
 /// Seconds spent in each stage.
 struct One_form_timings
 {
+  /// seconds of the input validation, the indexing of the mesh, the homology generators, the assembly
+  /// and the factorization of the Laplacian, the harmonic solves, the conjugation, the selection of the
+  /// form, the location of its zeros, and of the whole computation (`total`)
+  ///@{
   double validation = 0, indexing = 0, homology = 0, assembly = 0, factorization = 0, harmonic_solves = 0,
          conjugate = 0, selection = 0, zeros = 0, total = 0;
+  ///@}
   /// time of the first attempt discarded by the intrinsic Delaunay repair, plus the repair itself
   double repair = 0;
 };
@@ -371,16 +377,27 @@ template <class TriangleMesh, class VertexPointMap = Default, class GeomTraits =
 class Holomorphic_one_form
 {
 public:
+  /// the vertex point map (`VertexPointMap`, or the internal one of `TriangleMesh`)
   using VPM = typename Default::Get<VertexPointMap,
                                     typename boost::property_map<TriangleMesh, CGAL::vertex_point_t>::const_type>::type;
+  /// the point type of the mesh
   using Point = typename boost::property_traits<VPM>::value_type;
+  /// the kernel of the points (`GeomTraits`, or deduced from `Point`)
   using Geom_traits = typename Default::Get<GeomTraits, typename CGAL::Kernel_traits<Point>::Kernel>::type;
+  /// \cond INTERNAL
   using Index = Manifold_splines::internal::Face_graph_index<TriangleMesh>;
+  /// \endcond
+  /// the homology generators of the mesh
   using Homology = Homology_basis<TriangleMesh, VertexPointMap>;
+  /// the harmonic basis `γ_1..γ_2g`
   using Harmonic = Harmonic_one_form_basis<TriangleMesh, SolverTraits>;
+  /// a real 1-form on the mesh (the harmonic forms and their conjugates)
   using Real_form = Discrete_one_form<TriangleMesh, double>;
+  /// a complex 1-form on the mesh (the holomorphic forms)
   using Complex_form = Discrete_one_form<TriangleMesh, std::complex<double>>;
+  /// the zeros of the chosen form
   using Zeros = One_form_zeros<TriangleMesh>;
+  /// a halfedge of the mesh
   using halfedge_descriptor = typename boost::graph_traits<TriangleMesh>::halfedge_descriptor;
 
   /// Computes everything. Named parameters: `vertex_point_map`.
@@ -979,7 +996,8 @@ struct Two_pole_options
   /// the hole around a pole is made of the faces incident to the vertices at graph distance
   /// `< hole_rings` from it (1: the pole's 1-ring)
   int hole_rings = 2;
-  Zero_options zeros;
+  Zero_options zeros;         ///< clustering / merging of the zeros (the form has none on the annulus)
+  /// validate the input first (`require_valid_mesh`, without the optional self-intersection test)
   bool validate_input = true;
   /// throw `Numerical_failure` when the zero-free check fails (flipped faces remain)
   bool throw_on_failed_zero_check = true;
@@ -1004,11 +1022,18 @@ template <class TriangleMesh, class VertexPointMap = Default, class GeomTraits =
 class Two_pole_one_form
 {
 public:
+  /// \cond INTERNAL
   using Index = Manifold_splines::internal::Face_graph_index<TriangleMesh>;
+  /// \endcond
+  /// the sparse solver of the Laplace equations (`SolverTraits`, or `Manifold_splines::Default_laplacian_solver`)
   using Solver = typename Default::Get<SolverTraits, Manifold_splines::Default_laplacian_solver>::type;
+  /// a complex 1-form on the mesh
   using Complex_form = Discrete_one_form<TriangleMesh, std::complex<double>>;
+  /// the zeros of the form (none on the annulus when the check passes)
   using Zeros = One_form_zeros<TriangleMesh>;
+  /// a vertex of the mesh
   using vertex_descriptor = typename boost::graph_traits<TriangleMesh>::vertex_descriptor;
+  /// a face of the mesh
   using face_descriptor = typename boost::graph_traits<TriangleMesh>::face_descriptor;
 
   /// Computes the form. Named parameters: `vertex_point_map`.
@@ -1355,9 +1380,14 @@ template <class TriangleMesh, class VertexPointMap = Default, class GeomTraits =
 class Double_cover_one_form
 {
 public:
+  /// the mesh type of the double cover `M̄`
   using Cover = CGAL::Surface_mesh<CGAL::Simple_cartesian<double>::Point_3>;
+  /// the holomorphic form on the double cover
   using Cover_form = Holomorphic_one_form<Cover, Default, Default, SolverTraits>;
+  /// \cond INTERNAL
   using Index = Manifold_splines::internal::Face_graph_index<TriangleMesh>;
+  /// \endcond
+  /// a complex 1-form on the mesh (the restriction of the cover's form to `M`)
   using Complex_form = Discrete_one_form<TriangleMesh, std::complex<double>>;
 
   /// Computes the double cover, its σ-compatible form and the zeros. Named parameters: `vertex_point_map`.
@@ -1569,31 +1599,36 @@ struct Local_refinement_options
 /// One computation of the local refinement repair (round 0: the unrefined input).
 struct Refinement_round
 {
+  /// size of the mesh of this round
+  ///@{
   std::size_t vertices = 0, faces = 0;
+  ///@}
   /// spurious clusters found by the first attempt (before merging and every repair)
   int spurious_found = 0;
   /// spurious clusters left with the requested weights, before the intrinsic Delaunay repair
   int spurious_left_before_intrinsic_delaunay = 0;
   /// spurious clusters left after merging, other combinations and intrinsic Delaunay weights
   int spurious_left = 0;
-  std::size_t clusters = 0;
-  bool intrinsic_delaunay = false;
+  std::size_t clusters = 0;         ///< zero clusters of the form of this round
+  bool intrinsic_delaunay = false;  ///< the form of this round uses the intrinsic Delaunay weights
   /// the zero check passed (every cluster of multiplicity ≥ 1, nothing singular outside the clusters)
   bool valid = false;
   /// faces marked around the spurious clusters after this round, and faces split 1→4 (closure included)
+  ///@{
   std::size_t faces_marked = 0, faces_split = 0;
-  double seconds = 0;
+  ///@}
+  double seconds = 0; ///< seconds spent in this round
 };
 
 /// \ingroup PkgManifoldSplinesRef
 /// What the local refinement repair did.
 struct Local_refinement_report
 {
-  std::vector<Refinement_round> rounds;
+  std::vector<Refinement_round> rounds; ///< the computations, in order (round 0: the unrefined input)
   /// the round whose mesh and form are returned: the last one when it is valid, otherwise the one with the
   /// fewest spurious clusters left (the earliest among equals), so the repair never returns a worse result
   std::size_t chosen_round = 0;
-  double seconds = 0;
+  double seconds = 0; ///< seconds of the whole repair
   /// number of refinement rounds done (0: the input was already valid)
   int refinement_rounds() const { return rounds.empty() ? 0 : int(rounds.size()) - 1; }
   /// spurious clusters on the input, before any repair
@@ -1604,6 +1639,7 @@ struct Local_refinement_report
   int spurious_clusters_left() const { return rounds.empty() ? 0 : rounds[chosen_round].spurious_left; }
   /// the returned form passes the zero check
   bool valid() const { return !rounds.empty() && rounds[chosen_round].valid; }
+  /// one line: faces, spurious clusters found and left per round, and the round kept
   std::string summary() const
   {
     std::string r;
@@ -1631,11 +1667,14 @@ template <class Form>
 struct Locally_refined_one_form
 {
   std::unique_ptr<Locally_refined_mesh> mesh; ///< never moved: the form refers to it
-  std::unique_ptr<Form> form;
+  std::unique_ptr<Form> form; ///< the form computed on `*mesh`
   /// per face of `*mesh` (iteration order): the face of the input (position in `faces(tm)`) containing it
   std::vector<int> face_origin;
+  /// number of vertices and faces of the input
+  ///@{
   std::size_t original_vertices = 0, original_faces = 0;
-  Manifold_splines::Local_refinement_report report;
+  ///@}
+  Manifold_splines::Local_refinement_report report; ///< what the repair did
 };
 
 namespace Manifold_splines {
