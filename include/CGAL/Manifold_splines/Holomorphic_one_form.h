@@ -123,13 +123,28 @@ struct Holomorphic_one_form_options
 /// Seconds spent in each stage.
 struct One_form_timings
 {
-  /// seconds of the input validation, the indexing of the mesh, the homology generators, the assembly
-  /// and the factorization of the Laplacian, the harmonic solves, the conjugation, the selection of the
-  /// form, the location of its zeros, and of the whole computation (`total`)
-  ///@{
+  /// \var double validation
+  /// validation of the input
+  /// \var double indexing
+  /// indexing of the mesh
+  /// \var double homology
+  /// homology generators
+  /// \var double assembly
+  /// assembly of the Laplacian
+  /// \var double factorization
+  /// factorization of the Laplacian
+  /// \var double harmonic_solves
+  /// solves of the harmonic basis
+  /// \var double conjugate
+  /// conjugation of the harmonic forms
+  /// \var double selection
+  /// selection of the form
+  /// \var double zeros
+  /// location of the zeros
+  /// \var double total
+  /// the whole computation
   double validation = 0, indexing = 0, homology = 0, assembly = 0, factorization = 0, harmonic_solves = 0,
          conjugate = 0, selection = 0, zeros = 0, total = 0;
-  ///@}
   /// time of the first attempt discarded by the intrinsic Delaunay repair, plus the repair itself
   double repair = 0;
 };
@@ -1599,10 +1614,11 @@ struct Local_refinement_options
 /// One computation of the local refinement repair (round 0: the unrefined input).
 struct Refinement_round
 {
-  /// size of the mesh of this round
-  ///@{
+  /// \var std::size_t vertices
+  /// vertices of the mesh of this round
+  /// \var std::size_t faces
+  /// faces of the mesh of this round
   std::size_t vertices = 0, faces = 0;
-  ///@}
   /// spurious clusters found by the first attempt (before merging and every repair)
   int spurious_found = 0;
   /// spurious clusters left with the requested weights, before the intrinsic Delaunay repair
@@ -1613,10 +1629,11 @@ struct Refinement_round
   bool intrinsic_delaunay = false;  ///< the form of this round uses the intrinsic Delaunay weights
   /// the zero check passed (every cluster of multiplicity ≥ 1, nothing singular outside the clusters)
   bool valid = false;
-  /// faces marked around the spurious clusters after this round, and faces split 1→4 (closure included)
-  ///@{
+  /// \var std::size_t faces_marked
+  /// faces marked around the spurious clusters after this round
+  /// \var std::size_t faces_split
+  /// faces split 1→4 after this round (closure included)
   std::size_t faces_marked = 0, faces_split = 0;
-  ///@}
   double seconds = 0; ///< seconds spent in this round
 };
 
@@ -1670,10 +1687,11 @@ struct Locally_refined_one_form
   std::unique_ptr<Form> form; ///< the form computed on `*mesh`
   /// per face of `*mesh` (iteration order): the face of the input (position in `faces(tm)`) containing it
   std::vector<int> face_origin;
-  /// number of vertices and faces of the input
-  ///@{
+  /// \var std::size_t original_vertices
+  /// number of vertices of the input (the first vertices of `*mesh`)
+  /// \var std::size_t original_faces
+  /// number of faces of the input
   std::size_t original_vertices = 0, original_faces = 0;
-  ///@}
   Manifold_splines::Local_refinement_report report; ///< what the repair did
 };
 

@@ -51,6 +51,7 @@ struct Polycube_map_options
   /// a given polycube P for the sphere route (genus 0): its vertices and its faces (triangles or
   /// convex quadrilaterals, each in a plane orthogonal to an axis, oriented outward); empty: no P
   std::vector<std::array<double, 3>> polycube_points;
+  /// the faces of the given P, as indices into `polycube_points` (see `polycube_points`)
   std::vector<std::vector<std::size_t>> polycube_faces;
   /// with P: pairs (vertex of M in the order of `vertices(tm)`, vertex of P) that the map must
   /// match; at least 3 (exact Möbius alignment for 3, least squares beyond)
@@ -98,6 +99,7 @@ inline void make_box_polycube(const std::array<double, 3>& lo, const std::array<
 class Polycube_map_failure : public Numerical_failure
 {
 public:
+  /// the exception with message `what`
   explicit Polycube_map_failure(const std::string& what) : Numerical_failure(what) {}
 };
 
@@ -116,11 +118,11 @@ struct Polycube_map_report
   bool polycube_embedded = true;        ///< P's squares meet in space only along its own edges
   /// mean over the positively oriented faces of σ₁/σ₂ of the map's Jacobian (1 = conformal)
   double angle_distortion_mean = 0;
-  double angle_distortion_max = 0;
+  double angle_distortion_max = 0;      ///< the maximum of σ₁/σ₂ over the same faces
   /// mean over the positively oriented faces of |log(area ratio)| after global scaling
   double area_distortion_mean = 0;
-  double area_distortion_max = 0;
-  int labeling_repair_rounds = 0;
+  double area_distortion_max = 0;       ///< the maximum of |log(area ratio)| over the same faces
+  int labeling_repair_rounds = 0;       ///< rounds of repairs the automatic labeling needed
   int labeling_escalations = 0;         ///< of the compactness near violations (`Polycube_labeling_options::max_escalations`)
   double labeling_compactness = 0;      ///< the compactness of the labeling kept (automatic route)
   int labeling_attempts = 0;            ///< runs of the automatic route (1 + retries)
@@ -131,11 +133,14 @@ struct Polycube_map_report
   int sphere_flipped_faces = 0;        ///< sphere route: faces of M and P inverted by their sphere maps
   int untangled_charts = 0;             ///< charts re-embedded because the first layout folded
   std::vector<double> labeling_energy;  ///< α-expansion energy history
+  /// how the map was built: `automatic`, `labels` (given labels), `sphere` or `torus` (through a
+  /// given P), `box` (the bounding-box fallback)
   std::string route = "automatic";
   std::string automatic_route_failure;  ///< with route `box`: why the automatic route failed
-  std::map<std::string, double> timings_s;
+  std::map<std::string, double> timings_s; ///< seconds per stage (`validation`, `labeling`, …, `total`)
   std::vector<std::string> failures;    ///< the checks that failed (empty: bijective)
 
+  /// every bijectivity check passed (`failures` is empty)
   bool bijective() const { return failures.empty(); }
 };
 
@@ -183,18 +188,24 @@ template <class TriangleMesh, class VertexPointMap = Default>
 class Polycube_map
 {
 public:
+  /// \cond INTERNAL
   using Index = internal::Face_graph_index<TriangleMesh>;
+  /// \endcond
+  /// a vertex of M
   using vertex_descriptor = typename boost::graph_traits<TriangleMesh>::vertex_descriptor;
+  /// a face of M
   using face_descriptor = typename boost::graph_traits<TriangleMesh>::face_descriptor;
+  /// a point of a chart of P
   using Chart_point = std::array<double, 2>;
+  /// a point of P in lattice coordinates
   using Lattice_point = std::array<double, 3>;
 
   /// a corner of P: the vertex of M at it, its lattice point, and the number of unit squares around it
   struct Corner
   {
-    vertex_descriptor vertex;
-    Lattice_point point;
-    int k = 0;
+    vertex_descriptor vertex; ///< the vertex of M mapped to the corner
+    Lattice_point point;      ///< the corner's lattice point
+    int k = 0;                ///< unit squares of P around the corner
   };
 
   /// Builds the map. Named parameters: `vertex_point_map`.

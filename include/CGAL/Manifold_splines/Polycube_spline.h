@@ -63,22 +63,41 @@ struct Polycube_corner_patch
 class Polycube_spline_3
 {
 public:
+  /// a point of the surface (or a control point), `(x, y, z)`
   using Point = std::array<double, 3>;
+  /// P as a complex of unit lattice squares with their adjacency (built from the squares of a
+  /// polycube map, see `fit_polycube_spline()`)
   using Square_complex = internal::Polycube_square_complex;
 
   /// a nonzero rational basis function R_i = B_i / Σ B_j at a point, with its derivatives in the
   /// square's local coordinates (a, b)
   struct Basis_term
   {
-    int index;
+    int index; ///< the function (index of its knot and control point)
+    /// \var double value
+    /// R_i
+    /// \var double d_a
+    /// ∂R_i/∂a
+    /// \var double d_b
+    /// ∂R_i/∂b
+    /// \var double d_aa
+    /// ∂²R_i/∂a²
+    /// \var double d_ab
+    /// ∂²R_i/∂a∂b
+    /// \var double d_bb
+    /// ∂²R_i/∂b²
     double value, d_a, d_b, d_aa, d_ab, d_bb;
   };
 
   /// the surface at a point of P
   struct Evaluation
   {
-    Point value{0, 0, 0};
-    Point d_a{0, 0, 0}, d_b{0, 0, 0};  ///< derivatives in (a, b) (outside the corner cores)
+    Point value{0, 0, 0};              ///< the point F of the surface
+    /// \var Point d_a
+    /// ∂F/∂a (outside the corner cores)
+    /// \var Point d_b
+    /// ∂F/∂b (outside the corner cores)
+    Point d_a{0, 0, 0}, d_b{0, 0, 0};
     Point normal{0, 0, 0};             ///< unit normal, oriented as P's outward normal
     int corner_patch = -1;             ///< the corner disk that holds the point, if any
     double blend = 0;                  ///< β: 1 in a core, 0 outside the corner disks
@@ -87,10 +106,18 @@ public:
   /// where a point of P lies with respect to a corner disk
   struct Cone_coordinates
   {
-    int patch = -1;
+    int patch = -1;                              ///< the corner disk (index in `corner_patches()`), -1: none
     double rho = 0;                              ///< |z| / R
-    std::complex<double> zeta{0, 0};             ///< (z / R)^(4/k)
-    std::complex<double> zeta_a{0, 0}, zeta_b{0, 0};  ///< its derivatives in (a, b)
+    std::complex<double> zeta{0, 0};             ///< ζ = ρ^α e^{i 4φ/k} (`radial_exponent` α; (z / R)^(4/k) when α = 4/k)
+    /// \var std::complex<double> zeta_a
+    /// ∂ζ/∂a
+    /// \var std::complex<double> zeta_b
+    /// ∂ζ/∂b
+    std::complex<double> zeta_a{0, 0}, zeta_b{0, 0};
+    /// \var double rho_a
+    /// ∂ρ/∂a
+    /// \var double rho_b
+    /// ∂ρ/∂b
     double rho_a = 0, rho_b = 0;
   };
 
@@ -103,17 +130,23 @@ public:
     build_corner_disks();
   }
 
+  /// the polycube P the spline is defined over
   const Square_complex& square_complex() const { return *P_; }
   /// knot intervals per lattice unit
   int subdivisions() const { return n_; }
+  /// number of basis functions (of knots, of control points)
   std::size_t number_of_control_points() const { return anchors_.size(); }
   /// the knots that kept their function: points of P, in lattice coordinates
   const std::vector<Point>& knots() const { return anchors_; }
   /// knots whose function was dropped (support around an extraordinary corner), at every level
   std::size_t number_of_dropped_functions() const { return dropped_; }
+  /// the control points, one per function (in the order of `knots()`)
   std::vector<Point>& control_points() { return control_; }
+  /// the control points, one per function (in the order of `knots()`)
   const std::vector<Point>& control_points() const { return control_; }
+  /// the surfaces around the extraordinary corners of P, one per corner disk
   std::vector<Polycube_corner_patch>& corner_patches() { return patches_; }
+  /// the surfaces around the extraordinary corners of P, one per corner disk
   const std::vector<Polycube_corner_patch>& corner_patches() const { return patches_; }
   /// knot intervals per lattice unit of each function (the base level, or a finer one added by `refine()`)
   const std::vector<int>& function_levels() const { return levels_; }
