@@ -164,20 +164,32 @@ class Affine_atlas
 public:
   /// \name Types
   /// @{
+
+  /// the mesh type `TriangleMesh`
   typedef TriangleMesh Triangle_mesh;
+  /// the traits `AffineAtlasTraits` (the transition group)
   typedef AffineAtlasTraits Traits;
+  /// number type of chart coordinates
   typedef typename Traits::FT FT;
+  /// a point of a chart
   typedef typename Traits::Point_2 Point_2;
+  /// a transition between two charts
   typedef typename Traits::Transition Transition;
+  /// a vertex of the mesh
   typedef typename boost::graph_traits<TriangleMesh>::vertex_descriptor vertex_descriptor;
+  /// a halfedge of the mesh
   typedef typename boost::graph_traits<TriangleMesh>::halfedge_descriptor halfedge_descriptor;
+  /// a face of the mesh
   typedef typename boost::graph_traits<TriangleMesh>::face_descriptor face_descriptor;
+  /// the vertex point map (`VertexPointMap`, or the internal one of `TriangleMesh`)
   typedef typename Default::Get<VertexPointMap,
                                 typename boost::property_map<TriangleMesh, CGAL::vertex_point_t>::const_type>::type
     Vertex_point_map;
   /// barycentric coordinates relative to the face's vertices in `halfedge(f)` order
   typedef std::array<double, 3> Barycentric_coordinates;
+  /// \cond INTERNAL
   typedef Manifold_splines::internal::Face_graph_index<TriangleMesh> Index;
+  /// \endcond
 
   /// A removed singular neighbourhood.
   struct Singular_neighbourhood
@@ -338,6 +350,7 @@ public:
 
   /// \name Charts
   /// @{
+
   /// number of charts
   std::size_t number_of_charts() const { return charts_.size(); }
   /// root vertex of chart `c`
@@ -418,6 +431,7 @@ public:
 
   /// \name Transitions
   /// @{
+
   /// true if a transition from chart `a` to chart `b` is recorded (always for `a == b`)
   bool has_transition(std::size_t a, std::size_t b) const { return a == b || transitions_.count({a, b}) > 0; }
   /// the transition mapping chart-`a` coordinates to chart-`b` coordinates
@@ -449,6 +463,7 @@ public:
 
   /// \name Singular neighbourhoods
   /// @{
+
   /// number of removed neighbourhoods
   std::size_t number_of_singular_neighbourhoods() const { return holes_.size(); }
   /// neighbourhood `i`

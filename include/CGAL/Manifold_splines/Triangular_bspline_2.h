@@ -100,8 +100,12 @@ class Triangular_bspline_2
 public:
   /// \name Types
   /// @{
+
+  /// the kernel `GeomTraits`
   typedef GeomTraits Geom_traits;
+  /// the number type of the kernel (coordinates at the interface)
   typedef typename GeomTraits::FT FT;
+  /// a point of the plane
   typedef typename GeomTraits::Point_2 Point_2;
   /// a value of the spline
   typedef Eigen::Matrix<double, Dimension, 1> Value;
@@ -112,18 +116,44 @@ public:
   /// value and derivatives; entries beyond the requested order are zero
   struct Jet
   {
+    /// \var Value value
+    /// \f$F(x)\f$
+    /// \var Value dx
+    /// \f$\partial F/\partial x\f$
+    /// \var Value dy
+    /// \f$\partial F/\partial y\f$
+    /// \var Value dxx
+    /// \f$\partial^2 F/\partial x^2\f$
+    /// \var Value dxy
+    /// \f$\partial^2 F/\partial x\partial y\f$
+    /// \var Value dyy
+    /// \f$\partial^2 F/\partial y^2\f$
     Value value = Value::Zero(), dx = Value::Zero(), dy = Value::Zero();
     Value dxx = Value::Zero(), dxy = Value::Zero(), dyy = Value::Zero();
   };
   /// a non-zero basis function \f$N^I_\beta\f$ at a point, with derivatives
   struct Basis_value
   {
-    std::size_t index;
+    std::size_t index; ///< global index of the function (`basis_index()`)
+    /// \var double value
+    /// \f$N^I_\beta(x)\f$
+    /// \var double dx
+    /// \f$\partial N^I_\beta/\partial x\f$
+    /// \var double dy
+    /// \f$\partial N^I_\beta/\partial y\f$
+    /// \var double dxx
+    /// \f$\partial^2 N^I_\beta/\partial x^2\f$
+    /// \var double dxy
+    /// \f$\partial^2 N^I_\beta/\partial x\partial y\f$
+    /// \var double dyy
+    /// \f$\partial^2 N^I_\beta/\partial y^2\f$
     double value, dx, dy, dxx, dxy, dyy;
   };
   /// @}
 
+  /// the dimension \f$d\f$ of the values
   static constexpr int dimension = Dimension;
+  /// the largest supported degree \f$n\f$
   static constexpr int max_degree = 5;
 
   /// \name Construction
@@ -177,10 +207,16 @@ public:
 
   /// \name Access
   /// @{
+
+  /// the degree \f$n\f$
   int degree() const { return n_; }
+  /// number of vertices of the triangulation
   std::size_t number_of_vertices() const { return verts_.size(); }
+  /// number of domain triangles
   std::size_t number_of_triangles() const { return tris_.size(); }
+  /// the vertices of the triangulation, as given
   const std::vector<Point_2>& vertices() const { return user_vertices_; }
+  /// the domain triangles, as given
   const std::vector<Triangle>& triangles() const { return tris_; }
   /// the knot cloud of vertex `v` (`degree() + 1` points, the vertex first)
   std::vector<Point_2> knot_cloud(std::size_t v) const
@@ -225,6 +261,9 @@ public:
 
   /// \name Control points
   /// @{
+
+  /// Sets all control points, in the order of `basis_index()` (`number_of_basis_functions()` of them).
+  /// \throws Manifold_splines::Invalid_input for a wrong number of control points or a non-finite one
   void set_control_points(const std::vector<Value>& c)
   {
     if(c.size() != number_of_basis_functions())
@@ -238,6 +277,7 @@ public:
     cps_ = c;
     fast_.set_control_points(dms_, cps_);
   }
+  /// the control points, in the order of `basis_index()`
   const std::vector<Value>& control_points() const { return cps_; }
   /// Writable access to one control point. The Bezier form of the B-patches that `evaluate()` uses on
   /// the inner regions is only rebuilt by `set_control_points()`; after this call `evaluate()`
@@ -283,6 +323,7 @@ public:
 
   /// \name Location
   /// @{
+
   /// the triangle whose half-open region contains `x` (exact), or nothing outside the domain
   std::optional<std::size_t> locate(const Point_2& x) const { return locate_d(to_point2d(x, "query point")); }
 

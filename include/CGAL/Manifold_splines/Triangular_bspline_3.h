@@ -79,32 +79,66 @@ class Triangular_bspline_3
 public:
   /// \name Types
   /// @{
+
+  /// the affine atlas type `AffineAtlas`
   typedef AffineAtlas Atlas;
+  /// the mesh type `TriangleMesh`
   typedef TriangleMesh Mesh;
   /// the dimension of the values
   static constexpr int dimension = Dimension;
+  /// a vertex of the mesh
   typedef typename boost::graph_traits<TriangleMesh>::vertex_descriptor vertex_descriptor;
+  /// a halfedge of the mesh
   typedef typename boost::graph_traits<TriangleMesh>::halfedge_descriptor halfedge_descriptor;
+  /// a face of the mesh
   typedef typename boost::graph_traits<TriangleMesh>::face_descriptor face_descriptor;
+  /// a point of a chart of the atlas
   typedef typename Atlas::Point_2 Chart_point;
+  /// barycentric coordinates relative to the face's vertices in `halfedge(f)` order
   typedef std::array<double, 3> Barycentric_coordinates;
+  /// a value of the spline
   typedef Eigen::Matrix<double, Dimension, 1> Value;
   /// value and derivatives with respect to the coordinates of the evaluation chart
   struct Jet
   {
+    /// \var Value value
+    /// the value
+    /// \var Value dx
+    /// \f$\partial/\partial x\f$ in the evaluation chart
+    /// \var Value dy
+    /// \f$\partial/\partial y\f$ in the evaluation chart
+    /// \var Value dxx
+    /// \f$\partial^2/\partial x^2\f$
+    /// \var Value dxy
+    /// \f$\partial^2/\partial x\partial y\f$
+    /// \var Value dyy
+    /// \f$\partial^2/\partial y^2\f$
     Value value = Value::Zero(), dx = Value::Zero(), dy = Value::Zero();
     Value dxx = Value::Zero(), dxy = Value::Zero(), dyy = Value::Zero();
   };
   /// a non-zero basis function (summed over the DMS functions sharing its control point)
   struct Basis_value
   {
-    std::size_t control_point;
+    std::size_t control_point; ///< the index of its control point
+    /// \var double value
+    /// the value of the function
+    /// \var double dx
+    /// \f$\partial/\partial x\f$ in the evaluation chart
+    /// \var double dy
+    /// \f$\partial/\partial y\f$ in the evaluation chart
+    /// \var double dxx
+    /// \f$\partial^2/\partial x^2\f$
+    /// \var double dxy
+    /// \f$\partial^2/\partial x\partial y\f$
+    /// \var double dyy
+    /// \f$\partial^2/\partial y^2\f$
     double value, dx, dy, dxx, dxy, dyy;
   };
   /// @}
 
   /// \name Construction
   /// @{
+
   /// Builds the spline space of degree `degree` over `tm` minus the singular neighbourhoods of
   /// `atlas`, with automatic, deterministic knot clouds (`options`) validated in the home chart of
   /// every triangle. Control points are zero. `tm` and `atlas` must outlive the spline.
@@ -156,6 +190,8 @@ public:
 
   /// \name Access
   /// @{
+
+  /// the degree \f$n\f$
   int degree() const { return n_; }
   /// the mesh of the domain
   const TriangleMesh& mesh() const { return tm_; }
@@ -167,7 +203,9 @@ public:
   std::size_t number_of_vertices() const { return verts_.size(); }
   /// the knot offsets of all vertices (see the constructor taking them)
   const std::vector<std::vector<std::array<double, 2>>>& all_knot_offsets() const { return offsets_; }
+  /// how the control points are shared among the DMS basis functions
   Manifold_splines::Control_point_layout layout() const { return layout_; }
+  /// the atlas of the domain
   const Atlas& atlas() const { return atlas_; }
   /// number of domain triangles (faces outside the singular neighbourhoods)
   std::size_t number_of_triangles() const { return faces_.size(); }
@@ -200,6 +238,9 @@ public:
 
   /// \name Control points
   /// @{
+
+  /// Sets all control points, in the order of `control_point_index()` (`number_of_control_points()` of them).
+  /// \throws Manifold_splines::Invalid_input for a wrong number of control points or a non-finite one
   void set_control_points(const std::vector<Value>& c)
   {
     if(c.size() != number_of_control_points())
@@ -212,6 +253,7 @@ public:
     cps_ = c;
     refresh_basis_controls();
   }
+  /// the control points, in the order of `control_point_index()`
   const std::vector<Value>& control_points() const { return cps_; }
 
   /// The blossom arguments of the control point of \f$N^t_\beta\f$ mapped into chart `c`, or an
