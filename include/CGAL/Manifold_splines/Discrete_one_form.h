@@ -99,9 +99,14 @@ template <class TriangleMesh, class Scalar = double>
 class Discrete_one_form
 {
 public:
+  /// a halfedge of the mesh
   using halfedge_descriptor = typename boost::graph_traits<TriangleMesh>::halfedge_descriptor;
+  /// an edge of the mesh
   using edge_descriptor = typename boost::graph_traits<TriangleMesh>::edge_descriptor;
+  /// the index tables of the mesh (numbering of its vertices, edges and faces), shared by the objects
+  /// of the package built on the same mesh
   using Index = Manifold_splines::internal::Face_graph_index<TriangleMesh>;
+  /// the canonical edge values, one per edge
   using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
 
   /// the zero form
@@ -179,9 +184,14 @@ template <class TriangleMesh>
 class Discrete_exterior_calculus
 {
 public:
+  /// the index tables of the mesh (numbering of its vertices, edges and faces), shared by the objects
+  /// of the package built on the same mesh
   using Index = Manifold_splines::internal::Face_graph_index<TriangleMesh>;
+  /// a real 1-form on the mesh
   using Form = Discrete_one_form<TriangleMesh, double>;
+  /// a face of the mesh
   using face_descriptor = typename boost::graph_traits<TriangleMesh>::face_descriptor;
+  /// a vertex of the mesh
   using vertex_descriptor = typename boost::graph_traits<TriangleMesh>::vertex_descriptor;
 
   /// geometry of the mesh indexed by `index`

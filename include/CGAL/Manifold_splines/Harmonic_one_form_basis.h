@@ -46,12 +46,19 @@ namespace Manifold_splines {
 class Size_adaptive_laplacian_solver
 {
 public:
+  /// the sparse matrix type
   typedef CGAL::Eigen_sparse_matrix<double> Matrix;
+  /// the vector type
   typedef CGAL::Eigen_vector<double> Vector;
+  /// the number type
   typedef double NT;
 
+  /// a solver that switches to the supernodal Cholesky factorization (when built with CHOLMOD) at
+  /// `threshold` unknowns
   explicit Size_adaptive_laplacian_solver(std::size_t threshold = 60000) : threshold_(threshold) {}
+  /// a solver with the threshold of `o` and no factorization
   Size_adaptive_laplacian_solver(const Size_adaptive_laplacian_solver& o) : threshold_(o.threshold_) {}
+  /// a solver with the threshold of `o` and no factorization
   Size_adaptive_laplacian_solver(Size_adaptive_laplacian_solver&& o) noexcept : threshold_(o.threshold_) {}
 
   /// factors `A` (kept by reference: it must outlive the solves)
@@ -242,8 +249,12 @@ template <class TriangleMesh, class SolverTraits = Default>
 class Harmonic_one_form_basis
 {
 public:
+  /// the sparse solver (`SolverTraits`, or `Manifold_splines::Default_laplacian_solver`)
   using Solver = typename Default::Get<SolverTraits, Manifold_splines::Default_laplacian_solver>::type;
+  /// \cond INTERNAL
   using Index = Manifold_splines::internal::Face_graph_index<TriangleMesh>;
+  /// \endcond
+  /// a real 1-form on the mesh
   using Form = Discrete_one_form<TriangleMesh, double>;
 
   /// Computes the cocycles of `homology` and their harmonic projections with the geometry of `dec`

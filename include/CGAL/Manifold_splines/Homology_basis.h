@@ -41,15 +41,21 @@ enum class Generator_tree
 /// Options of `CGAL::Homology_basis`.
 struct Homology_options
 {
-  Generator_tree tree = Generator_tree::SHORTEST_PATH;
+  Generator_tree tree = Generator_tree::SHORTEST_PATH; ///< how the primal spanning tree is grown
 };
 
 /// \ingroup PkgManifoldSplinesRef
 /// Topological invariants of one connected component.
 struct Component_topology
 {
+  /// \var std::size_t vertices
+  /// number of vertices `V`
+  /// \var std::size_t edges
+  /// number of edges `E`
+  /// \var std::size_t faces
+  /// number of faces `F`
   std::size_t vertices = 0, edges = 0, faces = 0;
-  std::size_t boundary_loops = 0;
+  std::size_t boundary_loops = 0; ///< number of boundary loops `b`
   long euler_characteristic = 0; ///< `V − E + F`
   long genus = 0;                ///< `(2 − χ − b) / 2`
   std::size_t number_of_generators = 0; ///< `2g` closed, `2g + b − 1` with boundary
@@ -344,8 +350,11 @@ template <class TriangleMesh, class VertexPointMap = Default>
 class Homology_basis
 {
 public:
+  /// a halfedge of the mesh
   using halfedge_descriptor = typename boost::graph_traits<TriangleMesh>::halfedge_descriptor;
+  /// \cond INTERNAL
   using Index = Manifold_splines::internal::Face_graph_index<TriangleMesh>;
+  /// \endcond
 
   /// Computes everything. Named parameters: `vertex_point_map`.
   /// \throws Manifold_splines::Invalid_input on a non-triangle, non-manifold or inconsistently oriented mesh

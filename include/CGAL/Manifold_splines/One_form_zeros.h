@@ -381,8 +381,12 @@ template <class TriangleMesh>
 class One_form_zeros
 {
 public:
+  /// the index tables of the mesh (numbering of its vertices, edges and faces), shared by the objects
+  /// of the package built on the same mesh
   using Index = Manifold_splines::internal::Face_graph_index<TriangleMesh>;
+  /// a vertex of the mesh
   using vertex_descriptor = typename boost::graph_traits<TriangleMesh>::vertex_descriptor;
+  /// a face of the mesh
   using face_descriptor = typename boost::graph_traits<TriangleMesh>::face_descriptor;
 
   /// Analyses `omega` (one complex value per edge, canonical orientation); `face_mask` (empty or one

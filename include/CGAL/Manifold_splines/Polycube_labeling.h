@@ -75,8 +75,8 @@ struct Polycube_labeling_options
   /// rims of thin sheets) thus end up merged into their neighbours' charts, while the rest of the
   /// labeling keeps the global compactness.
   int max_escalations = 3;
-  double escalation_factor = 4.0;
-  int escalation_rings = 3;
+  double escalation_factor = 4.0; ///< factor of the compactness weight near violations, per escalation
+  int escalation_rings = 3;       ///< rings of faces around a violation whose edges are escalated
 };
 
 /// \ingroup PkgManifoldSplinesPolycube
@@ -104,6 +104,7 @@ struct Polycube_labeling_violations
   /// as on any closed surface (Gauss–Bonnet); 0 for a valid labeling
   int gauss_bonnet_defect = 0;
 
+  /// no violation: the labeling satisfies every rule
   bool empty() const
   {
     return opposite_edges.empty() && charts_with_few_neighbours.empty() && charts_with_handles.empty() &&
@@ -307,7 +308,11 @@ public:
   /// a maximal chain of edges between two charts, cut at corners
   struct Boundary
   {
-    int left_chart = -1, right_chart = -1;  ///< the charts on either side (left = of the halfedges)
+    /// \var int left_chart
+    /// the chart on the left of the boundary (the chart of the faces of `halfedges`)
+    /// \var int right_chart
+    /// the chart on the right of the boundary
+    int left_chart = -1, right_chart = -1;
     std::vector<int> halfedges;             ///< in order, each with `left_chart` on its face
     bool closed = false;                    ///< a loop with no corner on it
   };
@@ -322,15 +327,21 @@ public:
     build_boundaries();
   }
 
+  /// number of charts (maximal edge-connected sets of faces with the same label)
   int number_of_charts() const { return int(chart_label_.size()); }
+  /// the chart of face `f`
   int chart_of_face(int f) const { return face_chart_[f]; }
+  /// the label (0..5) of chart `c`
   int chart_label(int c) const { return chart_label_[c]; }
+  /// the faces of chart `c`
   const std::vector<int>& chart_faces(int c) const { return chart_faces_[c]; }
   /// the distinct charts adjacent to chart `c`
   const std::set<int>& chart_neighbours(int c) const { return chart_neighbours_[c]; }
+  /// the boundaries between charts
   const std::vector<Boundary>& boundaries() const { return boundaries_; }
   /// vertices with three or more chart sectors around them
   const std::vector<int>& corners() const { return corners_; }
+  /// whether vertex `v` is a corner
   bool is_corner(int v) const { return is_corner_[v] != 0; }
   /// the charts of the sectors around `v` in counterclockwise order (consecutive faces of one chart
   /// form one sector)
@@ -348,7 +359,9 @@ public:
     if(s.size() > 1 && s.front() == s.back()) s.pop_back();
     return s;
   }
+  /// the labels the graph was built from, one per face
   const std::vector<int>& labels() const { return labels_; }
+  /// the mesh the labels refer to
   const internal::Indexed_mesh& mesh() const { return *mesh_; }
   /// the boundary that holds halfedge `h` or its opposite, -1 if none
   int boundary_of_halfedge(int h) const { return boundary_of_[h]; }

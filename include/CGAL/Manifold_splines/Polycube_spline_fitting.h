@@ -80,10 +80,10 @@ struct Polycube_spline_fit_report
   double max_error = 0;                     ///< the larger of the two directions
   bool tolerance_met = false;               ///< `max_error` ≤ the tolerance
   std::size_t control_points = 0;           ///< spline control points + corner coefficients
-  std::size_t spline_control_points = 0;
-  std::size_t corner_coefficients = 0;
+  std::size_t spline_control_points = 0;    ///< control points of the point-based spline
+  std::size_t corner_coefficients = 0;      ///< coefficients of the corner patches G
   std::size_t dropped_functions = 0;        ///< knots with no function (next to corners)
-  int corner_patches = 0;
+  int corner_patches = 0;                   ///< corner patches (extraordinary corners of P)
   int subdivisions = 0;                     ///< knot intervals per lattice unit
   /// tessellation triangles anywhere on the surface whose normal is opposite to a neighbour's or to
   /// the input's closest face (the test of `Fit_surface_quality`, applied to every triangle)
@@ -92,17 +92,17 @@ struct Polycube_spline_fit_report
   /// the largest normal angle (degrees) and position gap (relative) across the boundaries of the
   /// corner disks: the square edges through a corner, the core circle and the outer circle
   double hole_normal_deviation_max_deg = 0;
-  double hole_position_gap_max = 0;
+  double hole_position_gap_max = 0;         ///< the largest position gap across those boundaries (relative)
   std::vector<std::pair<std::size_t, double>> error_history;  ///< (control points, max error) per level
-  std::map<std::string, double> timings_s;
+  std::map<std::string, double> timings_s;  ///< seconds per stage (`parameters`, `least squares`, `tessellation`, …)
 };
 
 /// \ingroup PkgManifoldSplinesPolycube
 /// The fitted surface's tessellation: welded (watertight, of M's genus), in the input's coordinates.
 struct Polycube_spline_tessellation
 {
-  std::vector<std::array<double, 3>> points;
-  std::vector<std::array<std::uint32_t, 3>> triangles;
+  std::vector<std::array<double, 3>> points;           ///< the vertices
+  std::vector<std::array<std::uint32_t, 3>> triangles; ///< the triangles, as indices into `points`
   std::vector<std::int32_t> region;   ///< per point: the corner patch whose disk holds it, or −1
   std::vector<double> error;          ///< per point: distance to M, relative to the diagonal
 };
@@ -112,9 +112,9 @@ struct Polycube_spline_tessellation
 /// the tessellation.
 struct Polycube_spline_fit
 {
-  std::shared_ptr<Polycube_spline_3> spline;
-  Polycube_spline_fit_report report;
-  Polycube_spline_tessellation tessellation;
+  std::shared_ptr<Polycube_spline_3> spline;  ///< the fitted spline
+  Polycube_spline_fit_report report;          ///< what the fit measured
+  Polycube_spline_tessellation tessellation;  ///< the tessellation of the fitted surface
 };
 
 namespace internal {

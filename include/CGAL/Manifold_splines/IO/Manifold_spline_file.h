@@ -62,25 +62,30 @@ namespace IO {
 template <class Point_3 = CGAL::Epick::Point_3, int Dimension = 3>
 struct Manifold_spline_bundle
 {
+  /// the domain mesh type
   typedef CGAL::Surface_mesh<Point_3> Mesh;
+  /// a halfedge of the domain mesh
   typedef typename boost::graph_traits<Mesh>::halfedge_descriptor halfedge_descriptor;
+  /// the atlas type
   typedef CGAL::Affine_atlas<Mesh> Atlas;
+  /// the spline type
   typedef CGAL::Triangular_bspline_3<Mesh, Atlas, Dimension> Spline;
 
   /// the 1-form as a callable `halfedge -> complex`
   struct Form
   {
-    const Manifold_spline_bundle* b;
+    const Manifold_spline_bundle* b; ///< the bundle whose `omega` is read
+    /// the value of the 1-form on `h`
     std::complex<double> operator()(halfedge_descriptor h) const { return b->omega.at(std::size_t(h)); }
   };
 
-  Mesh mesh;
-  std::vector<std::complex<double>> omega; // by halfedge index
-  std::vector<Singular_cluster<Mesh>> clusters;
-  std::vector<char> ghost;                 // by face index: a ghost face of the boundary collar
-  One_form_atlas_options atlas_options;
-  std::unique_ptr<Atlas> atlas;
-  std::unique_ptr<Spline> spline;
+  Mesh mesh;                               ///< the domain mesh
+  std::vector<std::complex<double>> omega; ///< the 1-form, by halfedge index
+  std::vector<Singular_cluster<Mesh>> clusters; ///< the zero clusters of the 1-form
+  std::vector<char> ghost;                 ///< by face index: a ghost face of the boundary collar
+  One_form_atlas_options atlas_options;    ///< the options the atlas was built with
+  std::unique_ptr<Atlas> atlas;            ///< the atlas, rebuilt from the form and the clusters
+  std::unique_ptr<Spline> spline;          ///< the spline, with its knots and control points
 };
 
 
