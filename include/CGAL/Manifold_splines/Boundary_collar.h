@@ -66,6 +66,10 @@ std::size_t add_faces_to_clusters(const Mesh& tm, const std::vector<typename boo
 struct Boundary_collar_report
 {
   int rings = 0;                  ///< rings of ghost faces added
+  /// \var std::size_t ghost_faces
+  /// ghost faces added
+  /// \var std::size_t ghost_vertices
+  /// ghost vertices added
   std::size_t ghost_faces = 0, ghost_vertices = 0;
   /// ghost faces whose developed image is not counter-clockwise or nearly flat (next to boundary
   /// zeros, where the boundary turns by about a full turn): they are added to the singular clusters

@@ -31,8 +31,8 @@ namespace Manifold_splines {
 /// face, of the `k`-th vertex of `f` (in `halfedge(f)` order).
 struct Domain_refinement_map
 {
-  std::vector<std::size_t> parent;
-  std::vector<std::array<std::array<double, 3>, 3>> corners;
+  std::vector<std::size_t> parent;                           ///< old face of every new face
+  std::vector<std::array<std::array<double, 3>, 3>> corners; ///< barycentric coordinates of the new corners in the old face
   /// new faces of every old face
   std::vector<std::vector<std::size_t>> children;
   std::size_t red = 0;   ///< old faces split 1 -> 4

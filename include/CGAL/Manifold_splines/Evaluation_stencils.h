@@ -27,6 +27,7 @@ namespace Manifold_splines {
 class Evaluation_stencils
 {
 public:
+  /// a sparse matrix, one row per sample and one column per control point
   typedef Eigen::SparseMatrix<double, Eigen::RowMajor> Matrix;
 
   Evaluation_stencils() = default;
@@ -70,8 +71,11 @@ public:
   {
     return values_.rows() ? double(values_.nonZeros()) / double(values_.rows()) : 0.0;
   }
+  /// the basis values at the samples
   const Matrix& values() const { return values_; }
+  /// the x-derivatives of the basis at the samples (empty unless built with `derivatives`)
   const Matrix& dx() const { return dx_; }
+  /// the y-derivatives of the basis at the samples (empty unless built with `derivatives`)
   const Matrix& dy() const { return dy_; }
 
   /// the spline at every sample for control points `C` (one row per control point): `values() * C`

@@ -42,11 +42,12 @@ namespace Manifold_splines {
 template <class TriangleMesh>
 struct Atlas_form
 {
+  /// a halfedge of the mesh
   typedef typename boost::graph_traits<TriangleMesh>::halfedge_descriptor halfedge_descriptor;
   /// which construction gave the form: "holomorphic", "double_cover", "two_pole", "annulus" or "disk"
   std::string route;
-  long genus = 0;
-  std::size_t boundary_loops = 0;
+  long genus = 0;                  ///< genus of the mesh
+  std::size_t boundary_loops = 0;  ///< number of boundary loops of the mesh
   /// the form, as one value per halfedge in `halfedges(tm)` order
   std::vector<std::complex<double>> values;
   /// `halfedges(tm)` position of every halfedge
@@ -55,7 +56,7 @@ struct Atlas_form
   std::vector<Singular_cluster<TriangleMesh>> clusters;
   /// representative point and multiplicity of every zero (empty for the two-pole route)
   std::vector<std::array<double, 3>> zero_positions;
-  std::vector<int> zero_multiplicities;
+  std::vector<int> zero_multiplicities; ///< multiplicity of every zero, in the order of `zero_positions`
   /// two-pole route: clusters of flipped image faces, removed like singular neighbourhoods (see
   /// `compute_atlas_form()`); they are the last entries of `clusters`
   std::size_t flip_clusters = 0;

@@ -128,8 +128,8 @@ struct Mesh_validation_report
   std::vector<std::string> repairs;  ///< what was changed in the input, one sentence each
   std::vector<std::string> notes;    ///< what was not checked and why, format details
   std::string source;                ///< the file name when read from a file
-  std::size_t number_of_vertices = 0;
-  std::size_t number_of_faces = 0;
+  std::size_t number_of_vertices = 0;        ///< of the mesh or soup checked (`read_triangle_mesh()`: of the mesh built)
+  std::size_t number_of_faces = 0;           ///< of the mesh or soup checked (`read_triangle_mesh()`: of the mesh built)
   std::size_t number_of_components = 0;      ///< through shared vertices
   std::size_t number_of_boundary_edges = 0;  ///< edges with exactly one incident face
   /// Set by `read_triangle_mesh()`: for each vertex of the mesh built (in the order of `vertices(tm)`),

@@ -156,11 +156,15 @@ struct Least_squares_options
 /// What `fit_spline_least_squares()` measured (errors are absolute distances).
 struct Least_squares_report
 {
+  /// \var double rms_error
+  /// RMS distance over the samples, final parameters and control points
+  /// \var double max_error
+  /// largest distance over the samples, final parameters and control points
   double rms_error = 0, max_error = 0;
   int parameter_corrections = 0;        ///< corrections done
   std::vector<double> rms_history;      ///< RMS error after each solve
   std::vector<double> errors;           ///< distance at every sample, final parameters and control points
-  double weights_per_sample = 0;
+  double weights_per_sample = 0;        ///< average number of non-zero basis weights per sample
   double mean_parameter_shift = 0;      ///< mean chart distance moved by the corrections
 };
 
