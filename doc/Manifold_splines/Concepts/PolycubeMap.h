@@ -13,7 +13,7 @@ squares around them are the only extraordinary points.
 
 Labels: `0..5` stand for the outward normals `+X, −X, +Y, −Y, +Z, −Z`.
 
-\cgalHasModel `CGAL::Polycube_map<TriangleMesh, VertexPointMap>`
+\cgalHasModel `CGAL::Manifold_splines::Polycube_map<TriangleMesh, VertexPointMap>`
 */
 class PolycubeMap
 {

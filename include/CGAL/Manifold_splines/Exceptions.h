@@ -77,7 +77,7 @@ public:
 };
 
 /// \ingroup PkgManifoldSplinesRef
-/// A valid input on which a construction of the package cannot proceed yet: a region it must cut out
+/// A valid input on which a construction of the package cannot proceed: a region it must cut out
 /// and fill (a singular neighbourhood, a hole with its ring of faces) is not a topological disk at any
 /// allowed size. Not a bug and not bad input; the command-line tool maps it to exit code 2 with the
 /// message. It derives from `Numerical_failure` so that the retries of the pipeline (another form,

@@ -4,7 +4,7 @@
 #define CGAL_MANIFOLD_SPLINES_POLYCUBE_MAP_H
 
 /// \file Polycube_map.h
-/// `CGAL::Polycube_map`: a bijective map f: M → P from a closed triangle mesh of any genus onto a
+/// `CGAL::Manifold_splines::Polycube_map`: a bijective map f: M → P from a closed triangle mesh of any genus onto a
 /// polycube P (a closed surface of axis-aligned unit squares), built automatically (per-face axis
 /// labels, `Polycube_labeling.h`) or through a polycube the user gives (genus 0 through the sphere,
 /// `internal/Polycube_sphere_route.h`; genus 1 through holomorphic 1-forms, `Polycube_torus_route.h`),

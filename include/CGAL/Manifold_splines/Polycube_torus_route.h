@@ -7,7 +7,7 @@
 /// map sending the period lattice Λ_M onto Λ_P, translated so that a landmark of M goes to its
 /// landmark of P, composes into a map M → P. As on the sphere route, each face of M takes the label
 /// of the face of P holding the image of its centroid, each vertex its image on P, and
-/// `CGAL::Polycube_map` builds the map from them. A separate header, since it needs the 1-form stage
+/// `CGAL::Manifold_splines::Polycube_map` builds the map from them. A separate header, since it needs the 1-form stage
 /// of the package.
 
 #ifndef CGAL_MANIFOLD_SPLINES_POLYCUBE_TORUS_ROUTE_H
@@ -162,7 +162,7 @@ inline Real_linear_map real_linear_map(Cplx u1, Cplx u2, Cplx v1, Cplx v2)
 /// \ingroup PkgManifoldSplinesPolycube
 /// Prepares the genus-1 route through a given polycube: for the closed genus-1 mesh `tm` and the
 /// genus-1 polycube P in `options.polycube_points` / `polycube_faces` with at least one landmark,
-/// fills `options.labels` and `options.guide_points` so that `CGAL::Polycube_map(tm, options)` builds
+/// fills `options.labels` and `options.guide_points` so that `CGAL::Manifold_splines::Polycube_map(tm, options)` builds
 /// the map (its report's route is `torus`). Among the lattice maps Λ_M → Λ_P (a reduced basis of Λ_M
 /// onto `γ` applied to one of Λ_P, `γ` in SL(2, ℤ) with entries in −2..2) the one that puts the
 /// landmarks closest to their targets is taken (with one landmark, the one closest to conformal).
