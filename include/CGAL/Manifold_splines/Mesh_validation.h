@@ -765,7 +765,7 @@ Mesh_validation_report read_triangle_mesh(const std::string& filename, TriangleM
   }
   internal::read_soup(filename, dpts, polygons, notes);
   const std::size_t file_vertices = dpts.size();
-  const std::vector<std::vector<std::size_t> > file_polygons = polygons;
+  std::vector<std::vector<std::size_t> > file_polygons; // the polygons as read, kept only for a repair
 
   Mesh_validation_report soup = validate_polygon_soup(dpts, polygons, vopt);
   soup.source = filename;
@@ -783,6 +783,7 @@ Mesh_validation_report read_triangle_mesh(const std::string& filename, TriangleM
      (!inc || options.orient_if_possible)) {
     const std::size_t n0 = dpts.size();
     const std::size_t nmv_count = nmv ? soup.find(Mesh_problem::non_manifold_vertex)->count : 0;
+    file_polygons = polygons;
     std::vector<char> reversed(polygons.size(), 0);
     PMP::orient_polygon_soup(dpts, polygons, CGAL::parameters::visitor(internal::Orientation_recorder{&reversed}));
     const std::size_t flipped = static_cast<std::size_t>(std::count(reversed.begin(), reversed.end(), char(1)));
@@ -804,36 +805,39 @@ Mesh_validation_report read_triangle_mesh(const std::string& filename, TriangleM
   std::vector<std::size_t> source = internal::soup_sources(file_vertices, file_polygons, dpts, polygons);
   internal::drop_unreferenced_vertices(dpts, polygons, source, soup.repairs);
 
-  if(!PMP::is_polygon_soup_a_polygon_mesh(polygons)) {
-    internal::add_issue(soup, Mesh_problem::non_manifold_vertex, Severity::error,
-                        "the soup cannot be turned into a halfedge mesh "
-                        "(CGAL::Polygon_mesh_processing::is_polygon_soup_a_polygon_mesh() fails)",
-                        {}, 0);
-    throw Invalid_mesh(std::move(soup));
-  }
+  // A valid soup has manifold edges and vertices, one orientation and no repeated index: it is a
+  // polygon mesh, so PMP::is_polygon_soup_a_polygon_mesh() (a quarter of the reading time on large
+  // inputs) is not repeated.
   std::vector<Point> points;
   points.reserve(dpts.size());
   for(const auto& p : dpts) points.push_back(Point(p[0], p[1], p[2]));
   PMP::polygon_soup_to_polygon_mesh(points, polygons, tm);
 
-  Mesh_validation_report mesh = validate_mesh(tm, vopt);
-  if(mesh.has_error(Mesh_problem::non_manifold_vertex) && options.split_non_manifold_vertices) {
-    // Safety net: the soup repair should have left no pinched vertex.
-    const std::size_t n = PMP::duplicate_non_manifold_vertices(tm);
-    soup.repairs.push_back("duplicated " + std::to_string(n) +
-                           " non-manifold vertex(es) of the mesh (CGAL::Polygon_mesh_processing::duplicate_non_manifold_vertices)");
-    mesh = validate_mesh(tm, vopt);
-  }
-  // The soup report knows more (it saw the input as given); add what only the mesh check found.
   Mesh_validation_report out = soup;
-  for(const Mesh_issue& i : mesh.issues)
-    if(!out.has(i.problem)) out.issues.push_back(i);
-  out.notes.insert(out.notes.end(), mesh.notes.begin(), mesh.notes.end());
-  out.number_of_vertices = mesh.number_of_vertices;
-  out.number_of_faces = mesh.number_of_faces;
-  out.number_of_components = mesh.number_of_components;
-  out.number_of_boundary_edges = mesh.number_of_boundary_edges;
   out.number_of_source_vertices = file_vertices;
+  if(std::size_t(num_vertices(tm)) == dpts.size() && std::size_t(num_faces(tm)) == polygons.size()) {
+    // the mesh is the soup just validated, face for face: only the self-intersection test, which
+    // needs the mesh, is left
+    out.number_of_vertices = dpts.size();
+    out.number_of_faces = polygons.size();
+    internal::check_self_intersections(tm, get(CGAL::vertex_point, tm), vopt, out);
+  } else {
+    Mesh_validation_report mesh = validate_mesh(tm, vopt);
+    if(mesh.has_error(Mesh_problem::non_manifold_vertex) && options.split_non_manifold_vertices) {
+      const std::size_t n = PMP::duplicate_non_manifold_vertices(tm);
+      out.repairs.push_back("duplicated " + std::to_string(n) +
+                            " non-manifold vertex(es) of the mesh (CGAL::Polygon_mesh_processing::duplicate_non_manifold_vertices)");
+      mesh = validate_mesh(tm, vopt);
+    }
+    // The soup report knows more (it saw the input as given); add what only the mesh check found.
+    for(const Mesh_issue& i : mesh.issues)
+      if(!out.has(i.problem)) out.issues.push_back(i);
+    out.notes.insert(out.notes.end(), mesh.notes.begin(), mesh.notes.end());
+    out.number_of_vertices = mesh.number_of_vertices;
+    out.number_of_faces = mesh.number_of_faces;
+    out.number_of_components = mesh.number_of_components;
+    out.number_of_boundary_edges = mesh.number_of_boundary_edges;
+  }
   if(source.size() == num_vertices(tm)) out.source_vertex = std::move(source);
   if(!out.is_valid()) {
     CGAL::clear(tm);

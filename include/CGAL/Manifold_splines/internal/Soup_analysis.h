@@ -199,20 +199,32 @@ Soup_findings analyze_soup(const std::vector<std::array<double, 3> >& points, co
     std::size_t a, b, face;
     bool forward;  // the face runs a -> b (a < b)
   };
-  std::vector<Edge_rec> edges;
-  edges.reserve(fverts.size());
-  for(std::size_t g = 0; g < nf; ++g) {
-    if(!usable[g]) continue;
-    const std::size_t s = fstart[g], e = fstart[g + 1];
-    for(std::size_t j = s; j < e; ++j) {
-      const std::size_t u = fverts[j], w = fverts[j + 1 == e ? s : j + 1];
-      if(u == w) continue;  // loop edge of a face with a repeated index
-      edges.push_back(u < w ? Edge_rec{u, w, g, true} : Edge_rec{w, u, g, false});
+  // bucketed by the smaller endpoint (a counting sort: linear, where a comparison sort of all the
+  // records was a fifth of the analysis), each bucket then ordered by (b, face) by insertion, faces
+  // entering in increasing order
+  auto for_each_side = [&](auto&& fn) {
+    for(std::size_t g = 0; g < nf; ++g) {
+      if(!usable[g]) continue;
+      const std::size_t s = fstart[g], e = fstart[g + 1];
+      for(std::size_t j = s; j < e; ++j) {
+        const std::size_t u = fverts[j], w = fverts[j + 1 == e ? s : j + 1];
+        if(u != w) fn(u, w, g); // a loop edge of a face with a repeated index is skipped
+      }
     }
+  };
+  std::vector<std::size_t> estart(nv + 1, 0);
+  for_each_side([&](std::size_t u, std::size_t w, std::size_t) { ++estart[(std::min)(u, w) + 1]; });
+  std::partial_sum(estart.begin(), estart.end(), estart.begin());
+  std::vector<Edge_rec> edges(estart[nv]);
+  {
+    std::vector<std::size_t> pos(estart.begin(), estart.end() - 1);
+    for_each_side([&](std::size_t u, std::size_t w, std::size_t g) {
+      edges[pos[(std::min)(u, w)]++] = u < w ? Edge_rec{u, w, g, true} : Edge_rec{w, u, g, false};
+    });
   }
-  std::sort(edges.begin(), edges.end(), [](const Edge_rec& x, const Edge_rec& y) {
-    return x.a != y.a ? x.a < y.a : (x.b != y.b ? x.b < y.b : x.face < y.face);
-  });
+  for(std::size_t v = 0; v < nv; ++v)
+    for(std::size_t i = estart[v] + 1; i < estart[v + 1]; ++i)
+      for(std::size_t k = i; k > estart[v] && edges[k].b < edges[k - 1].b; --k) std::swap(edges[k], edges[k - 1]);
 
   // Face adjacency through manifold edges, with "same direction" flags for orientation.
   std::vector<std::size_t> adj_count(nf + 1, 0);
