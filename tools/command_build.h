@@ -10,6 +10,7 @@
 #include <CGAL/Manifold_splines/IO/Manifold_spline_file.h>
 #include <CGAL/Manifold_splines/IO/PLY_writer.h>
 #include <CGAL/Manifold_splines/Manifold_spline_pipeline.h>
+#include <CGAL/Manifold_splines/One_form_atlas.h>
 #include <CGAL/Manifold_splines/Mesh_validation.h>
 #include <CGAL/Manifold_splines/Tessellation.h>
 #include <CGAL/Manifold_splines/Triangular_bspline_3.h>

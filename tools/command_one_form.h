@@ -7,6 +7,9 @@
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Manifold_splines/Holomorphic_one_form.h>
+#include <CGAL/Manifold_splines/Double_cover_one_form.h>
+#include <CGAL/Manifold_splines/One_form_refinement.h>
+#include <CGAL/Manifold_splines/Two_pole_one_form.h>
 #include <CGAL/Manifold_splines/IO/PLY_writer.h>
 #include <CGAL/Manifold_splines/Manifold_spline_pipeline.h> // least_squares_conformal_map (disk route)
 #include <CGAL/Manifold_splines/Mesh_validation.h>

@@ -23,7 +23,7 @@
 // Data folder: MS_BENCH_DATA (environment) or the configured MANIFOLD_SPLINES_DATA_DIR; without
 // meshes a generated flat torus (form dz of the grid) is used.
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Manifold_splines/Affine_atlas.h>
+#include <CGAL/Manifold_splines/One_form_atlas.h>
 #include <CGAL/Manifold_splines/Evaluation_stencils.h>
 #include <CGAL/Manifold_splines/Holomorphic_one_form.h>
 #include <CGAL/Manifold_splines/Mesh_validation.h>

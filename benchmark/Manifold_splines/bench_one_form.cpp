@@ -8,6 +8,7 @@
 //   1-to-4 (1.07M faces). Medians over the repetitions are reported (single thread).
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Manifold_splines/Holomorphic_one_form.h>
+#include <CGAL/Manifold_splines/Two_pole_one_form.h>
 #include <CGAL/Manifold_splines/Mesh_validation.h>
 #include <CGAL/Surface_mesh.h>
 

@@ -1,6 +1,6 @@
 // Affine atlas of a flat torus: the 1-form ω = dz on a periodic grid, one chart per vertex,
 // translations between overlapping charts, and a surface point mapped between two charts.
-#include <CGAL/Manifold_splines/Affine_atlas.h>
+#include <CGAL/Manifold_splines/One_form_atlas.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Surface_mesh.h>

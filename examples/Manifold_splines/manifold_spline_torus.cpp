@@ -2,6 +2,7 @@
 // singular point), spline space, control points fitted to the mesh, evaluation in two charts.
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Manifold_splines/Manifold_spline_pipeline.h>
+#include <CGAL/Manifold_splines/One_form_atlas.h>
 #include <CGAL/Manifold_splines/Triangular_bspline_3.h>
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <CGAL/Surface_mesh.h>

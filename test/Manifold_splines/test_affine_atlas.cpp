@@ -3,9 +3,11 @@
 // clusters, open grid with a boundary zero), a quarter-turn atlas, errors, and real meshes.
 #include "test_support.h"
 
-#include <CGAL/Manifold_splines/Affine_atlas.h>
+#include <CGAL/Manifold_splines/One_form_atlas.h>
 #include <CGAL/Manifold_splines/Affine_atlas_traits.h>
 #include <CGAL/Manifold_splines/Holomorphic_one_form.h>
+#include <CGAL/Manifold_splines/Double_cover_one_form.h>
+#include <CGAL/Manifold_splines/Two_pole_one_form.h>
 #include <CGAL/Manifold_splines/Mesh_validation.h>
 
 #include <CGAL/Polygon_mesh_processing/border.h>

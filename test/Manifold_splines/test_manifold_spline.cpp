@@ -5,7 +5,7 @@
 #include "test_support.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Manifold_splines/Affine_atlas.h>
+#include <CGAL/Manifold_splines/One_form_atlas.h>
 #include <CGAL/Manifold_splines/Evaluation_stencils.h>
 #include <CGAL/Manifold_splines/IO/Manifold_spline_file.h>
 #include <CGAL/Manifold_splines/Manifold_spline_pipeline.h>

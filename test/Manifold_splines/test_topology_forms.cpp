@@ -3,6 +3,9 @@
 #include "test_support.h"
 
 #include <CGAL/Manifold_splines/Holomorphic_one_form.h>
+#include <CGAL/Manifold_splines/Double_cover_one_form.h>
+#include <CGAL/Manifold_splines/One_form_refinement.h>
+#include <CGAL/Manifold_splines/Two_pole_one_form.h>
 #include <CGAL/Manifold_splines/Mesh_validation.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>

@@ -12,7 +12,7 @@
 /// boundary; the ghost faces carry control points but are never evaluated.
 
 #include <CGAL/Manifold_splines/Exceptions.h>
-#include <CGAL/Manifold_splines/Manifold_spline_pipeline.h>
+#include <CGAL/Manifold_splines/Atlas_form.h>
 
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/boost/graph/iterator.h>

@@ -11,7 +11,7 @@
 /// with the same singular points, and every old surface point keeps its position.
 
 #include <CGAL/Manifold_splines/Exceptions.h>
-#include <CGAL/Manifold_splines/Manifold_spline_pipeline.h>
+#include <CGAL/Manifold_splines/Atlas_form.h>
 
 #include <CGAL/Surface_mesh.h>
 

@@ -12,6 +12,7 @@
 #include <CGAL/Manifold_splines/Exceptions.h>
 #include <CGAL/Manifold_splines/internal/Indexed_mesh.h>
 
+#include <CGAL/Default.h>
 #include <CGAL/assertions.h>
 
 #include <algorithm>

@@ -9,7 +9,7 @@
 /// correction -> hole patches -> adaptive refinement of the domain until the maximum error is within
 /// the tolerance or the control-point budget is spent.
 
-#include <CGAL/Manifold_splines/Affine_atlas.h>
+#include <CGAL/Manifold_splines/One_form_atlas.h>
 #include <CGAL/Manifold_splines/Boundary_collar.h>
 #include <CGAL/Manifold_splines/Coordinate_normalization.h>
 #include <CGAL/Manifold_splines/Domain_refinement.h>
@@ -17,6 +17,7 @@
 #include <CGAL/Manifold_splines/Blended_hole_patch.h>
 #include <CGAL/Manifold_splines/Hole_filling.h>
 #include <CGAL/Manifold_splines/Manifold_spline_pipeline.h>
+#include <CGAL/Manifold_splines/One_form_refinement.h>
 #include <CGAL/Manifold_splines/Spline_fitting.h>
 #include <CGAL/Manifold_splines/Tessellation.h>
 #include <CGAL/Manifold_splines/Triangular_bspline_3.h>

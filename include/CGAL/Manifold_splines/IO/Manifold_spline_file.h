@@ -32,7 +32,7 @@
 /// of the boundary collar of a surface with boundary (`add_boundary_collar()`): part of the spline's
 /// domain, with control points, but not of the surface, so a reader must not evaluate them.
 
-#include <CGAL/Manifold_splines/Affine_atlas.h>
+#include <CGAL/Manifold_splines/One_form_atlas.h>
 #include <CGAL/Manifold_splines/Exceptions.h>
 #include <CGAL/Manifold_splines/Triangular_bspline_3.h>
 #include <CGAL/Manifold_splines/internal/Line_reader.h>
