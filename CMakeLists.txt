@@ -54,11 +54,15 @@ target_include_directories(Manifold_splines INTERFACE
   $<INSTALL_INTERFACE:include>)
 target_compile_features(Manifold_splines INTERFACE cxx_std_17)
 target_link_libraries(Manifold_splines INTERFACE CGAL::CGAL CGAL::Eigen3_support)
+# The builder's CHOLMOD paths stay in the build tree; the installed package finds CHOLMOD again on
+# the user's machine (Manifold_splinesConfig.cmake) and goes without it when it is absent.
+set(MANIFOLD_SPLINES_HAS_CHOLMOD OFF)
 if(MANIFOLD_SPLINES_WITH_CHOLMOD AND CHOLMOD_INCLUDE_DIR AND CHOLMOD_LIBRARY)
   message(STATUS "CHOLMOD found: large Laplacians use the supernodal factorization")
-  target_include_directories(Manifold_splines INTERFACE ${CHOLMOD_INCLUDE_DIR})
-  target_link_libraries(Manifold_splines INTERFACE ${CHOLMOD_LIBRARY})
-  target_compile_definitions(Manifold_splines INTERFACE CGAL_MANIFOLD_SPLINES_HAS_CHOLMOD)
+  set(MANIFOLD_SPLINES_HAS_CHOLMOD ON)
+  target_include_directories(Manifold_splines INTERFACE $<BUILD_INTERFACE:${CHOLMOD_INCLUDE_DIR}>)
+  target_link_libraries(Manifold_splines INTERFACE $<BUILD_INTERFACE:${CHOLMOD_LIBRARY}>)
+  target_compile_definitions(Manifold_splines INTERFACE $<BUILD_INTERFACE:CGAL_MANIFOLD_SPLINES_HAS_CHOLMOD>)
 endif()
 
 include(GNUInstallDirs)
