@@ -408,6 +408,21 @@ TEST(Concept, Quarter_turn_traits_functors)
   EXPECT_FALSE(tr.compute_transition_2_object()(pairs.begin(), pairs.end(), 1e-12).has_value());
 }
 
+// The fast evaluation path of Triangular_bspline_3 is taken for any model that says its transitions
+// are translations, not only for the package's own
+struct Tagged_stand_in_traits : Stand_in_traits
+{
+  typedef std::true_type Translations_only;
+};
+TEST(Concept, Translation_tag_is_detected)
+{
+  using MS::internal::Is_translation_traits;
+  EXPECT_TRUE(Is_translation_traits<CGAL::Affine_atlas_traits<>>::value);
+  EXPECT_FALSE(Is_translation_traits<CGAL::Quarter_turn_affine_atlas_traits<>>::value);
+  EXPECT_FALSE(Is_translation_traits<Stand_in_traits>::value); // no tag: the general path
+  EXPECT_TRUE(Is_translation_traits<Tagged_stand_in_traits>::value);
+}
+
 TEST(Concept, Stand_in_traits_suffice)
 {
   const int n = 10, m = 8;

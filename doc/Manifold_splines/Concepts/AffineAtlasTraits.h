@@ -31,6 +31,11 @@ public:
   typedef unspecified_type Point_2;
   /// an element of the transition group; default constructible, copyable
   typedef unspecified_type Transition;
+  /// optional: `std::true_type` when every transition is a translation `x ↦ x + t` (then knot
+  /// offsets are the same in every chart and `Triangular_bspline_3` develops a triangle in any
+  /// chart that contains its vertices, its fast evaluation path); absent or `std::false_type`
+  /// otherwise
+  typedef unspecified_type Translations_only;
 
   /// a model of `std::function<Point_2(FT x, FT y)>`
   typedef unspecified_type Construct_point_2;

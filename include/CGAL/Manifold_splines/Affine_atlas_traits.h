@@ -17,6 +17,7 @@
 #include <array>
 #include <cmath>
 #include <optional>
+#include <type_traits>
 #include <utility>
 
 namespace CGAL {
@@ -57,6 +58,17 @@ double pair_scale(InputIterator first, InputIterator beyond)
   return (std::max)(s, 1e-300);
 }
 
+// Whether every transition of `Traits` is a translation: its optional `Translations_only` type
+// (the AffineAtlasTraits concept). Knot offsets are then the same in every chart, so a triangle can
+// be developed directly in any chart that contains its vertices.
+template <class Traits, class = void>
+struct Is_translation_traits : std::false_type
+{};
+template <class Traits>
+struct Is_translation_traits<Traits, std::void_t<typename Traits::Translations_only>>
+    : std::bool_constant<Traits::Translations_only::value>
+{};
+
 } // namespace internal
 } // namespace Manifold_splines
 
@@ -80,6 +92,9 @@ public:
   typedef double FT;
   /// a point of a chart
   typedef std::array<double, 2> Point_2;
+  /// every transition is a translation (`Triangular_bspline_3` evaluates a triangle in any chart
+  /// that contains its vertices)
+  typedef std::true_type Translations_only;
   /// a translation `x ↦ x + t`
   struct Transition
   {
@@ -203,6 +218,8 @@ public:
   typedef double FT;
   /// a point of a chart
   typedef std::array<double, 2> Point_2;
+  /// transitions rotate: knot offsets differ between charts
+  typedef std::false_type Translations_only;
   /// `x ↦ R^q x + t`
   struct Transition
   {

@@ -45,14 +45,6 @@ enum class Control_point_layout
 };
 
 namespace internal {
-// Translation atlases (1-form atlases): knot offsets are the same in every chart, so a triangle can
-// be developed directly in any chart that contains its vertices.
-template <class Traits>
-struct Is_translation_traits : std::false_type
-{};
-template <class K>
-struct Is_translation_traits<CGAL::Affine_atlas_traits<K>> : std::true_type
-{};
 } // namespace internal
 
 } // namespace Manifold_splines
