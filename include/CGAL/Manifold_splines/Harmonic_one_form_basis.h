@@ -37,7 +37,7 @@ namespace CGAL {
 namespace Manifold_splines {
 
 /// \ingroup PkgManifoldSplinesRef
-/// A model of `SparseLinearAlgebraTraits_d` (the `factor()` / `linear_solver()` part) for the
+/// A model of `SparseLinearAlgebraWithFactorTraits_d` (`factor()` and `linear_solver()`) for the
 /// symmetric positive definite cotan Laplacian that picks the factorization by size: Eigen's
 /// simplicial LDLᵀ below `threshold` unknowns (fastest there), CHOLMOD's supernodal Cholesky above
 /// it when the package is built with CHOLMOD (`CGAL_MANIFOLD_SPLINES_HAS_CHOLMOD`, Debian
@@ -128,7 +128,7 @@ inline double seconds_since(std::chrono::steady_clock::time_point t0)
 }
 
 /// Cotan Laplacian `L = d0ᵀ⋆1 d0` restricted to the free vertices, factored once by a model of
-/// `SparseLinearAlgebraTraits_d`. Fixed vertices carry prescribed values (pins or Dirichlet data).
+/// `SparseLinearAlgebraWithFactorTraits_d`. Fixed vertices carry prescribed values (pins or Dirichlet data).
 template <class SolverTraits>
 class Cotan_laplacian_solver
 {
@@ -243,7 +243,7 @@ inline Eigen::VectorXd cocycle_of_dual_loop(const Indexed_mesh& m, const std::ve
 /// forms `γ_i = ω_i − d0 α_i` are exactly closed on the mesh's own edges in both cases.
 ///
 /// \tparam TriangleMesh a model of `FaceListGraph`
-/// \tparam SolverTraits a model of `SparseLinearAlgebraTraits_d` for symmetric positive definite
+/// \tparam SolverTraits a model of `SparseLinearAlgebraWithFactorTraits_d` for symmetric positive definite
 ///         systems; `Default` is `Manifold_splines::Default_laplacian_solver` (Eigen SimplicialLDLT)
 template <class TriangleMesh, class SolverTraits = Default>
 class Harmonic_one_form_basis

@@ -182,7 +182,8 @@ struct One_form_timings
 /// \tparam VertexPointMap a readable property map from vertices to points; `Default`: the internal one
 /// \tparam GeomTraits the kernel of the points (coordinates are read through `to_double`); `Default`:
 ///         deduced from the point type
-/// \tparam SolverTraits a model of `SparseLinearAlgebraTraits_d`; `Default`: Eigen SimplicialLDLT
+/// \tparam SolverTraits a model of `SparseLinearAlgebraWithFactorTraits_d` (one factorization, many
+///         solves); `Default`: Eigen SimplicialLDLT
 template <class TriangleMesh, class VertexPointMap = Default, class GeomTraits = Default, class SolverTraits = Default>
 class Holomorphic_one_form
 {
