@@ -473,6 +473,10 @@ inline void register_fit_command(CLI::App& app, std::function<int()>& action)
   c->add_option("--labels", o->polycube.labels,
                 "--atlas polycube: per-face labels instead of the automatic labeling (one integer per face, 0..5 = "
                 "+X -X +Y -Y +Z -Z)");
+  c->add_option("--corners", o->polycube.corners,
+                "--atlas polycube: weight of short chart boundaries against normal fidelity in the labeling (its "
+                "compactness): larger values give fewer polycube faces and corners and more distortion (default 1)")
+    ->check(finite_in(0, 1e6));
   c->add_option("--lattice", o->polycube.lattice,
                 "--atlas polycube: lattice units across the polycube (default: the largest of 16, 12, 8, 6, 4 whose "
                 "coarsest spline fits --max-control-points)")

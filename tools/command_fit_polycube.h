@@ -32,6 +32,7 @@ struct Fit_polycube_options
 {
   std::string labels;
   int lattice = 0;  // 0: the largest of 16, 12, 8, 6, 4 whose coarsest spline fits the budget
+  double corners = 1.0; // the labeling's compactness: fewer polycube corners against more distortion
 };
 
 namespace fit_polycube_detail {
@@ -121,6 +122,7 @@ int run_fit_polycube(const FitOptions& o, const Fit_polycube_options& po_cli)
   fo.max_control_points = o.max_control_points;
   MS::Polycube_map_options po;
   po.validate_input = false;  // done by read_triangle_mesh
+  po.labeling.compactness = po_cli.corners;
   if(!po_cli.labels.empty()) po.labels = MS::read_polycube_labels(po_cli.labels, num_faces(tm));
   // a given lattice is used as it is (a budget below its coarsest spline is then bad input)
   std::unique_ptr<Map> pm;
@@ -148,6 +150,7 @@ int run_fit_polycube(const FitOptions& o, const Fit_polycube_options& po_cli)
   for(const auto& [k, n] : pm->report().corners) corners[std::to_string(k)] = n;
   report["corners"] = corners;
   report["t_junctions"] = 0;
+  report["labeling_compactness"] = pm->report().labeling_compactness;
   report["knot_intervals_per_lattice_unit"] = r.subdivisions;
   report["rms_error"] = r.rms_error;
   report["max_error"] = r.max_error;

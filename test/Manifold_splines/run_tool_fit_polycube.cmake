@@ -38,6 +38,16 @@ if(NOT header STREQUAL "POLYCUBE_SPLINE 1" OR NOT count_line STREQUAL "control_p
   message(FATAL_ERROR "spline.psp: header '${header}', '${count_line}' (report: ${spline_cps} spline control points)")
 endif()
 message("eight.off --atlas polycube: exit ${rc}, ${cps} control points, max error ${max_error}")
+string(JSON compactness GET "${a}" labeling_compactness)
+if(NOT compactness GREATER 0)
+  message(FATAL_ERROR "eight.off: labeling_compactness ${compactness}")
+endif()
+# a negative --corners weight: exit 1 before any work, no output folder
+execute_process(COMMAND "${TOOL}" fit "${MESHES}/eight.off" --atlas polycube --corners -1 --output "${OUT}/c"
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 1 OR EXISTS "${OUT}/c")
+  message(FATAL_ERROR "--corners -1: exit ${rc} (want 1), folder exists: ${OUT}/c\n${err}")
+endif()
 # an open mesh: exit 1, no output folder
 execute_process(COMMAND "${TOOL}" fit "${MESHES}/head.off" --atlas polycube --output "${OUT}/b"
                 RESULT_VARIABLE rc ERROR_VARIABLE err)
