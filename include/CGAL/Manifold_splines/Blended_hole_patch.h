@@ -59,19 +59,36 @@ struct Blended_hole_options
 /// What a `Blended_hole_patch` measured.
 struct Blended_hole_report
 {
-  std::size_t hole_faces = 0, ring_faces = 0; ///< faces of the hole, and of the blend ring around it
-  int rings = 0;
+  /// \var std::size_t hole_faces
+  /// faces of the hole
+  std::size_t hole_faces = 0, ring_faces = 0; ///< faces of the blend ring around the hole
+  int rings = 0;                              ///< rings of faces around the hole in the blend region
   std::size_t control_points = 0;             ///< of the local surface
   int intervals = 0;                          ///< knot intervals per side of the local surface
+  /// \var std::size_t data_points
+  /// data points on the faces of the region (hole and ring), fitted by the local surface
+  /// \var std::size_t spline_samples
+  /// samples of the spline on the ring fitted by the local surface (those of positive weight \f$1 - b\f$)
   std::size_t data_points = 0, spline_samples = 0;
-  Cone_chart_report chart;
-  /// the blend annulus in the cone chart: smallest and largest inner radius \f$r_1(\theta)\f$,
-  /// smallest outer radius \f$r_2(\theta)\f$, smallest ratio \f$r_2/r_1\f$ over the angles
+  Cone_chart_report chart;                    ///< what the cone chart of the region found
+  /// \var double inner_radius
+  /// the blend annulus in the cone chart: smallest inner radius \f$r_1(\theta)\f$ over the angles
+  /// \var double inner_radius_max
+  /// largest inner radius \f$r_1(\theta)\f$ over the angles
+  /// \var double outer_radius
+  /// smallest outer radius \f$r_2(\theta)\f$ over the angles
+  /// \var double annulus_ratio
+  /// smallest ratio \f$r_2/r_1\f$ over the angles
   double inner_radius = 0, inner_radius_max = 0, outer_radius = 0, annulus_ratio = 0;
-  double data_rms = 0, data_max = 0;          ///< local surface at the data inside the hole
+  /// \var double data_rms
+  /// RMS error of the blended surface at the data points of the region
+  double data_rms = 0, data_max = 0;          ///< largest error there
   double spline_gap_max = 0;                  ///< local surface against the spline at the ring samples
+  /// \var double position_gap_max
   /// across every edge between the hole, the ring and the spline faces: largest position gap
-  /// (same point from both faces) and largest normal angle (points 1e-6 apart), degrees
+  /// (same point from both faces)
+  /// \var double normal_deviation_max_deg
+  /// across the same edges: largest normal angle (points 1e-6 apart), degrees
   double position_gap_max = 0, normal_deviation_max_deg = 0;
   /// triangles of a tessellation of the region (8 per face side) whose normal is more than 90
   /// degrees from a neighbour's
@@ -209,11 +226,17 @@ template <class Spline>
 class Blended_hole_patch
 {
 public:
+  /// the domain mesh type of the spline
   typedef typename Spline::Mesh Mesh;
+  /// a face of the domain
   typedef typename Mesh::Face_index Face_index;
+  /// a halfedge of the domain
   typedef typename Mesh::Halfedge_index Halfedge_index;
+  /// a value of the spline and of the patch
   typedef typename Spline::Value Value;
+  /// the dimension of the values
   static constexpr int d = Spline::dimension;
+  /// barycentric coordinates of a point of a face, as the spline and the cone chart take them
   typedef std::array<double, 3> Barycentric_coordinates;
 
   /// Builds the patch of the hole `hole_faces` (a disk of faces where `spline` is not used) of
@@ -254,7 +277,9 @@ public:
       }
   }
 
+  /// what the patch measured
   const Blended_hole_report& report() const { return report_; }
+  /// the cone chart \f$\zeta\f$ of the region (hole and ring)
   const Cone_chart<Mesh>& chart() const { return *chart_; }
   /// whether `f` is a face of the region (hole or ring)
   bool covers(Face_index f) const { return chart_->contains(f); }
@@ -298,7 +323,8 @@ public:
     const Value F = spline_.evaluate(f, b, 0).value;
     return w == 0 ? F : Value(w * local_surface(z) + (1 - w) * F);
   }
-  /// maps the values by \f$v \mapsto s\,v + c\f$ (back to the input's units), with the spline's
+  /// maps the local surface's values by \f$v \mapsto s\,v + c\f$ (back to the input's units, as the
+  /// spline's control points are mapped), and the measured gaps and errors with them
   void map_values(double s, const Value& c)
   {
     for(Eigen::Index r = 0; r < control_.rows(); ++r) control_.row(r) = s * control_.row(r) + c.transpose();

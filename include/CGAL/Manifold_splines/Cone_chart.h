@@ -39,7 +39,9 @@ struct Cone_chart_report
   /// pole (a cylindrical end, `exponential`)
   double cone_angle = 0;
   bool exponential = false;              ///< \f$\zeta = \exp(\kappa (z - c))\f$ instead of \f$(z - c)^{2\pi/\alpha}\f$
-  std::size_t faces = 0, ring_faces = 0; ///< faces of the region, of them outside the inner region
+  /// \var std::size_t faces
+  /// faces of the region
+  std::size_t faces = 0, ring_faces = 0; ///< faces of the region outside the inner region
   std::size_t developed_faces = 0;       ///< faces where the metric is used (the analytic chart)
   std::size_t inner_vertices = 0;        ///< vertices placed by the harmonic extension (not on a developed face)
   bool untangled = false;                ///< the harmonic extension folded and was untangled
@@ -80,10 +82,15 @@ template <class TriangleMesh>
 class Cone_chart
 {
 public:
+  /// the graph traits of `TriangleMesh`
   typedef boost::graph_traits<TriangleMesh> GT;
+  /// a face of the mesh
   typedef typename GT::face_descriptor face_descriptor;
+  /// a halfedge of the mesh
   typedef typename GT::halfedge_descriptor halfedge_descriptor;
+  /// a vertex of the mesh
   typedef typename GT::vertex_descriptor vertex_descriptor;
+  /// a complex number: a value of \f$\zeta\f$ or of the developed coordinate \f$z\f$
   typedef std::complex<double> Complex;
   typedef std::array<double, 3> Barycentric_coordinates; ///< corner `m`: source of the `m`-th halfedge from `halfedge(f)`
 
@@ -136,6 +143,7 @@ public:
     normalize_and_check();
   }
 
+  /// what the construction found
   const Cone_chart_report& report() const { return report_; }
   /// whether `f` is a face of the region
   bool contains(face_descriptor f) const { return role_.count(f) > 0; }

@@ -59,6 +59,12 @@ struct Hole_filling_options
 /// What a `Hole_patch` measured.
 struct Hole_patch_report
 {
+  /// \var std::size_t hole_faces
+  /// faces of the hole
+  /// \var std::size_t patch_triangles
+  /// triangles of the patch's planar domain (the hole, its rings and the caps of boundary loops)
+  /// \var std::size_t control_points
+  /// control points of the patch (shared control net)
   std::size_t hole_faces = 0, patch_triangles = 0, control_points = 0;
   int rings = 0;                        ///< rings of faces around the hole in the patch's domain
   std::size_t data_points = 0;          ///< data points inside the hole fitted by the patch
@@ -74,9 +80,13 @@ struct Hole_patch_report
   double normal_deviation_max_deg = 0;  ///< max angle between the normals of G and F there
   double normal_deviation_at_constraints_max_deg = 0; ///< the same angle at the constraint samples
   double position_gap_mean = 0;         ///< mean |G - F| along the boundary
-  std::size_t spline_normal_flips = 0, patch_normal_flips = 0; ///< boundary samples whose normal opposes the domain face's
+  /// \var std::size_t spline_normal_flips
+  /// boundary samples where the spline's normal opposes the domain face's
+  std::size_t spline_normal_flips = 0, patch_normal_flips = 0; ///< the same for the patch's normal
   double normal_deviation_mean_deg = 0; ///< mean angle along the boundary
-  double data_rms = 0, data_max = 0;    ///< errors at the data points inside
+  /// \var double data_rms
+  /// RMS error at the data points inside the hole
+  double data_rms = 0, data_max = 0;    ///< largest error there
 };
 
 /// \ingroup PkgManifoldSplinesRef
@@ -104,12 +114,19 @@ template <class Spline>
 class Hole_patch
 {
 public:
+  /// the domain mesh type of the spline
   typedef typename Spline::Mesh Mesh;
+  /// a face of the domain
   typedef typename Mesh::Face_index Face_index;
+  /// a vertex of the domain
   typedef typename Mesh::Vertex_index Vertex_index;
+  /// a halfedge of the domain
   typedef typename Mesh::Halfedge_index Halfedge_index;
+  /// the dimension of the values
   static constexpr int d = Spline::dimension;
+  /// the planar DMS spline of the patch, over the disk embedding
   typedef CGAL::Triangular_bspline_2<CGAL::Epick, d> Patch_spline;
+  /// a value of the spline and of the patch
   typedef typename Spline::Value Value;
 
   /// Builds and solves the patch of the hole `hole_faces` of `spline` (whose control points are
@@ -663,7 +680,9 @@ public:
   }
   /// the disk coordinates of the surface point `(f, b)`
   CGAL::Epick::Point_2 disk_point(Face_index f, const std::array<double, 3>& b) const { return point_of({f, b}); }
+  /// the planar spline \f$G\f$ of the patch (over the disk coordinates)
   const Patch_spline& patch() const { return *patch_; }
+  /// what the patch measured
   const Hole_patch_report& report() const { return report_; }
   /// Maps the values of the patch by \f$v \mapsto s\,v + c\f$ (the basis is a partition of unity: this
   /// is the patch of the mapped data; for surfaces, `s > 0` and the same map as the spline's, so

@@ -57,6 +57,7 @@ struct Manifold_spline_fitting_options
   double tikhonov = 1e-10;               ///< see `Least_squares_options::tikhonov`
   int max_refinements = 8;               ///< refinement rounds at most
   std::uint64_t seed = 1;                ///< seed of the knot clouds
+  /// how the control points of the spline are shared among its DMS basis functions
   Control_point_layout layout = Control_point_layout::SHARED_CONTROL_NET;
   /// options of the hole patches; their fairness weight is separate: a patch has more control points
   /// per data point than the spline (one per triangle and multi-index) and needs more of it
@@ -118,23 +119,42 @@ struct Manifold_spline_fitting_options
 /// One round of the adaptive refinement.
 struct Fitting_iteration
 {
+  /// \var std::size_t domain_faces
+  /// faces of the spline domain (ghost faces of the boundary collar included)
+  /// \var std::size_t domain_triangles
+  /// domain triangles of the spline (faces outside the singular neighbourhoods)
+  /// \var std::size_t control_points
+  /// control points of the spline
+  /// \var std::size_t hole_patches
+  /// hole patches, constrained and blended
   std::size_t domain_faces = 0, domain_triangles = 0, control_points = 0, hole_patches = 0;
-  std::size_t hole_control_points = 0;
-  double rms_error = 0, max_error = 0;   ///< relative (to the diagonal or the value range), all data points
-  double spline_max_error = 0, hole_max_error = 0; ///< relative, split by where the point is evaluated
+  std::size_t hole_control_points = 0;   ///< control points of all hole patches (blends' local surfaces included)
+  /// \var double rms_error
+  /// relative (to the diagonal or the value range) RMS error at the input's vertices
+  double rms_error = 0, max_error = 0;   ///< relative max error at the input's vertices
+  /// \var double spline_max_error
+  /// relative max error at the input's vertices evaluated on the spline (blend rings included)
+  double spline_max_error = 0, hole_max_error = 0; ///< the same on the hole patches (blends' holes included)
   /// relative max error at the points on the input's faces added to the data of a coarse input
   /// (`Manifold_spline_fitting_options::min_data_per_control_point`; 0 without them)
   double face_sample_max_error = 0;
-  double hole_position_gap_max = 0, hole_normal_deviation_max_deg = 0; ///< relative gap, degrees
+  /// \var double hole_position_gap_max
+  /// largest position gap along the boundaries of the hole patches and blend regions, relative
+  double hole_position_gap_max = 0, hole_normal_deviation_max_deg = 0; ///< largest normal angle there, degrees
   std::vector<double> hole_fairness;     ///< the fairness weight chosen for every constrained hole patch
   /// holes filled by a `Blended_hole_patch`, and the reasons of the others (one per hole)
   std::size_t blended_holes = 0;
+  /// the reason of every hole where the `Blended_hole_patch` was refused (empty unless
+  /// `Manifold_spline_fitting_options::blended_holes`)
   std::vector<std::string> blend_failures;
   std::size_t hole_fold_triangles = 0;   ///< fold triangles of the blended patches' tessellations
   std::size_t refined_faces = 0;         ///< faces marked for refinement after this round
-  /// holes patched with their notches filled, and those faces (`rounded_hole_candidates`)
+  /// \var std::size_t rounded_holes
+  /// holes patched with their notches filled (`Manifold_spline_fitting_options::rounded_hole_candidates`)
+  /// \var std::size_t notch_faces
+  /// notch faces added to those holes, in all
   std::size_t rounded_holes = 0, notch_faces = 0;
-  double seconds = 0;
+  double seconds = 0;                    ///< wall-clock time of the round (fit and error measurement)
 };
 
 /// \ingroup PkgManifoldSplinesRef
@@ -145,21 +165,29 @@ template <int Dimension>
 class Manifold_spline_fit
 {
 public:
+  /// the kernel of the domain mesh
   typedef CGAL::Epick Kernel;
+  /// the type of the spline domain
   typedef CGAL::Surface_mesh<Kernel::Point_3> Mesh;
+  /// a face of the domain
   typedef Mesh::Face_index Face_index;
+  /// the atlas of the domain (charts from the 1-form)
   typedef CGAL::Affine_atlas<Mesh, CGAL::Affine_atlas_traits<>> Atlas;
+  /// the manifold spline, with values of dimension `Dimension`
   typedef CGAL::Triangular_bspline_3<Mesh, Atlas, Dimension> Spline;
+  /// a hole patch with boundary constraints
   typedef Hole_patch<Spline> Patch;
+  /// a hole patch blended with the spline
   typedef Blended_hole_patch<Spline> Blend;
+  /// a value of the surface (or field)
   typedef typename Spline::Value Value;
 
   /// \name Results
   /// @{
   Mesh domain;                           ///< the (refined) spline domain
   Atlas_form<Mesh> form;                 ///< its 1-form and singular clusters
-  std::unique_ptr<Atlas> atlas;
-  std::unique_ptr<Spline> spline;
+  std::unique_ptr<Atlas> atlas;          ///< the atlas of `domain` made from `form`
+  std::unique_ptr<Spline> spline;        ///< the fitted spline over `atlas`
   std::vector<std::unique_ptr<Patch>> patches; ///< one per hole filled with boundary constraints
   std::vector<std::unique_ptr<Blend>> blends;   ///< one per hole filled by blending
   /// per domain face: the blend whose region (hole and ring) holds it, or -1
@@ -190,8 +218,11 @@ public:
   int handle_refinement_rounds = 0;
   /// fits of the whole pipeline made (1 + retries with finer initial domains, see `domain_retries`)
   int domain_attempts = 1;
-  double rms_error = 0, max_error = 0;   ///< relative
-  bool tolerance_met = false;
+  /// \var double rms_error
+  /// relative RMS error at the input's vertices
+  double rms_error = 0, max_error = 0;   ///< relative max error at the input's vertices
+  bool tolerance_met = false;            ///< whether `max_error` is within the tolerance
+  /// every completed round of the refinement, in order (the rounds after the kept one included)
   std::vector<Fitting_iteration> history;
   std::map<std::string, double> timings_s; ///< seconds per stage, summed over the rounds
   /// @}
@@ -1267,6 +1298,7 @@ struct Complete_tessellation
   Tessellation_samples lattice;          ///< `first` of each sample: index of the face among the surface faces (`faces(domain)` minus the ghost faces)
   Eigen::MatrixXd values;                ///< one row per lattice point
   Eigen::MatrixXd domain_points;         ///< the lattice points on the piecewise-linear domain
+  /// per lattice point: `Manifold_spline_fit::hole_region()` of its face (-1 where the spline alone is used)
   std::vector<std::int32_t> region;
   /// index in `faces(domain)` of every tessellated face (the lattice's triangle index runs over these)
   std::vector<std::size_t> surface_faces;

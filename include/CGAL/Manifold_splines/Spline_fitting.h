@@ -10,6 +10,12 @@
 #include <CGAL/Manifold_splines/Evaluation_stencils.h>
 #include <CGAL/Manifold_splines/Exceptions.h>
 
+#include <CGAL/boost/graph/iterator.h>
+#include <CGAL/boost/graph/properties.h>
+#include <CGAL/number_utils.h>
+#include <boost/graph/graph_traits.hpp>
+
+#include <Eigen/Cholesky>
 #include <Eigen/SparseCholesky>
 #include <Eigen/Sparse>
 
