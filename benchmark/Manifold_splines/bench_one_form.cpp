@@ -204,9 +204,26 @@ int main(int argc, char** argv)
   {
     Mesh tm;
     const std::string path = data + "/" + f;
-    try { MS::read_triangle_mesh(path, tm); }
+    // reading and validation (read_triangle_mesh: parsing, soup and mesh checks, self-intersections)
+    std::vector<double> reads;
+    try
+    {
+      for(int k = 0; k < r; ++k)
+      {
+        Mesh m;
+        const auto t0 = std::chrono::steady_clock::now();
+        MS::read_triangle_mesh(path, m);
+        reads.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+        if(k == 0) tm = std::move(m);
+      }
+    }
     catch(const std::exception& e) { std::cerr << "skipping " << path << ": " << e.what() << "\n"; continue; }
-    out["runs"].push_back(run(f, tm, r));
+    nlohmann::json one = run(f, tm, r);
+    one["timings_s"]["read_validate"] = median(reads);
+    one["read_validate_over_stage"] = median(reads) / one["timings_s"]["total"].get<double>();
+    std::cerr << f << ": read_validate " << median(reads) << " s, "
+              << one["read_validate_over_stage"].get<double>() << " of the form stage\n";
+    out["runs"].push_back(one);
     if(large && f == "closed_g0/c3d_igea.off") out["runs"].push_back(run(f + " (1-to-4 subdivided)", subdivide(tm), 1));
   }
   const std::string s = out.dump(2);
