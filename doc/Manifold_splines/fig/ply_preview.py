@@ -75,41 +75,33 @@ def read_ply(path):
                 elements[-1][2].append((w[4], "list", w[2], w[3]))
             else:
                 elements[-1][2].append((w[2], "scalar", w[1], None))
-    out = {}
     if fmt == "ascii":
-        tokens = data[end:].split()
-        pos = 0
-        for name, count, props in elements:
-            items = []
-            for _ in range(count):
-                item = {}
-                for pname, kind, t, t2 in props:
-                    if kind == "list":
-                        n = int(tokens[pos]); pos += 1
-                        item[pname] = [float(x) for x in tokens[pos:pos + n]]; pos += n
-                    else:
-                        item[pname] = float(tokens[pos]); pos += 1
-                items.append(item)
-            out[name] = items
-        return out
-    if fmt != "binary_little_endian":
+        tokens, cursor = data[end:].split(), [0]
+
+        def values(n, t):
+            cursor[0] += n
+            return [float(x) for x in tokens[cursor[0] - n:cursor[0]]]
+    elif fmt == "binary_little_endian":
+        cursor = [end]
+
+        def values(n, t):
+            c = TYPES[t]
+            v = struct.unpack_from("<%d%s" % (n, c), data, cursor[0])
+            cursor[0] += n * struct.calcsize(c)
+            return list(v)
+    else:
         raise ValueError(path + ": unsupported PLY format " + str(fmt))
-    pos = end
+    # one element loop for both encodings; a list is its count, then its values
+    out = {}
     for name, count, props in elements:
         items = []
         for _ in range(count):
             item = {}
             for pname, kind, t, t2 in props:
                 if kind == "list":
-                    (n,) = struct.unpack_from("<" + TYPES[t], data, pos)
-                    pos += struct.calcsize(TYPES[t])
-                    c = TYPES[t2]
-                    item[pname] = list(struct.unpack_from("<%d%s" % (n, c), data, pos))
-                    pos += n * struct.calcsize(c)
+                    item[pname] = values(int(values(1, t)[0]), t2)
                 else:
-                    c = TYPES[t]
-                    (item[pname],) = struct.unpack_from("<" + c, data, pos)
-                    pos += struct.calcsize(c)
+                    item[pname] = values(1, t)[0]
             items.append(item)
         out[name] = items
     return out
