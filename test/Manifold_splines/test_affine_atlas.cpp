@@ -1,5 +1,6 @@
 // Tests of the affine atlas (ALGORITHMS.md §3.7, §6.3): traits models and a minimal stand-in traits
-// class, 1-form atlases on generated meshes (flat torus, torus of revolution, synthetic zero
+// class, a minimal stand-in 1-form (the OneForm concept),
+// 1-form atlases on generated meshes (flat torus, torus of revolution, synthetic zero
 // clusters, open grid with a boundary zero), a quarter-turn atlas, errors, and real meshes.
 #include "test_support.h"
 
@@ -447,6 +448,71 @@ TEST(Concept, Stand_in_traits_suffice)
     const auto s = alt->transition(ab.first, ab.second);
     EXPECT_EQ(t.t[0], s.dx);
     EXPECT_EQ(t.t[1], s.dy);
+  }
+}
+
+// ---------------------------------------------------------------- minimal stand-in 1-form
+// Only what the OneForm concept lists: the value on a halfedge. ω = dz of a skew flat torus,
+// z(i,j) = i e1 + j e2 on the periodic (n x m) grid of grid_mesh(), so its periods are n e1 (around
+// i) and m e2 (around j); every value is a multiple of 1/16, so the development is exact.
+struct Stand_in_one_form
+{
+  static constexpr double e1x = 0.125, e1y = 0, e2x = 0.0625, e2y = 0.25;
+  const Mesh* tm;
+  int n, m;
+  std::complex<double> operator()(halfedge_descriptor h) const
+  {
+    // grid_mesh(): vertex (i,j) is the vertex of index i*m + j
+    const int a = int(source(h, *tm)), b = int(target(h, *tm));
+    const int di = wrap_delta(b / m - a / m, n), dj = wrap_delta(b % m - a % m, m);
+    return {di * e1x + dj * e2x, di * e1y + dj * e2y};
+  }
+};
+
+// The atlas of a stand-in form: every chart develops the form (the edge differences are its values)
+// and every transition is a translation by the difference of the chart roots' z plus a period
+// k (n e1) + l (m e2), with both periods taken by transitions across the seams of the grid.
+TEST(Concept, Stand_in_one_form_transitions_are_periods)
+{
+  const int n = 12, m = 10;
+  Mesh tm;
+  grid_mesh(tm, n, m, true);
+  const Stand_in_one_form w{&tm, n, m};
+  MS::One_form_atlas_report rep;
+  auto atlas = MS::make_one_form_atlas(tm, w, {}, MS::One_form_atlas_options(), &rep);
+  EXPECT_EQ(atlas->number_of_charts(), num_vertices(tm));
+  EXPECT_EQ(atlas->number_of_singular_neighbourhoods(), 0u);
+  const auto st = check_translation_atlas(*atlas, tm, w);
+  EXPECT_EQ(st.max_edge_residual, 0.);
+  EXPECT_EQ(st.max_cocycle, 0.);
+  auto z = [&](vertex_descriptor v) {
+    const int i = int(v) / m, j = int(v) % m;
+    return std::array<double, 2>{i * w.e1x + j * w.e2x, i * w.e1y + j * w.e2y};
+  };
+  std::set<std::array<long, 2>> periods;
+  ASSERT_GT(atlas->transition_pairs().size(), 0u);
+  for(const auto& ab : atlas->transition_pairs()) {
+    const auto t = atlas->transition(ab.first, ab.second);
+    const auto za = z(atlas->chart_root(ab.first)), zb = z(atlas->chart_root(ab.second));
+    const double dx = t.t[0] - (za[0] - zb[0]), dy = t.t[1] - (za[1] - zb[1]);
+    // dx + i dy = k (n e1) + l (m e2), exactly, with integers k and l
+    const double l = dy / (m * w.e2y), k = (dx - l * m * w.e2x) / (n * w.e1x);
+    EXPECT_EQ(l, std::round(l)) << "charts " << ab.first << ", " << ab.second;
+    EXPECT_EQ(k, std::round(k)) << "charts " << ab.first << ", " << ab.second;
+    periods.insert({std::lround(k), std::lround(l)});
+  }
+  EXPECT_TRUE(periods.count({0, 0}));
+  EXPECT_TRUE(periods.count({1, 0}) && periods.count({-1, 0})) << "the period n e1 is missing";
+  EXPECT_TRUE(periods.count({0, 1}) && periods.count({0, -1})) << "the period m e2 is missing";
+  // the form is read on the halfedges only: the same atlas through a property map of the values
+  std::map<halfedge_descriptor, std::complex<double>> values;
+  for(auto h : halfedges(tm)) values[h] = w(h);
+  auto pm_atlas = MS::make_one_form_atlas(tm, boost::make_assoc_property_map(values), {});
+  ASSERT_EQ(pm_atlas->number_of_charts(), atlas->number_of_charts());
+  for(const auto& ab : atlas->transition_pairs()) {
+    const auto t = atlas->transition(ab.first, ab.second), s = pm_atlas->transition(ab.first, ab.second);
+    EXPECT_EQ(t.t[0], s.t[0]);
+    EXPECT_EQ(t.t[1], s.t[1]);
   }
 }
 

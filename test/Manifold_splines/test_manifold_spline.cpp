@@ -1,6 +1,8 @@
 // Tests of the manifold triangular B-spline (Triangular_bspline_3) over affine atlases:
 // chart independence, partition of unity, local polynomial reproduction, C^(n-1) smoothness across
-// domain edges, both control-point layouts, both mesh types, and real meshes of genus 1, 2, 3.
+// domain edges, both control-point layouts, both mesh types, and real meshes of genus 1, 2, 3; and a
+// minimal stand-in spline (the ManifoldSpline concept) through the stencils, the least-squares fit,
+// the tessellation and the control net.
 #include "flat_torus.h"
 #include "test_support.h"
 
@@ -9,6 +11,7 @@
 #include <CGAL/Manifold_splines/Evaluation_stencils.h>
 #include <CGAL/Manifold_splines/IO/Manifold_spline_file.h>
 #include <CGAL/Manifold_splines/Manifold_spline_pipeline.h>
+#include <CGAL/Manifold_splines/Spline_fitting.h>
 #include <CGAL/Manifold_splines/Tessellation.h>
 #include <CGAL/Manifold_splines/Holomorphic_one_form.h>
 #include <CGAL/Manifold_splines/Mesh_validation.h>
@@ -418,6 +421,217 @@ TEST(Generated, BadArguments)
     EXPECT_THROW(s.evaluate(f, {0.2, 0.3, 0.5}, other), MS::Invalid_input);
   }
   EXPECT_THROW(s.set_control_points({}), MS::Invalid_input);
+}
+
+namespace {
+
+// ---------------------------------------------------------------- minimal stand-in spline
+// Only what the ManifoldSpline concept lists: the piecewise-linear spline (degree 1, one control point
+// per vertex, the hat functions) over the domain triangles of an affine atlas.
+template <class TM, class AtlasT, int D>
+class Stand_in_spline
+{
+public:
+  typedef TM Mesh;
+  typedef typename boost::graph_traits<TM>::face_descriptor face_descriptor;
+  typedef AtlasT Atlas;
+  static constexpr int dimension = D;
+  typedef Eigen::Matrix<double, D, 1> Value;
+  struct Basis_value
+  {
+    std::size_t control_point;
+    double value, dx, dy, dxx, dxy, dyy;
+  };
+  struct Jet
+  {
+    Value value;
+  };
+
+  Stand_in_spline(const TM& tm, const Atlas& atlas) : tm_(tm), atlas_(atlas)
+  {
+    std::map<typename boost::graph_traits<TM>::vertex_descriptor, std::size_t> vid;
+    for(auto v : vertices(tm)) vid.emplace(v, vid.size());
+    for(auto f : faces(tm)) {
+      if(atlas.is_singular(f)) continue;
+      triangle_of_face_[f] = long(faces_.size());
+      faces_.push_back(f);
+      const auto h = halfedge(f, tm);
+      triangles_.push_back({vid[source(h, tm)], vid[source(next(h, tm), tm)], vid[source(prev(h, tm), tm)]});
+    }
+    control_points_.assign(vid.size(), Value::Zero());
+  }
+
+  const Mesh& mesh() const { return tm_; }
+  const Atlas& atlas() const { return atlas_; }
+  int degree() const { return 1; }
+  std::size_t number_of_triangles() const { return faces_.size(); }
+  face_descriptor triangle_face(std::size_t t) const { return faces_[t]; }
+  const std::array<std::size_t, 3>& triangle_vertices(std::size_t t) const { return triangles_[t]; }
+  long domain_triangle(face_descriptor f) const
+  {
+    const auto it = triangle_of_face_.find(f);
+    return it == triangle_of_face_.end() ? -1 : it->second;
+  }
+  const std::vector<std::array<int, 3>>& multi_indices() const
+  {
+    static const std::vector<std::array<int, 3>> betas{{{1, 0, 0}}, {{0, 1, 0}}, {{0, 0, 1}}};
+    return betas;
+  }
+  std::size_t control_point_index(std::size_t t, std::size_t b) const { return triangles_[t][b]; }
+
+  std::size_t number_of_control_points() const { return control_points_.size(); }
+  const std::vector<Value>& control_points() const { return control_points_; }
+  void set_control_points(const std::vector<Value>& c) { control_points_ = c; }
+
+  // b_m(x) = area(x, p_{m+1}, p_{m+2}) / area(p_0, p_1, p_2) in chart c: the gradient is constant
+  void basis_functions(face_descriptor f, const std::array<double, 3>& b, std::size_t c, std::vector<Basis_value>& out,
+                       int /* derivative_order: the second derivatives are zero, the first cost nothing */) const
+  {
+    out.clear();
+    const auto& tri = triangles_[std::size_t(domain_triangle(f))];
+    const auto p = atlas_.chart_points(c, f);
+    const double a2 = (p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[1][1] - p[0][1]) * (p[2][0] - p[0][0]);
+    for(int m = 0; m < 3; ++m) {
+      const auto &q1 = p[(m + 1) % 3], &q2 = p[(m + 2) % 3];
+      out.push_back({tri[std::size_t(m)], b[std::size_t(m)], (q1[1] - q2[1]) / a2, (q2[0] - q1[0]) / a2, 0., 0., 0.});
+    }
+  }
+  Jet evaluate(face_descriptor f, const std::array<double, 3>& b, std::size_t /* c */, int /* derivative_order */) const
+  {
+    Jet j{Value::Zero()};
+    const auto& tri = triangles_[std::size_t(domain_triangle(f))];
+    for(int m = 0; m < 3; ++m) j.value += b[std::size_t(m)] * control_points_[tri[std::size_t(m)]];
+    return j;
+  }
+
+private:
+  const TM& tm_;
+  const Atlas& atlas_;
+  std::vector<face_descriptor> faces_;
+  std::vector<std::array<std::size_t, 3>> triangles_;
+  std::map<face_descriptor, long> triangle_of_face_;
+  std::vector<Value> control_points_;
+};
+
+} // namespace
+
+// The stencils of the stand-in spline reproduce a linear function of the coordinates of one chart
+// (values and gradient), wherever its control points were set from there; its basis is complete.
+TEST(Concept, Stand_in_spline_stencils_reproduce_linear_functions)
+{
+  Flat_torus<Mesh> T(10, 8);
+  auto atlas = MS::make_one_form_atlas(T.tm, T, {});
+  typedef std::decay_t<decltype(*atlas)> Atlas;
+  typedef Stand_in_spline<Mesh, Atlas, 1> S;
+  S s(T.tm, *atlas);
+  EXPECT_EQ(s.number_of_control_points(), num_vertices(T.tm));
+  // L(x, y) = 0.75 x - 0.5 y + 2 on the vertices of chart 0, far-off values elsewhere
+  const std::size_t c = 0;
+  auto L = [](const std::array<double, 2>& x) { return 0.75 * x[0] - 0.5 * x[1] + 2; };
+  std::vector<S::Value> cps(s.number_of_control_points(), S::Value(100.0));
+  std::map<boost::graph_traits<Mesh>::vertex_descriptor, std::size_t> vid;
+  for(auto v : vertices(T.tm)) vid.emplace(v, vid.size());
+  for(auto v : atlas->chart_vertices(c)) cps[vid[v]](0) = L(atlas->chart_point(c, v));
+  s.set_control_points(cps);
+  std::vector<std::pair<Mesh::Face_index, std::array<double, 3>>> samples;
+  for(auto f : faces(T.tm))
+    if(atlas->chart_contains(c, f))
+      for(const auto& b : sample_barycentrics(4, 6)) samples.push_back({f, b});
+  ASSERT_GT(samples.size(), 10u);
+  const MS::Evaluation_stencils st(s, samples, true);
+  EXPECT_EQ(st.number_of_control_points(), Eigen::Index(s.number_of_control_points()));
+  Eigen::MatrixXd C(cps.size(), 1);
+  for(std::size_t i = 0; i < cps.size(); ++i) C(Eigen::Index(i), 0) = cps[i](0);
+  const Eigen::MatrixXd V = st.apply(C), Dx = st.dx() * C, Dy = st.dy() * C;
+  double worst = 0;
+  for(std::size_t i = 0; i < samples.size(); ++i) {
+    const Eigen::Index k = Eigen::Index(i);
+    const double l = L(atlas->chart_point(c, samples[i].first, samples[i].second));
+    worst = std::max({worst, std::abs(V(k, 0) - l), std::abs(Dx(k, 0) - 0.75), std::abs(Dy(k, 0) + 0.5),
+                      std::abs(s.evaluate(samples[i].first, samples[i].second, c, 0).value(0) - l)});
+  }
+  measure("stand-in spline: stencils vs a linear function of chart 0", worst);
+  EXPECT_LE(worst, 1e-12);
+  const std::vector<char> complete = MS::complete_basis_triangles(s);
+  EXPECT_EQ(std::count(complete.begin(), complete.end(), 1), std::ptrdiff_t(s.number_of_triangles()));
+}
+
+// Fitting and tessellation through the stand-in spline: the least-squares fit to points of the mesh
+// recovers the vertices as control points (a piecewise-linear spline has no bending energy), the
+// tessellation evaluates the spline at its lattice points, and the control net is the mesh.
+TEST(Concept, Stand_in_spline_fit_tessellation_and_control_net)
+{
+  Flat_torus<Mesh> T(8, 6);
+  auto atlas = MS::make_one_form_atlas(T.tm, T, {});
+  typedef std::decay_t<decltype(*atlas)> Atlas;
+  typedef Stand_in_spline<Mesh, Atlas, 3> S;
+  S s(T.tm, *atlas);
+  std::vector<Eigen::Vector3d> X;
+  for(auto v : vertices(T.tm)) {
+    const auto& p = T.tm.point(v);
+    X.emplace_back(p.x(), p.y(), p.z());
+  }
+  auto on_mesh = [&](std::size_t t, const std::array<double, 3>& b) {
+    Eigen::Vector3d q = Eigen::Vector3d::Zero();
+    for(int m = 0; m < 3; ++m) q += b[std::size_t(m)] * X[s.triangle_vertices(t)[std::size_t(m)]];
+    return q;
+  };
+  std::vector<MS::Surface_parameter<Mesh::Face_index>> samples;
+  std::vector<Eigen::Vector3d> data;
+  // inside the faces (a sample on an edge could be moved across it by a round-off step)
+  const std::array<double, 3> inside[] = {{{1.0 / 3, 1.0 / 3, 1.0 / 3}}, {{0.6, 0.3, 0.1}}, {{0.15, 0.7, 0.15}}, {{0.2, 0.1, 0.7}}};
+  for(std::size_t t = 0; t < s.number_of_triangles(); ++t)
+    for(const auto& b : inside) {
+      samples.push_back({s.triangle_face(t), b});
+      data.push_back(on_mesh(t, b));
+    }
+  Eigen::MatrixXd P(Eigen::Index(data.size()), 3);
+  for(std::size_t i = 0; i < data.size(); ++i) P.row(Eigen::Index(i)) = data[i].transpose();
+  const std::vector<char> complete = MS::complete_basis_triangles(s);
+  const Eigen::SparseMatrix<double> K = MS::thin_plate_matrix(s, complete);
+  EXPECT_EQ(K.rows(), Eigen::Index(s.number_of_control_points()));
+  EXPECT_EQ(K.norm(), 0.);
+  MS::Least_squares_options o;
+  o.fairness = 1e-3;
+  const auto before = samples;
+  const MS::Least_squares_report r = MS::fit_spline_least_squares(s, samples, P, K, complete, o);
+  double cp_error = 0, moved = 0;
+  for(std::size_t i = 0; i < X.size(); ++i) cp_error = std::max(cp_error, (s.control_points()[i] - X[i]).norm());
+  for(std::size_t i = 0; i < samples.size(); ++i) {
+    EXPECT_EQ(samples[i].first, before[i].first);
+    for(int m = 0; m < 3; ++m) moved = std::max(moved, std::abs(samples[i].second[m] - before[i].second[m]));
+  }
+  measure("stand-in spline: fitted control points vs vertices", cp_error);
+  EXPECT_LE(r.rms_error, 1e-9);
+  EXPECT_LE(cp_error, 1e-8);
+  EXPECT_LE(moved, 1e-8);
+  EXPECT_GE(r.parameter_corrections, 1);
+
+  // tessellation: vertex k is the spline at lattice sample k, shared along edges (a closed torus)
+  const int d = 3;
+  Mesh out;
+  MS::tessellate(s, d, out);
+  const MS::Tessellation_samples ts = MS::manifold_tessellation_samples(s, d);
+  ASSERT_EQ(num_vertices(out), ts.samples.size());
+  EXPECT_EQ(num_vertices(out), num_vertices(T.tm) + std::size_t(d - 1) * num_edges(T.tm) + num_faces(T.tm));
+  EXPECT_EQ(num_faces(out), num_faces(T.tm) * std::size_t(d * d));
+  EXPECT_TRUE(CGAL::is_closed(out));
+  double tess_error = 0;
+  for(auto v : vertices(out)) {
+    const auto& q = out.point(v);
+    const auto& sample = ts.samples[std::size_t(v)];
+    tess_error = std::max(tess_error, (Eigen::Vector3d(q.x(), q.y(), q.z()) - on_mesh(sample.first, sample.second)).norm());
+  }
+  EXPECT_LE(tess_error, 1e-8);
+
+  // control net: one point per control point, one triangle per domain triangle, the mesh's own
+  const MS::IO::Attributed_mesh net = MS::control_net(s);
+  ASSERT_EQ(net.points.size(), s.number_of_control_points());
+  ASSERT_EQ(net.faces.size(), s.number_of_triangles());
+  for(std::size_t t = 0; t < s.number_of_triangles(); ++t)
+    for(int m = 0; m < 3; ++m) EXPECT_EQ(std::size_t(net.faces[t][std::size_t(m)]), s.triangle_vertices(t)[std::size_t(m)]);
+  for(std::size_t i = 0; i < X.size(); ++i)
+    for(int k = 0; k < 3; ++k) EXPECT_EQ(net.points[i][std::size_t(k)], s.control_points()[i](k));
 }
 
 // Real meshes: holomorphic form, zeros, atlas, cubic spline; chart independence and, away from the

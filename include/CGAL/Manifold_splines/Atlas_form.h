@@ -23,6 +23,8 @@ namespace Manifold_splines {
 
 /// \ingroup PkgManifoldSplinesRef
 /// A closed complex 1-form for the affine atlas of a mesh, with the singular clusters to remove.
+///
+/// \cgalModels `OneForm`
 template <class TriangleMesh>
 struct Atlas_form
 {

@@ -95,6 +95,8 @@ inline typename Vec::Scalar face_wedge(const Indexed_mesh& m, const Vec& w, cons
 ///
 /// \tparam TriangleMesh a model of `FaceListGraph`
 /// \tparam Scalar `double` or `std::complex<double>`
+///
+/// \cgalModels `OneForm` (with `Scalar` = `std::complex<double>`)
 template <class TriangleMesh, class Scalar = double>
 class Discrete_one_form
 {

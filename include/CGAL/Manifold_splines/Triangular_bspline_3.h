@@ -65,6 +65,8 @@ namespace internal {
 /// \tparam TriangleMesh a model of `FaceListGraph`
 /// \tparam AffineAtlas an instance of `CGAL::Affine_atlas` over `TriangleMesh`
 /// \tparam Dimension the dimension of the values (3 for surfaces)
+///
+/// \cgalModels `ManifoldSpline`
 template <class TriangleMesh, class AffineAtlas, int Dimension = 3>
 class Triangular_bspline_3
 {

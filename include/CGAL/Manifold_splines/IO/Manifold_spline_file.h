@@ -72,6 +72,8 @@ struct Manifold_spline_bundle
   typedef CGAL::Triangular_bspline_3<Mesh, Atlas, Dimension> Spline;
 
   /// the 1-form as a callable `halfedge -> complex`
+  ///
+  /// \cgalModels `OneForm`
   struct Form
   {
     const Manifold_spline_bundle* b; ///< the bundle whose `omega` is read
