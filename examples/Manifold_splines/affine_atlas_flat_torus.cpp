@@ -5,10 +5,14 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Surface_mesh.h>
 
+#include "generated_torus.h"
+
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <complex>
+#include <cstdlib>
 #include <iostream>
-#include <vector>
 
 typedef CGAL::Exact_predicates_inexact_constructions_kernel K;
 typedef CGAL::Surface_mesh<K::Point_3> Mesh;
@@ -18,23 +22,9 @@ namespace MS = CGAL::Manifold_splines;
 int main()
 {
   const int n = 16, m = 12; // grid of n x m vertices, embedded as a torus of revolution
-  Mesh tm;
-  std::vector<Vertex> v(n * m);
-  for(int i = 0; i < n; ++i)
-    for(int j = 0; j < m; ++j)
-    {
-      const double u = 2 * M_PI * i / n, w = 2 * M_PI * j / m;
-      v[i * m + j] = tm.add_vertex(K::Point_3((2 + std::cos(w)) * std::cos(u), (2 + std::cos(w)) * std::sin(u), std::sin(w)));
-    }
-  auto id = [&](int i, int j) { return v[((i + n) % n) * m + (j + m) % m]; };
-  for(int i = 0; i < n; ++i)
-    for(int j = 0; j < m; ++j)
-    {
-      tm.add_face(id(i, j), id(i + 1, j), id(i + 1, j + 1));
-      tm.add_face(id(i, j), id(i + 1, j + 1), id(i, j + 1));
-    }
+  const Mesh tm = generated_torus(n, m); // vertex i * m + j at grid point (i, j)
 
-  // ω = dz with z(i,j) = i/n + i·j/m: the difference of the grid coordinates, wrapped around the torus
+  // ω = dz with z(i,j) = i/n + I j/m (I the imaginary unit): the difference of the grid coordinates, wrapped around the torus
   auto grid = [&](Vertex x) { return std::array<int, 2>{int(x.idx()) / m, int(x.idx()) % m}; };
   auto wrap = [](int d, int p) { return d > p / 2 ? d - p : (d < -p / 2 ? d + p : d); };
   auto omega = [&](Mesh::Halfedge_index h) {
@@ -66,5 +56,5 @@ int main()
     std::cout << "  chart " << c << ": translation (" << t.t[0] << ", " << t.t[1] << ")\n";
   }
   std::cout << "largest disagreement between mapped and direct coordinates: " << worst << "\n";
-  return worst < 1e-12 ? 0 : 1;
+  return worst < 1e-12 ? EXIT_SUCCESS : EXIT_FAILURE;
 }

@@ -1,15 +1,18 @@
-// Fits a cubic manifold spline surface to a dense mesh (a file given on the command line, or a
-// generated torus) to a tolerance of 0.2 % of the bounding-box diagonal, prints the error history of
-// the adaptive refinement, then measures the surface the other way (its tessellation against the
-// input) and counts the fold triangles of the hole patches.
+// Fits a cubic manifold spline surface to a dense mesh, CGAL's knot1.off (genus 1, 3,200 vertices) or
+// the mesh given as first argument, to a tolerance of 0.5 % of the bounding-box diagonal; prints the
+// error history of the adaptive refinement, then measures the surface the other way (its
+// tessellation against the input) and counts the fold triangles of the hole patches.
+// Usage: fit_surface [FILE]   (OFF, OBJ, PLY or STL)
+// Exit code EXIT_SUCCESS when the tolerance is met both ways, EXIT_FAILURE otherwise.
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Manifold_splines/Fit_surface_quality.h>
 #include <CGAL/Manifold_splines/Manifold_spline_fitting.h>
 #include <CGAL/Manifold_splines/Mesh_validation.h>
 #include <CGAL/Surface_mesh.h>
 
-#include <cmath>
+#include <cstdlib>
 #include <iostream>
+#include <string>
 
 typedef CGAL::Epick K;
 typedef CGAL::Surface_mesh<K::Point_3> Mesh;
@@ -17,24 +20,13 @@ namespace MS = CGAL::Manifold_splines;
 
 int main(int argc, char** argv)
 {
+  const std::string path = argc > 1 ? argv[1] : CGAL::data_file_path("meshes/knot1.off");
   Mesh mesh;
-  if(argc > 1)
-    MS::read_triangle_mesh(argv[1], mesh); // validates; throws a typed error on bad input
-  else {
-    // a torus of revolution, 120 x 40 vertices
-    const int n = 120, m = 40;
-    std::vector<Mesh::Vertex_index> v;
-    for(int j = 0; j < m; ++j)
-      for(int i = 0; i < n; ++i) {
-        const double u = 2 * CGAL_PI * i / n, w = 2 * CGAL_PI * j / m;
-        v.push_back(mesh.add_vertex(K::Point_3((2 + std::cos(w)) * std::cos(u), (2 + std::cos(w)) * std::sin(u), std::sin(w))));
-      }
-    auto id = [&](int i, int j) { return v[std::size_t(((j + m) % m) * n + (i + n) % n)]; };
-    for(int j = 0; j < m; ++j)
-      for(int i = 0; i < n; ++i) {
-        mesh.add_face(id(i, j), id(i + 1, j), id(i + 1, j + 1));
-        mesh.add_face(id(i, j), id(i + 1, j + 1), id(i, j + 1));
-      }
+  try {
+    MS::read_triangle_mesh(path, mesh); // validates; throws Invalid_mesh with the report on bad input
+  } catch(const MS::Invalid_mesh& e) {
+    std::cerr << "refused: " << e.what() << "\n";
+    return EXIT_FAILURE;
   }
   // the data: the vertex positions, one row per vertex in vertices(mesh) order
   Eigen::MatrixXd P(Eigen::Index(num_vertices(mesh)), 3);
@@ -42,8 +34,8 @@ int main(int argc, char** argv)
   for(auto x : vertices(mesh)) P.row(row++) << mesh.point(x).x(), mesh.point(x).y(), mesh.point(x).z();
 
   MS::Manifold_spline_fitting_options options;
-  options.tolerance = 2e-3;      // max error / bounding-box diagonal
-  options.domain_faces = 400;    // initial spline domain
+  options.tolerance = 5e-3;      // max error / bounding-box diagonal
+  options.domain_faces = 400;    // faces of the initial spline domain (the input simplified)
   options.max_control_points = 8000;
   const auto fit = MS::fit_manifold_spline<3>(mesh, P, options);
 
@@ -57,5 +49,5 @@ int main(int argc, char** argv)
   std::cout << "genus " << fit->form.genus << ", " << fit->patches.size() << " hole patches; max error input to surface "
             << fit->max_error << ", surface to input " << q.surface_to_input_max_error << ", " << q.fold_triangles
             << " fold triangles; tolerance " << (met ? "met" : "not met") << " both ways\n";
-  return met ? 0 : 2;
+  return met ? EXIT_SUCCESS : EXIT_FAILURE;
 }

@@ -1,47 +1,30 @@
 // Holomorphic 1-form of a closed triangle mesh of genus g >= 1: the genus, the period matrix, and the
 // zeros of the chosen form (2g - 2 counted with multiplicity).
-// Usage: holomorphic_one_form [FILE]   (OFF, OBJ, PLY or STL; default: a generated torus)
-// Exit code 0 on success, 1 when the input is refused or has no holomorphic form (e.g. genus 0),
-// 2 when a numerical self-check fails.
+// Usage: holomorphic_one_form [FILE]   (OFF, OBJ, PLY or STL; default: a generated 40 x 20 torus of
+// radii R = 2 and r = 1, whose smooth counterpart has the period matrix i sqrt(R^2 - r^2) / r = 1.732i)
+// Exit code EXIT_SUCCESS on success, EXIT_FAILURE when the input is refused or has no holomorphic
+// form (e.g. genus 0), 2 when a numerical self-check fails.
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/Manifold_splines/Holomorphic_one_form.h>
 #include <CGAL/Manifold_splines/Mesh_validation.h>
 
+#include "generated_torus.h"
+
 #include <cmath>
+#include <cstdlib>
 #include <iostream>
-#include <vector>
 
 typedef CGAL::Exact_predicates_inexact_constructions_kernel K;
 typedef CGAL::Surface_mesh<K::Point_3> Mesh;
-typedef Mesh::Vertex_index Vertex;
 namespace MS = CGAL::Manifold_splines;
-
-// A torus of revolution (radii 2 and 1) triangulated on an n x m grid.
-Mesh make_torus(int n, int m)
-{
-  Mesh tm;
-  std::vector<Vertex> v(n * m);
-  for(int i = 0; i < n; ++i)
-    for(int j = 0; j < m; ++j) {
-      const double u = 2 * M_PI * i / n, w = 2 * M_PI * j / m;
-      v[i * m + j] = tm.add_vertex(K::Point_3((2 + std::cos(w)) * std::cos(u), (2 + std::cos(w)) * std::sin(u), std::sin(w)));
-    }
-  auto id = [&](int i, int j) { return v[((i + n) % n) * m + (j + m) % m]; };
-  for(int i = 0; i < n; ++i)
-    for(int j = 0; j < m; ++j) {
-      tm.add_face(id(i, j), id(i + 1, j), id(i + 1, j + 1));
-      tm.add_face(id(i, j), id(i + 1, j + 1), id(i, j + 1));
-    }
-  return tm;
-}
 
 int main(int argc, char** argv)
 {
   Mesh tm;
   try {
     if(argc > 1) MS::read_triangle_mesh(argv[1], tm); // validates; throws Invalid_mesh with the report
-    else tm = make_torus(40, 20);
+    else tm = generated_torus(40, 20); // radii 2 and 1
 
     // homology, harmonic basis (one factorization), conjugates, period matrix, the form of minimal
     // distortion and its zeros; the zero checks throw Numerical_failure when they fail
@@ -65,13 +48,13 @@ int main(int argc, char** argv)
       std::cout << "  multiplicity " << z.multiplicity << " at (" << z.position[0] << ", " << z.position[1] << ", "
                 << z.position[2] << "), " << z.vertices.size() << " vertices and " << z.faces.size() << " faces\n";
     std::cout << "flipped image faces outside the zeros: " << zeros.flipped_faces_outside_zeros() << "\n";
-    return 0;
+    return EXIT_SUCCESS;
   } catch(const MS::Invalid_mesh& e) {
     std::cerr << "refused: " << e.what() << "\n" << e.report().to_string();
-    return 1;
+    return EXIT_FAILURE;
   } catch(const MS::Invalid_input& e) { // includes No_holomorphic_one_form (genus 0, boundary, ...)
     std::cerr << "no holomorphic 1-form: " << e.what() << "\n";
-    return 1;
+    return EXIT_FAILURE;
   } catch(const MS::Numerical_failure& e) {
     std::cerr << "self-check failed: " << e.what() << "\n";
     return 2;

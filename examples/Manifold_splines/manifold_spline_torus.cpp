@@ -4,11 +4,14 @@
 #include <CGAL/Manifold_splines/Manifold_spline_pipeline.h>
 #include <CGAL/Manifold_splines/One_form_atlas.h>
 #include <CGAL/Manifold_splines/Triangular_bspline_3.h>
-#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <CGAL/Surface_mesh.h>
 
-#include <cmath>
+#include "generated_torus.h"
+
+#include <array>
+#include <cstdlib>
 #include <iostream>
+#include <type_traits>
 
 namespace MS = CGAL::Manifold_splines;
 typedef CGAL::Exact_predicates_inexact_constructions_kernel K;
@@ -16,23 +19,7 @@ typedef CGAL::Surface_mesh<K::Point_3> Mesh;
 
 int main()
 {
-  // a torus of revolution (R = 2, r = 1), 24 x 12 grid
-  std::vector<K::Point_3> points;
-  std::vector<std::vector<std::size_t>> triangles;
-  const int n = 24, m = 12;
-  for(int j = 0; j < m; ++j)
-    for(int i = 0; i < n; ++i) {
-      const double u = 2 * M_PI * i / n, v = 2 * M_PI * j / m;
-      points.emplace_back((2 + std::cos(v)) * std::cos(u), (2 + std::cos(v)) * std::sin(u), std::sin(v));
-    }
-  auto id = [&](int i, int j) { return std::size_t((j % m) * n + i % n); };
-  for(int j = 0; j < m; ++j)
-    for(int i = 0; i < n; ++i) {
-      triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-      triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-    }
-  Mesh tm;
-  CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh(points, triangles, tm);
+  const Mesh tm = generated_torus(24, 12); // a torus of revolution (R = 2, r = 1), 24 x 12 grid
 
   const MS::Atlas_form<Mesh> form = MS::compute_atlas_form(tm); // holomorphic, no zeros on a torus
   const auto atlas = MS::make_one_form_atlas(tm, form, form.clusters);
@@ -51,5 +38,5 @@ int main()
   }
   const double dependence = spline.chart_independence(f, b);
   std::cout << "chart dependence " << dependence << " (relative to the control points)\n";
-  return dependence < 1e-12 && fit.max_error < 0.05 ? 0 : 1;
+  return dependence < 1e-12 && fit.max_error < 0.05 ? EXIT_SUCCESS : EXIT_FAILURE;
 }
