@@ -92,29 +92,48 @@ public:
     return m;
   }
 
-  // (1 − θ) tr(JᵀJ)/χ(det J) + θ (det²J + 1)/χ(det J), area weighted: shape and area terms
+  std::size_t inverted_triangles(const Eigen::VectorXd& z) const
+  {
+    std::size_t n = 0;
+    for(std::size_t t = 0; t < p_.triangles.size(); ++t) n += jacobian(z, int(t)).determinant() <= 0;
+    return n;
+  }
+
+  // (1 − θ) tr(JᵀJ)/χ(det J) + θ (det²J + 1)/χ(det J), area weighted: shape and area terms. The
+  // inner loop of the untangling, written out on scalars (J = P S⁻¹ with P = [b − a, c − a]).
   double operator()(const Eigen::VectorXd& z, double eps, Eigen::VectorXd* gradient) const
   {
     const double theta = 1. / 128;
     double E = 0;
     if(gradient) gradient->setZero(n_);
     for(std::size_t t = 0; t < p_.triangles.size(); ++t) {
-      const Eigen::Matrix2d J = jacobian(z, int(t));
-      const double D = J.determinant(), c = chi(D, eps), dc = chi_derivative(D, eps);
-      const double trace = J.squaredNorm();
-      const double f = trace / c, g = (D * D + 1.) / c;
-      E += weight_[t] * ((1 - theta) * f + theta * g);
-      if(!gradient) continue;
-      Eigen::Matrix2d cof;
-      cof << J(1, 1), -J(1, 0), -J(0, 1), J(0, 0);
-      const Eigen::Matrix2d dJ = weight_[t] * ((1 - theta) * (2. / c * J - trace / (c * c) * dc * cof) +
-                                               theta * (2. * D / c - (D * D + 1.) / (c * c) * dc) * cof);
-      const Eigen::Matrix2d dP = dJ * inverse_[t].transpose();
       const auto& T = p_.triangles[t];
-      const Eigen::Vector2d g1 = dP.col(0), g2 = dP.col(1), g0 = -g1 - g2;
-      add(*gradient, T[0], g0);
-      add(*gradient, T[1], g1);
-      add(*gradient, T[2], g2);
+      double x[3], y[3];
+      for(int k = 0; k < 3; ++k) {
+        const int i = variable_[T[k]];
+        x[k] = i >= 0 ? z[i] : p_.position[T[k]][0];
+        y[k] = i >= 0 ? z[i + 1] : p_.position[T[k]][1];
+      }
+      const Eigen::Matrix2d& M = inverse_[t];
+      const double p00 = x[1] - x[0], p01 = x[2] - x[0], p10 = y[1] - y[0], p11 = y[2] - y[0];
+      const double j00 = p00 * M(0, 0) + p01 * M(1, 0), j01 = p00 * M(0, 1) + p01 * M(1, 1);
+      const double j10 = p10 * M(0, 0) + p11 * M(1, 0), j11 = p10 * M(0, 1) + p11 * M(1, 1);
+      const double D = j00 * j11 - j01 * j10, c = chi(D, eps);
+      const double trace = j00 * j00 + j01 * j01 + j10 * j10 + j11 * j11;
+      E += weight_[t] * ((1 - theta) * trace / c + theta * (D * D + 1.) / c);
+      if(!gradient) continue;
+      const double dc = chi_derivative(D, eps), w = weight_[t];
+      // dE/dJ = w ((1 − θ)(2J/c − tr dc/c² cof) + θ (2D/c − (D² + 1) dc/c²) cof), cof = ∂D/∂J
+      const double sj = w * (1 - theta) * 2. / c;
+      const double sc = w * ((1 - theta) * (-trace / (c * c) * dc) + theta * (2. * D / c - (D * D + 1.) / (c * c) * dc));
+      const double d00 = sj * j00 + sc * j11, d01 = sj * j01 - sc * j10;
+      const double d10 = sj * j10 - sc * j01, d11 = sj * j11 + sc * j00;
+      // dE/dP = dE/dJ S⁻ᵀ: its columns are the gradients at b and c, and a gets minus their sum
+      const double g1x = d00 * M(0, 0) + d01 * M(0, 1), g1y = d10 * M(0, 0) + d11 * M(0, 1);
+      const double g2x = d00 * M(1, 0) + d01 * M(1, 1), g2y = d10 * M(1, 0) + d11 * M(1, 1);
+      add(*gradient, T[0], Eigen::Vector2d(-g1x - g2x, -g1y - g2y));
+      add(*gradient, T[1], Eigen::Vector2d(g1x, g1y));
+      add(*gradient, T[2], Eigen::Vector2d(g2x, g2y));
     }
     return E;
   }
@@ -181,8 +200,13 @@ inline double minimize(const Energy& E, Eigen::VectorXd& z, double eps, int max_
 
 /// Untangles `p` in place; true when every triangle has a positive Jacobian determinant at the end
 /// (the caller confirms with exact orientation predicates). The regularization ε follows the paper's
-/// schedule, driven by the smallest determinant.
-inline bool untangle_triangulation_2(Untangling_problem& p, int max_rounds = 60, int iterations_per_round = 200)
+/// schedule, driven by the smallest determinant. With `stall_rounds` > 0 it gives up when that many
+/// rounds in a row leave as many inverted triangles as before (a problem whose fixed outline admits
+/// no untangling stalls instead of converging; the caller then tries a larger one), and with
+/// `enough_inverted` > 0 it stops as soon as at most that many triangles are inverted (the last few
+/// folds are cheaper to remove in a small problem around them).
+inline bool untangle_triangulation_2(Untangling_problem& p, int max_rounds = 60, int iterations_per_round = 200,
+                                     int stall_rounds = 0, std::size_t enough_inverted = 0)
 {
   untangling_detail::Energy E(p);
   if(E.size() == 0) return false;
@@ -191,10 +215,17 @@ inline bool untangle_triangulation_2(Untangling_problem& p, int max_rounds = 60,
   double eps = std::sqrt(1e-8 + 0.04 * (std::min)(D, 0.) * (std::min)(D, 0.));
   double e_old = E(z, eps, nullptr);
   bool done = false;
+  std::size_t fewest_inverted = E.inverted_triangles(z);
+  int stalled = 0;
   for(int r = 0; r < max_rounds && !done; ++r) {
     const double e = untangling_detail::minimize(E, z, eps, iterations_per_round);
     D = E.min_determinant(z);
     if(D > 0 && r > 0) done = true;
+    const std::size_t inverted = E.inverted_triangles(z);
+    stalled = inverted < fewest_inverted ? 0 : stalled + 1;
+    fewest_inverted = (std::min)(fewest_inverted, inverted);
+    if(stall_rounds > 0 && stalled >= stall_rounds) break;
+    if(!done && inverted <= enough_inverted) break;
     const double sigma = (std::max)(1. - e / e_old, 0.1);
     const double mu = (1. - sigma) * untangling_detail::chi(D, eps);
     eps = D < mu ? 2. * std::sqrt(mu * (mu - D)) : 1e-9;

@@ -23,10 +23,12 @@
 #include <Eigen/Geometry>
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
+#include <Eigen/SparseLU>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <map>
 #include <numeric>
 #include <queue>
 #include <string>
@@ -79,9 +81,6 @@ public:
     for(int v = 0; v < m.nv; ++v)
       for(int d = 0; d < 3; ++d) pos_[v][d] = x[d][root(v, d)];
     untangle_folded_charts();
-    untangle_vertices(50);
-    for(int c = 0; c < G_.number_of_charts(); ++c)
-      if(chart_is_folded(c)) untangle_chart_by_barrier(c);
   }
 
   /// position of vertex `v` on the polycube (lattice units; exact integers on chart planes)
@@ -396,16 +395,19 @@ private:
     }
   }
 
-  // Charts with a face of non-positive orientation are re-embedded with uniform (Tutte) weights, the
-  // outline kept: bijective when the chart is a convex polygon, and in practice far more robust than
-  // the shape-preserving solve near reflex corners.
+  // Charts with a face of non-positive orientation are re-embedded with Floater's mean value
+  // weights, the outline kept: bijective when the chart is a convex polygon, and in practice far more
+  // robust than the shape-preserving solve near reflex corners; what still folds is untangled.
   void untangle_folded_charts()
   {
-    for(int c = 0; c < G_.number_of_charts(); ++c) {
-      if(!chart_is_folded(c)) continue;
-      ++untangled_;
-      tutte_chart(c);
-    }
+    std::vector<int> folded;
+    for(int c = 0; c < G_.number_of_charts(); ++c)
+      if(chart_is_folded(c)) folded.push_back(c);
+    untangled_ = int(folded.size());
+    for(int c : folded) tutte_chart(c);
+    untangle_vertices(50);
+    for(int c : folded)
+      if(chart_is_folded(c)) untangle_chart_by_barrier(c);
   }
 
   // Vertices inside a chart that still fold a triangle move into the kernel of their link (the
@@ -473,25 +475,89 @@ private:
   }
 
   // The chart's inner vertices minimize a barrier energy that keeps each triangle close to its input
-  // shape (scaled to the chart's area) and goes to infinity as a triangle degenerates; it does not
-  // need the convex outline Tutte's theorem does, so it unfolds charts with reflex corners.
+  // shape (scaled to the area it covers) and goes to infinity as a triangle degenerates; it does not
+  // need the convex outline Tutte's theorem does, so it unfolds charts with reflex corners. Folds are
+  // local (next to reflex corners and thin parts), so windows of growing width around them are
+  // untangled first, the rest of the chart held fixed: the cost of a round is that of the window,
+  // not of the chart. The whole chart is the last window.
+  // The whole chart's run is first given up when it stalls too (typically on a last few folds,
+  // which the windows of the second pass then remove).
   void untangle_chart_by_barrier(int c)
+  {
+    for(int pass = 0; pass < 2; ++pass) {
+      for(int rings : {4, 12, 36}) {
+        std::vector<int> window = folded_window(c, rings);
+        if(window.empty()) return;
+        if(window.size() * 2 > G_.chart_faces(c).size()) break;
+        untangle_window(c, window, true, 0);
+      }
+      if(chart_is_folded(c)) untangle_window(c, G_.chart_faces(c), pass == 0, pass == 0 ? 10 : 0);
+    }
+  }
+
+  // the faces of chart c within `rings` vertex rings of its folded faces
+  std::vector<int> folded_window(int c, int rings) const
+  {
+    std::vector<int> window;
+    std::vector<char> in(m_.nf, 0), seen(m_.nv, 0);
+    for(int f : G_.chart_faces(c))
+      if(face_orientation(f) <= 0) { in[f] = 1; window.push_back(f); }
+    std::size_t begin = 0;
+    for(int r = 0; r < rings && begin < window.size(); ++r) {
+      const std::size_t end = window.size();
+      for(std::size_t i = begin; i < end; ++i)
+        for(int k = 0; k < 3; ++k) {
+          const int v = m_.face_vertex(window[i], k);
+          if(seen[v]) continue;
+          seen[v] = 1;
+          const int h0 = m_.vertex_out[v];
+          int h = h0;
+          do {
+            const int f = m_.face(h);
+            if(!in[f] && G_.chart_of_face(f) == c) { in[f] = 1; window.push_back(f); }
+            h = m_.rotate_cw(h);
+          } while(h != h0);
+        }
+      begin = end;
+    }
+    return window;
+  }
+
+  // every face around vertex v is in the window (`in` marks the window's faces)
+  bool inside_window(int v, const std::vector<char>& in) const
+  {
+    const int h0 = m_.vertex_out[v];
+    int h = h0;
+    do {
+      if(!in[m_.face(h)]) return false;
+      h = m_.rotate_cw(h);
+    } while(h != h0);
+    return true;
+  }
+
+  // the barrier untangling of the faces `window` of chart c, vertices on the window's outline fixed;
+  // given up when it stalls if `may_stall`, stopped once at most `enough_inverted` are left if > 0
+  void untangle_window(int c, const std::vector<int>& window, bool may_stall, std::size_t enough_inverted)
   {
     const int l = G_.chart_label(c);
     Untangling_problem p;
-    std::vector<int> local(m_.nv, -1), global;
+    std::vector<char> in(m_.nf, 0);
+    for(int f : window) in[f] = 1;
+    std::map<int, int> local;
+    std::vector<int> global;
     double input_area = 0, chart_area = 0;
-    for(int f : G_.chart_faces(c)) {
+    for(int f : window) {
       std::array<int, 3> t;
       for(int k = 0; k < 3; ++k) {
         const int v = m_.face_vertex(f, k);
-        if(local[v] < 0) {
-          local[v] = int(global.size());
+        auto it = local.find(v);
+        if(it == local.end()) {
+          it = local.emplace(v, int(global.size())).first;
           global.push_back(v);
           p.position.push_back(polycube_chart_coordinates(l, pos_[v]));
-          p.fixed.push_back(inside_chart(v, c) ? 0 : 1);
+          p.fixed.push_back(inside_window(v, in) ? 0 : 1);
         }
-        t[k] = local[v];
+        t[k] = it->second;
       }
       p.triangles.push_back(t);
       p.reference.push_back(flattened_input_triangle(f));
@@ -504,9 +570,9 @@ private:
     const double s = std::sqrt(chart_area / input_area);
     for(auto& r : p.reference)
       for(auto& q : r) { q[0] *= s; q[1] *= s; }
-    // the barrier method needs more rounds on large charts (60 rounds leave ~8% of a 20k-triangle
+    // the barrier method needs more rounds on large problems (60 rounds leave ~8% of a 20k-triangle
     // chart folded where 400 unfold all but a few)
-    untangle_triangulation_2(p, (std::max)(60, int(p.triangles.size()) / 50));
+    untangle_triangulation_2(p, (std::max)(60, int(p.triangles.size()) / 50), 200, may_stall ? 8 : 0, enough_inverted);
     const int a = polycube_label_axis(l), b = (a + 1) % 3, cc = (a + 2) % 3;
     for(std::size_t i = 0; i < global.size(); ++i) {
       if(p.fixed[i]) continue;
@@ -529,6 +595,27 @@ private:
     return {{{0., 0.}, {lu, 0.}, {x, y}}};
   }
 
+  // tan(θ/2) of the angle θ at v between the input edges v -> u and v -> w
+  double half_angle_tangent(int v, int u, int w) const
+  {
+    const auto &P = m_.point[v], &U = m_.point[u], &W = m_.point[w];
+    const Eigen::Vector3d e(U[0] - P[0], U[1] - P[1], U[2] - P[2]), g(W[0] - P[0], W[1] - P[1], W[2] - P[2]);
+    const double d = e.norm() * g.norm() + e.dot(g);
+    return d > 0 ? e.cross(g).norm() / d : 1e6;
+  }
+
+  // Floater's mean value weight of the input edge v -> u (target of h): positive, so the embedding
+  // of a chart with a convex outline is bijective, and closer to the input's shape than uniform weights
+  double mean_value_weight(int h) const
+  {
+    const int v = m_.source(h), u = m_.target(h);
+    const int w1 = m_.target(m_.next(h)), w2 = m_.target(m_.next(Indexed_mesh::opposite(h)));
+    const auto &P = m_.point[v], &U = m_.point[u];
+    const double len = std::sqrt((U[0] - P[0]) * (U[0] - P[0]) + (U[1] - P[1]) * (U[1] - P[1]) + (U[2] - P[2]) * (U[2] - P[2]));
+    const double w = (half_angle_tangent(v, u, w1) + half_angle_tangent(v, u, w2)) / (len > 0 ? len : 1e-300);
+    return std::isfinite(w) && w > 0 ? w : 1.;
+  }
+
   void tutte_chart(int c)
   {
     const int l = G_.chart_label(c), a = polycube_label_axis(l);
@@ -547,21 +634,23 @@ private:
     Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n, 3);
     for(int i = 0; i < n; ++i) {
       const int v = interior[i];
-      int h = m_.vertex_out[v], deg = 0;
+      int h = m_.vertex_out[v];
       const int h0 = h;
+      double total = 0;
       do {
         const int u = m_.target(h);
-        ++deg;
-        if(local[u] >= 0) T.emplace_back(i, local[u], -1.);
-        else for(int d = 0; d < 3; ++d) rhs(i, d) += pos_[u][d];
+        const double w = mean_value_weight(h);
+        total += w;
+        if(local[u] >= 0) T.emplace_back(i, local[u], -w);
+        else for(int d = 0; d < 3; ++d) rhs(i, d) += w * pos_[u][d];
         h = m_.rotate_cw(h);
       } while(h != h0);
-      T.emplace_back(i, i, double(deg));
+      T.emplace_back(i, i, total);
     }
     Eigen::SparseMatrix<double> A(n, n);
     A.setFromTriplets(T.begin(), T.end());
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(A);
-    if(solver.info() != Eigen::Success) throw Numerical_failure("polycube deformation: Tutte system failed");
+    Eigen::SparseLU<Eigen::SparseMatrix<double>> solver(A);
+    if(solver.info() != Eigen::Success) throw Numerical_failure("polycube deformation: mean value system failed");
     const Eigen::MatrixXd X = solver.solve(rhs);
     for(int i = 0; i < n; ++i)
       for(int d = 0; d < 3; ++d)
