@@ -196,12 +196,18 @@ struct Labeling_energy
 };
 
 // The s–t graph of one expansion move, built as a list of arc pairs and handed to Boost's
-// Boykov–Kolmogorov max-flow as a compressed sparse row graph: one allocation per array instead of
-// one per arc, with each vertex's arcs in the order they were added (the order the max-flow visits).
+// Boykov–Kolmogorov max-flow as a compressed sparse row graph: each vertex's arcs in the order they
+// were added (the order the max-flow visits). The arrays are kept from one move to the next, so that
+// the sweeps do not pay for fresh memory at every move.
 class Expansion_cut_graph
 {
 public:
-  explicit Expansion_cut_graph(int vertices) : n_(vertices) {}
+  /// no arcs, `vertices` vertices
+  void clear(int vertices)
+  {
+    n_ = vertices;
+    from_.clear(); to_.clear(); pair_.clear(); cap_.clear();
+  }
 
   /// arcs a -> b of capacity c_ab and b -> a of capacity c_ba, each the other's reverse
   void add(int a, int b, double c_ab, double c_ba)
@@ -212,68 +218,84 @@ public:
   }
 
   /// the minimum cut between s and t: true for the vertices on the source side
-  std::vector<char> source_side(int s, int t) const
+  const std::vector<char>& source_side(int s, int t)
   {
     using Graph = boost::compressed_sparse_row_graph<boost::directedS>;
     using Edge = boost::graph_traits<Graph>::edge_descriptor;
-    const std::size_t m = from_.size();
+    const std::size_t m = from_.size(), n = static_cast<std::size_t>(n_);
     // stable counting sort of the arcs by source: position of arc i in the graph
-    std::vector<std::size_t> start(static_cast<std::size_t>(n_) + 1, 0), position(m);
-    for(int a : from_) ++start[std::size_t(a) + 1];
-    for(int v = 0; v < n_; ++v) start[std::size_t(v) + 1] += start[std::size_t(v)];
-    std::vector<std::pair<int, int>> sorted(m);
-    {
-      std::vector<std::size_t> next(start.begin(), start.end() - 1);
-      for(std::size_t i = 0; i < m; ++i) {
-        position[i] = next[std::size_t(from_[i])]++;
-        sorted[position[i]] = {from_[i], to_[i]};
-      }
+    start_.assign(n + 1, 0);
+    position_.resize(m);
+    sorted_.resize(m);
+    for(int a : from_) ++start_[std::size_t(a) + 1];
+    for(std::size_t v = 0; v < n; ++v) start_[v + 1] += start_[v];
+    for(std::size_t i = 0; i < m; ++i) {
+      position_[i] = start_[std::size_t(from_[i])]++;
+      sorted_[position_[i]] = {from_[i], to_[i]};
     }
-    const Graph g(boost::edges_are_sorted, sorted.begin(), sorted.end(), std::size_t(n_));
-    std::vector<double> capacity(m), residual(m);
+    const Graph g(boost::edges_are_sorted, sorted_.begin(), sorted_.end(), n);
+    capacity_.resize(m);
+    residual_.resize(m);
     std::vector<Edge> reverse(m);
     for(std::size_t i = 0; i < m; ++i) {
-      capacity[position[i]] = cap_[i];
+      capacity_[position_[i]] = cap_[i];
       const std::size_t j = std::size_t(pair_[i]);
-      reverse[position[i]] = Edge(std::size_t(from_[j]), position[j]);
+      reverse[position_[i]] = Edge(std::size_t(from_[j]), position_[j]);
     }
-    const std::size_t n = static_cast<std::size_t>(n_);
     std::vector<Edge> predecessor(n);
-    std::vector<boost::default_color_type> color(n);
-    std::vector<long> distance(n);
+    color_.assign(n, boost::white_color);
+    distance_.assign(n, 0);
     const auto edge_id = boost::get(boost::edge_index, g);
     const auto vertex_id = boost::get(boost::vertex_index, g);
-    boost::boykov_kolmogorov_max_flow(g, boost::make_iterator_property_map(capacity.begin(), edge_id),
-                                      boost::make_iterator_property_map(residual.begin(), edge_id),
+    boost::boykov_kolmogorov_max_flow(g, boost::make_iterator_property_map(capacity_.begin(), edge_id),
+                                      boost::make_iterator_property_map(residual_.begin(), edge_id),
                                       boost::make_iterator_property_map(reverse.begin(), edge_id),
                                       boost::make_iterator_property_map(predecessor.begin(), vertex_id),
-                                      boost::make_iterator_property_map(color.begin(), vertex_id),
-                                      boost::make_iterator_property_map(distance.begin(), vertex_id),
+                                      boost::make_iterator_property_map(color_.begin(), vertex_id),
+                                      boost::make_iterator_property_map(distance_.begin(), vertex_id),
                                       vertex_id, std::size_t(s), std::size_t(t));
-    std::vector<char> side(n);
-    for(std::size_t v = 0; v < n; ++v) side[v] = color[v] == boost::black_color;
-    return side;
+    side_.resize(n);
+    for(std::size_t v = 0; v < n; ++v) side_[v] = color_[v] == boost::black_color;
+    return side_;
   }
 
 private:
-  int n_;
+  int n_ = 0;
   std::vector<int> from_, to_, pair_;
-  std::vector<double> cap_;
+  std::vector<double> cap_, capacity_, residual_;
+  std::vector<std::size_t> start_, position_;
+  std::vector<std::pair<int, int>> sorted_;
+  std::vector<boost::default_color_type> color_;
+  std::vector<long> distance_;
+  std::vector<char> side_;
+};
+
+/// what `expansion_move()` allocates, kept between the moves of a sweep
+struct Expansion_workspace
+{
+  Expansion_cut_graph graph;
+  std::vector<int> node;
+  std::vector<double> keep_cost, take_cost;
 };
 
 /// One α-expansion move: every face may keep its label or take `alpha`, whichever lowers the energy
 /// most, found as a minimum s–t cut (Kolmogorov–Zabih construction; source side = keep).
-inline std::vector<int> expansion_move(const Labeling_energy& E, const std::vector<int>& labels, int alpha)
+inline std::vector<int> expansion_move(const Labeling_energy& E, const std::vector<int>& labels, int alpha,
+                                       Expansion_workspace& w)
 {
   const Indexed_mesh& m = *E.mesh;
-  std::vector<int> node(m.nf, -1);
+  std::vector<int>& node = w.node;
+  node.assign(m.nf, -1);
   int nn = 0;
   for(int f = 0; f < m.nf; ++f)
     if(labels[f] != alpha) node[f] = nn++;
   if(nn == 0) return labels;
-  Expansion_cut_graph g(nn + 2);
+  Expansion_cut_graph& g = w.graph;
+  g.clear(nn + 2);
   const int s = nn, t = nn + 1;
-  std::vector<double> keep_cost(nn, 0.), take_cost(nn, 0.);  // cut when kept / when taking alpha
+  std::vector<double>&keep_cost = w.keep_cost, &take_cost = w.take_cost;  // cut when kept / when taking alpha
+  keep_cost.assign(nn, 0.);
+  take_cost.assign(nn, 0.);
   for(int f = 0; f < m.nf; ++f)
     if(node[f] >= 0) {
       keep_cost[node[f]] += E.data[f][labels[f]];
@@ -282,17 +304,17 @@ inline std::vector<int> expansion_move(const Labeling_energy& E, const std::vect
   for(int e = 0; e < m.ne; ++e) {
     const int f = m.face(2 * e), h = m.face(2 * e + 1);
     if(f < 0 || h < 0 || E.edge_weight[e] == 0) continue;
-    const double w = E.edge_weight[e];
+    const double we = E.edge_weight[e];
     const int p = node[f], q = node[h];
     if(p < 0 && q < 0) continue;
     if(p < 0 || q < 0) {  // the other face is alpha already: pays only if this one keeps its label
       const int r = (p < 0) ? q : p, fr = (p < 0) ? h : f;
-      keep_cost[r] += w * Labeling_energy::label_distance(labels[fr], alpha);
+      keep_cost[r] += we * Labeling_energy::label_distance(labels[fr], alpha);
       continue;
     }
-    const double A = w * Labeling_energy::label_distance(labels[f], labels[h]);
-    const double B = w * Labeling_energy::label_distance(labels[f], alpha);
-    const double C = w * Labeling_energy::label_distance(alpha, labels[h]);
+    const double A = we * Labeling_energy::label_distance(labels[f], labels[h]);
+    const double B = we * Labeling_energy::label_distance(labels[f], alpha);
+    const double C = we * Labeling_energy::label_distance(alpha, labels[h]);
     // V(x_p, x_q) = A + (C − A) x_p − C x_q + (B + C − A)(1 − x_p) x_q, x = 1 taking alpha
     if(C - A > 0) take_cost[p] += C - A; else keep_cost[p] += A - C;
     keep_cost[q] += C;  // −C x_q = −C + C (1 − x_q)
@@ -303,11 +325,18 @@ inline std::vector<int> expansion_move(const Labeling_energy& E, const std::vect
     if(take_cost[i] - lo > 0) g.add(s, i, take_cost[i] - lo, 0.);
     if(keep_cost[i] - lo > 0) g.add(i, t, keep_cost[i] - lo, 0.);
   }
-  const std::vector<char> keep = g.source_side(s, t);
+  const std::vector<char>& keep = g.source_side(s, t);
   std::vector<int> out = labels;
   for(int f = 0; f < m.nf; ++f)
     if(node[f] >= 0 && !keep[std::size_t(node[f])]) out[f] = alpha;  // sink side
   return out;
+}
+
+/// `expansion_move()` with its own workspace
+inline std::vector<int> expansion_move(const Labeling_energy& E, const std::vector<int>& labels, int alpha)
+{
+  Expansion_workspace w;
+  return expansion_move(E, labels, alpha, w);
 }
 
 /// α-expansion sweeps from `labels`; a move is kept only when it lowers the energy, so the energy
@@ -316,10 +345,11 @@ inline std::vector<double> alpha_expansion(const Labeling_energy& E, std::vector
 {
   double current = E(labels);
   std::vector<double> history{current};
+  Expansion_workspace workspace;
   for(int sweep = 0; sweep < max_sweeps; ++sweep) {
     bool changed = false;
     for(int alpha = 0; alpha < 6; ++alpha) {
-      std::vector<int> next = expansion_move(E, labels, alpha);
+      std::vector<int> next = expansion_move(E, labels, alpha, workspace);
       const double e = E(next);
       if(e < current - 1e-12 * std::abs(current)) {
         labels.swap(next);
