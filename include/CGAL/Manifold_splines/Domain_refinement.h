@@ -68,31 +68,14 @@ struct Domain_refinement_map
   }
 };
 
-/// \ingroup PkgManifoldSplinesRef
-/// Refines the faces of `domain` flagged in `marked` (by `faces()` position) 1 -> 4 at edge
-/// midpoints, closes the refinement conformingly (a face with two or three split edges is split
-/// 1 -> 4, one with a single split edge 1 -> 2), and transfers the atlas form `form` exactly to
-/// `refined` (see the file comment). Singular clusters keep their vertices; their faces are
-/// replaced by the children. Old vertices keep their indices; new vertices follow.
-/// \throws Invalid_input if `marked` does not have one entry per face or the form does not match
-template <class Point_3>
-Domain_refinement_map refine_domain(const CGAL::Surface_mesh<Point_3>& domain,
-                                    const Atlas_form<CGAL::Surface_mesh<Point_3>>& form, const std::vector<char>& marked,
-                                    CGAL::Surface_mesh<Point_3>& refined, Atlas_form<CGAL::Surface_mesh<Point_3>>& refined_form)
+namespace internal {
+
+// 1. the edges to split: those of the marked faces, closed under "two split edges make a red face"
+template <class Mesh>
+std::vector<char> refinement_split_edges(const Mesh& domain, const std::vector<char>& marked)
 {
-  typedef CGAL::Surface_mesh<Point_3> Mesh;
-  typedef typename Mesh::Vertex_index V;
   typedef typename Mesh::Face_index F;
   typedef typename Mesh::Halfedge_index H;
-  typedef std::complex<double> cplx;
-  if(marked.size() != num_faces(domain))
-    throw Invalid_input("refine_domain: " + std::to_string(marked.size()) + " flags for " +
-                        std::to_string(num_faces(domain)) + " faces");
-  if(form.values.size() != num_halfedges(domain))
-    throw Invalid_input("refine_domain: the form has " + std::to_string(form.values.size()) + " values for " +
-                        std::to_string(num_halfedges(domain)) + " halfedges");
-  if(domain.has_garbage()) throw Invalid_input("refine_domain: the domain has garbage; call collect_garbage()");
-  // 1. split edges, closed under "two split edges make a red face"
   std::vector<char> split(num_edges(domain), 0);
   for(F f : faces(domain))
     if(marked[std::size_t(f)])
@@ -108,21 +91,23 @@ Domain_refinement_map refine_domain(const CGAL::Surface_mesh<Point_3>& domain,
       }
     }
   }
-  // 2. vertices: old ones, then the midpoints
-  refined.clear();
-  refined_form = Atlas_form<Mesh>();
-  for(V v : vertices(domain)) refined.add_vertex(domain.point(v));
-  std::vector<V> mid(num_edges(domain));
-  for(auto e : edges(domain))
-    if(split[std::size_t(e)]) {
-      const Point_3& a = domain.point(source(halfedge(e, domain), domain));
-      const Point_3& b = domain.point(target(halfedge(e, domain), domain));
-      mid[std::size_t(e)] = refined.add_vertex(CGAL::midpoint(a, b));
-    }
-  // 3. faces, with their corners in the old face and the developed coordinates of the corners
-  Domain_refinement_map map;
+  return split;
+}
+
+// 3. the children of every face (red 1 -> 4, green 1 -> 2, or the face itself) in `refined`, with
+// their corners in the old face (`map`) and the developed coordinates of their corners (`dev`)
+template <class Point_3>
+void add_refined_faces(const CGAL::Surface_mesh<Point_3>& domain, const Atlas_form<CGAL::Surface_mesh<Point_3>>& form,
+                       const std::vector<char>& split, const std::vector<typename CGAL::Surface_mesh<Point_3>::Vertex_index>& mid,
+                       CGAL::Surface_mesh<Point_3>& refined, Domain_refinement_map& map,
+                       std::vector<std::array<std::complex<double>, 3>>& dev)
+{
+  typedef CGAL::Surface_mesh<Point_3> Mesh;
+  typedef typename Mesh::Vertex_index V;
+  typedef typename Mesh::Face_index F;
+  typedef typename Mesh::Halfedge_index H;
+  typedef std::complex<double> cplx;
   map.children.resize(num_faces(domain));
-  std::vector<std::array<cplx, 3>> dev; // developed corner coordinates of every new face
   for(F f : faces(domain)) {
     const H h0 = halfedge(f, domain), h1 = next(h0, domain), h2 = next(h1, domain);
     const std::array<H, 3> hs{{h0, h1, h2}};
@@ -179,7 +164,19 @@ Domain_refinement_map refine_domain(const CGAL::Surface_mesh<Point_3>& domain,
       dev.push_back(zc);
     }
   }
-  // 4. the form: set once per edge, the opposite halfedge gets the exact negative
+}
+
+// 4. the form on the refined halfedges, set once per edge (the opposite halfedge gets the exact
+// negative), and the rest of `form` copied
+template <class Point_3>
+void transfer_form(const CGAL::Surface_mesh<Point_3>& domain, const Atlas_form<CGAL::Surface_mesh<Point_3>>& form,
+                   const Domain_refinement_map& map, const std::vector<std::array<std::complex<double>, 3>>& dev,
+                   const CGAL::Surface_mesh<Point_3>& refined, Atlas_form<CGAL::Surface_mesh<Point_3>>& refined_form)
+{
+  typedef CGAL::Surface_mesh<Point_3> Mesh;
+  typedef typename Mesh::Face_index F;
+  typedef typename Mesh::Halfedge_index H;
+  typedef std::complex<double> cplx;
   refined_form.route = form.route;
   refined_form.genus = form.genus;
   refined_form.combinations_tried = form.combinations_tried;
@@ -219,6 +216,49 @@ Domain_refinement_map refine_domain(const CGAL::Surface_mesh<Point_3>& domain,
     }
   }
   for(H h : halfedges(refined)) refined_form.halfedge_position.emplace(h, std::size_t(h));
+}
+
+} // namespace internal
+
+/// \ingroup PkgManifoldSplinesRef
+/// Refines the faces of `domain` flagged in `marked` (by `faces()` position) 1 -> 4 at edge
+/// midpoints, closes the refinement conformingly (a face with two or three split edges is split
+/// 1 -> 4, one with a single split edge 1 -> 2), and transfers the atlas form `form` exactly to
+/// `refined` (see the file comment). Singular clusters keep their vertices; their faces are
+/// replaced by the children. Old vertices keep their indices; new vertices follow.
+/// \throws Invalid_input if `marked` does not have one entry per face or the form does not match
+template <class Point_3>
+Domain_refinement_map refine_domain(const CGAL::Surface_mesh<Point_3>& domain,
+                                    const Atlas_form<CGAL::Surface_mesh<Point_3>>& form, const std::vector<char>& marked,
+                                    CGAL::Surface_mesh<Point_3>& refined, Atlas_form<CGAL::Surface_mesh<Point_3>>& refined_form)
+{
+  typedef CGAL::Surface_mesh<Point_3> Mesh;
+  typedef typename Mesh::Vertex_index V;
+  typedef typename Mesh::Face_index F;
+  typedef std::complex<double> cplx;
+  if(marked.size() != num_faces(domain))
+    throw Invalid_input("refine_domain: " + std::to_string(marked.size()) + " flags for " +
+                        std::to_string(num_faces(domain)) + " faces");
+  if(form.values.size() != num_halfedges(domain))
+    throw Invalid_input("refine_domain: the form has " + std::to_string(form.values.size()) + " values for " +
+                        std::to_string(num_halfedges(domain)) + " halfedges");
+  if(domain.has_garbage()) throw Invalid_input("refine_domain: the domain has garbage; call collect_garbage()");
+  const std::vector<char> split = internal::refinement_split_edges(domain, marked);
+  // 2. vertices: old ones, then the midpoints
+  refined.clear();
+  refined_form = Atlas_form<Mesh>();
+  for(V v : vertices(domain)) refined.add_vertex(domain.point(v));
+  std::vector<V> mid(num_edges(domain));
+  for(auto e : edges(domain))
+    if(split[std::size_t(e)]) {
+      const Point_3& a = domain.point(source(halfedge(e, domain), domain));
+      const Point_3& b = domain.point(target(halfedge(e, domain), domain));
+      mid[std::size_t(e)] = refined.add_vertex(CGAL::midpoint(a, b));
+    }
+  Domain_refinement_map map;
+  std::vector<std::array<cplx, 3>> dev; // developed corner coordinates of every new face
+  internal::add_refined_faces(domain, form, split, mid, refined, map, dev);
+  internal::transfer_form(domain, form, map, dev, refined, refined_form);
   // 5. clusters
   for(const auto& c : form.clusters) {
     Singular_cluster<Mesh> r;

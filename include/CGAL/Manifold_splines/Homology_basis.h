@@ -87,6 +87,20 @@ struct Tree_cotree
   void compute(const Indexed_mesh& mesh, Generator_tree mode)
   {
     m = &mesh;
+    count_component_topology();
+    grow_primal_tree(mode);
+    tree_edges = std::count(in_tree.begin(), in_tree.end(), char(1));
+    if(mode == Generator_tree::BREADTH_FIRST) grow_dual_tree_breadth_first();
+    else grow_dual_maximum_spanning_tree();
+    cotree_edges = std::count(in_cotree.begin(), in_cotree.end(), char(1));
+    collect_generators();
+  }
+
+  // the counts of every component, its boundary loops, Euler characteristic, genus and the number
+  // of generators Euler's formula predicts (checked against the leftover edges at the end)
+  void count_component_topology()
+  {
+    const Indexed_mesh& mesh = *m;
     const int nv = mesh.nv, ne = mesh.ne, nf = mesh.nf, nc = mesh.number_of_components;
     components.assign(nc, Component_topology());
     for(int v = 0; v < nv; ++v)
@@ -113,12 +127,17 @@ struct Tree_cotree
       c.number_of_generators = std::size_t(c.boundary_loops == 0 ? 2 - c.euler_characteristic
                                                                  : 1 - c.euler_characteristic);
     }
+  }
 
-    // ---- primal tree, one root per component (its smallest vertex index)
+  // the primal spanning tree, one root per component (its smallest vertex index), grown as `mode` says
+  void grow_primal_tree(Generator_tree mode)
+  {
+    const Indexed_mesh& mesh = *m;
+    const int nv = mesh.nv, nc = mesh.number_of_components;
     vertex_parent_he.assign(nv, -1);
     vertex_depth.assign(nv, -1);
     vertex_distance.assign(nv, 0.);
-    in_tree.assign(ne, 0);
+    in_tree.assign(mesh.ne, 0);
     std::vector<char> root_done(nc, 0);
     for(int r = 0; r < nv; ++r)
     {
@@ -126,143 +145,160 @@ struct Tree_cotree
       if(c < 0 || root_done[c]) continue;
       root_done[c] = 1;
       vertex_depth[r] = 0;
-      if(mode == Generator_tree::BREADTH_FIRST)
-      {
-        std::deque<int> q{r};
-        while(!q.empty())
-        {
-          const int u = q.front(); q.pop_front();
-          int g = mesh.vertex_out[u];
-          do {
-            const int w = mesh.target(g);
-            if(vertex_depth[w] < 0)
-            {
-              vertex_depth[w] = vertex_depth[u] + 1;
-              vertex_distance[w] = vertex_distance[u] + mesh.edge_length(Indexed_mesh::edge(g));
-              vertex_parent_he[w] = g;
-              in_tree[Indexed_mesh::edge(g)] = 1;
-              q.push_back(w);
-            }
-            g = mesh.rotate_cw(g);
-          } while(g != mesh.vertex_out[u]);
-        }
-      }
-      else
-      {
-        using QE = std::pair<double, int>;
-        std::priority_queue<QE, std::vector<QE>, std::greater<QE>> q;
-        std::vector<char>& done = seen; // reuse as per-vertex flag (resized below)
-        done.assign(nv, 0);
-        std::vector<double>& d = vertex_distance;
-        for(int v = 0; v < nv; ++v) if(mesh.vertex_component[v] == c) d[v] = std::numeric_limits<double>::infinity();
-        d[r] = 0.;
-        q.push({0., r});
-        while(!q.empty())
-        {
-          const auto [du, u] = q.top(); q.pop();
-          if(done[u]) continue;
-          done[u] = 1;
-          if(vertex_parent_he[u] >= 0)
-          {
-            in_tree[Indexed_mesh::edge(vertex_parent_he[u])] = 1;
-            vertex_depth[u] = vertex_depth[mesh.source(vertex_parent_he[u])] + 1;
-          }
-          int g = mesh.vertex_out[u];
-          do {
-            const int w = mesh.target(g);
-            const double nd = du + mesh.edge_length(Indexed_mesh::edge(g));
-            if(!done[w] && (nd < d[w] || (nd == d[w] && vertex_parent_he[w] >= 0 && g < vertex_parent_he[w])))
-            {
-              d[w] = nd;
-              vertex_parent_he[w] = g;
-              q.push({nd, w});
-            }
-            g = mesh.rotate_cw(g);
-          } while(g != mesh.vertex_out[u]);
-        }
-      }
+      if(mode == Generator_tree::BREADTH_FIRST) grow_primal_breadth_first(r);
+      else grow_primal_shortest_paths(r, c);
     }
-    tree_edges = std::count(in_tree.begin(), in_tree.end(), char(1));
+  }
 
-    // ---- dual tree (faces + one virtual outside node per component with boundary), avoiding the tree
-    const int nd = nf + nc;
+  // the tree of component of root `r` by breadth-first search
+  void grow_primal_breadth_first(int r)
+  {
+    const Indexed_mesh& mesh = *m;
+    std::deque<int> q{r};
+    while(!q.empty())
+    {
+      const int u = q.front(); q.pop_front();
+      int g = mesh.vertex_out[u];
+      do {
+        const int w = mesh.target(g);
+        if(vertex_depth[w] < 0)
+        {
+          vertex_depth[w] = vertex_depth[u] + 1;
+          vertex_distance[w] = vertex_distance[u] + mesh.edge_length(Indexed_mesh::edge(g));
+          vertex_parent_he[w] = g;
+          in_tree[Indexed_mesh::edge(g)] = 1;
+          q.push_back(w);
+        }
+        g = mesh.rotate_cw(g);
+      } while(g != mesh.vertex_out[u]);
+    }
+  }
+
+  // the shortest-path tree of component `c` from its root `r` (Dijkstra, ties broken by the
+  // smaller halfedge so that the tree does not depend on the queue)
+  void grow_primal_shortest_paths(int r, int c)
+  {
+    const Indexed_mesh& mesh = *m;
+    const int nv = mesh.nv;
+    using QE = std::pair<double, int>;
+    std::priority_queue<QE, std::vector<QE>, std::greater<QE>> q;
+    std::vector<char> done(nv, 0);
+    std::vector<double>& d = vertex_distance;
+    for(int v = 0; v < nv; ++v) if(mesh.vertex_component[v] == c) d[v] = std::numeric_limits<double>::infinity();
+    d[r] = 0.;
+    q.push({0., r});
+    while(!q.empty())
+    {
+      const auto [du, u] = q.top(); q.pop();
+      if(done[u]) continue;
+      done[u] = 1;
+      if(vertex_parent_he[u] >= 0)
+      {
+        in_tree[Indexed_mesh::edge(vertex_parent_he[u])] = 1;
+        vertex_depth[u] = vertex_depth[mesh.source(vertex_parent_he[u])] + 1;
+      }
+      int g = mesh.vertex_out[u];
+      do {
+        const int w = mesh.target(g);
+        const double nd = du + mesh.edge_length(Indexed_mesh::edge(g));
+        if(!done[w] && (nd < d[w] || (nd == d[w] && vertex_parent_he[w] >= 0 && g < vertex_parent_he[w])))
+        {
+          d[w] = nd;
+          vertex_parent_he[w] = g;
+          q.push({nd, w});
+        }
+        g = mesh.rotate_cw(g);
+      } while(g != mesh.vertex_out[u]);
+    }
+  }
+
+  // the dual tree (faces plus one virtual outside node per component with boundary) avoiding the
+  // primal tree, by breadth-first search from every face not reached yet
+  void grow_dual_tree_breadth_first()
+  {
+    const int nd = m->nf + m->number_of_components;
+    in_cotree.assign(m->ne, 0);
+    dual_parent_he.assign(nd, -1);
+    dual_depth.assign(nd, -1);
+    auto visit_from = [&](int root) {
+      dual_depth[root] = 0;
+      std::deque<int> q{root};
+      while(!q.empty())
+      {
+        const int n = q.front(); q.pop_front();
+        for_each_dual_halfedge(n, [&](int h) {
+          const int e = Indexed_mesh::edge(h);
+          if(in_tree[e]) return;
+          const int o = dual_node(h ^ 1);
+          if(dual_depth[o] >= 0) return;
+          dual_depth[o] = dual_depth[n] + 1;
+          dual_parent_he[o] = h;
+          in_cotree[e] = 1;
+          q.push_back(o);
+        });
+      }
+    };
+    for(int f = 0; f < m->nf; ++f)
+      if(dual_depth[f] < 0) visit_from(f);
+  }
+
+  // the dual tree as the maximum spanning tree of the dual graph for the loop length
+  // (Erickson–Whittlesey greedy), then oriented from a root per dual component
+  void grow_dual_maximum_spanning_tree()
+  {
+    const Indexed_mesh& mesh = *m;
+    const int ne = mesh.ne, nf = mesh.nf, nd = nf + mesh.number_of_components;
     in_cotree.assign(ne, 0);
-    std::vector<std::vector<int>> tree_adj; // only for the Kruskal variant
-    if(mode == Generator_tree::BREADTH_FIRST)
+    std::vector<std::pair<double, int>> cand;
+    cand.reserve(ne);
+    for(int e = 0; e < ne; ++e)
+      if(!in_tree[e])
+        cand.push_back({vertex_distance[mesh.target(2 * e)] + vertex_distance[mesh.source(2 * e)] +
+                          mesh.edge_length(e), e});
+    std::sort(cand.begin(), cand.end(), [](const auto& a, const auto& b) {
+      return a.first > b.first || (a.first == b.first && a.second < b.second);
+    });
+    std::vector<int> uf(nd);
+    std::iota(uf.begin(), uf.end(), 0);
+    auto find = [&](int x) { while(uf[x] != x) { uf[x] = uf[uf[x]]; x = uf[x]; } return x; };
+    std::vector<std::vector<int>> tree_adj(nd);
+    for(const auto& [len, e] : cand)
     {
-      dual_parent_he.assign(nd, -1);
-      dual_depth.assign(nd, -1);
-      for(int c = 0; c < nc; ++c) root_done[c] = 0;
-      auto visit_from = [&](int root) {
-        dual_depth[root] = 0;
-        std::deque<int> q{root};
-        while(!q.empty())
-        {
-          const int n = q.front(); q.pop_front();
-          for_each_dual_halfedge(n, [&](int h) {
-            const int e = Indexed_mesh::edge(h);
-            if(in_tree[e]) return;
-            const int o = dual_node(h ^ 1);
-            if(dual_depth[o] >= 0) return;
-            dual_depth[o] = dual_depth[n] + 1;
-            dual_parent_he[o] = h;
-            in_cotree[e] = 1;
-            q.push_back(o);
-          });
-        }
-      };
-      for(int f = 0; f < nf; ++f)
-        if(dual_depth[f] < 0) visit_from(f);
+      const int a = find(dual_node(2 * e)), b = find(dual_node(2 * e + 1));
+      if(a == b) continue;
+      uf[a] = b;
+      in_cotree[e] = 1;
+      tree_adj[dual_node(2 * e)].push_back(2 * e);
+      tree_adj[dual_node(2 * e + 1)].push_back(2 * e + 1);
     }
-    else
+    dual_parent_he.assign(nd, -1);
+    dual_depth.assign(nd, -1);
+    for(int root = 0; root < nd; ++root)
     {
-      // maximum spanning tree of the dual graph for the loop length (Erickson–Whittlesey greedy)
-      std::vector<std::pair<double, int>> cand;
-      cand.reserve(ne);
-      for(int e = 0; e < ne; ++e)
-        if(!in_tree[e])
-          cand.push_back({vertex_distance[mesh.target(2 * e)] + vertex_distance[mesh.source(2 * e)] +
-                            mesh.edge_length(e), e});
-      std::sort(cand.begin(), cand.end(), [](const auto& a, const auto& b) {
-        return a.first > b.first || (a.first == b.first && a.second < b.second);
-      });
-      std::vector<int> uf(nd);
-      std::iota(uf.begin(), uf.end(), 0);
-      auto find = [&](int x) { while(uf[x] != x) { uf[x] = uf[uf[x]]; x = uf[x]; } return x; };
-      tree_adj.assign(nd, {});
-      for(const auto& [len, e] : cand)
+      if(dual_depth[root] >= 0 || (tree_adj[root].empty() && !(root < nf))) continue;
+      dual_depth[root] = 0;
+      std::deque<int> q{root};
+      while(!q.empty())
       {
-        const int a = find(dual_node(2 * e)), b = find(dual_node(2 * e + 1));
-        if(a == b) continue;
-        uf[a] = b;
-        in_cotree[e] = 1;
-        tree_adj[dual_node(2 * e)].push_back(2 * e);
-        tree_adj[dual_node(2 * e + 1)].push_back(2 * e + 1);
-      }
-      dual_parent_he.assign(nd, -1);
-      dual_depth.assign(nd, -1);
-      for(int root = 0; root < nd; ++root)
-      {
-        if(dual_depth[root] >= 0 || (tree_adj[root].empty() && !(root < nf))) continue;
-        dual_depth[root] = 0;
-        std::deque<int> q{root};
-        while(!q.empty())
+        const int n = q.front(); q.pop_front();
+        for(int h : tree_adj[n])
         {
-          const int n = q.front(); q.pop_front();
-          for(int h : tree_adj[n])
-          {
-            const int o = dual_node(h ^ 1);
-            if(dual_depth[o] >= 0) continue;
-            dual_depth[o] = dual_depth[n] + 1;
-            dual_parent_he[o] = h;
-            q.push_back(o);
-          }
+          const int o = dual_node(h ^ 1);
+          if(dual_depth[o] >= 0) continue;
+          dual_depth[o] = dual_depth[n] + 1;
+          dual_parent_he[o] = h;
+          q.push_back(o);
         }
       }
     }
-    cotree_edges = std::count(in_cotree.begin(), in_cotree.end(), char(1));
+  }
 
-    // ---- generators
+  // the generators: one primal and one dual loop per edge in neither tree, as many per component
+  // as Euler's formula says (else the trees are wrong)
+  void collect_generators()
+  {
+    const Indexed_mesh& mesh = *m;
+    const int ne = mesh.ne, nc = mesh.number_of_components;
     for(int e = 0; e < ne; ++e)
       if(!in_tree[e] && !in_cotree[e]) leftover.push_back(e);
     for(int e : leftover)

@@ -216,6 +216,289 @@ inline std::vector<int> star_faces(const Indexed_mesh& m, const std::vector<int>
 
 namespace internal {
 
+// the form on the local halfedges of `index`, checked finite and antisymmetric on every edge
+template <class Index, class OneForm>
+std::vector<std::complex<double>> local_form_values(const Index& index, const OneForm& omega, double closedness_tolerance)
+{
+  using cplx = std::complex<double>;
+  const auto& m = index.mesh;
+  std::vector<cplx> w(2 * std::size_t(m.ne));
+  for(int h = 0; h < 2 * m.ne; ++h) w[h] = read_one_form(omega, index.halfedges[h], 0);
+  for(int e = 0; e < m.ne; ++e)
+  {
+    const cplx a = w[2 * e], b = w[2 * e + 1];
+    if(!std::isfinite(a.real()) || !std::isfinite(a.imag()) || !std::isfinite(b.real()) || !std::isfinite(b.imag()) ||
+       std::abs(a + b) > closedness_tolerance * (std::max)(std::abs(a), std::abs(b)))
+      throw Invalid_input("make_one_form_atlas: the form is not finite and antisymmetric on edge " + std::to_string(e) +
+                          " (vertices " + std::to_string(m.source(2 * e)) + ", " + std::to_string(m.target(2 * e)) + ")");
+  }
+  return w;
+}
+
+// a singular neighbourhood while it grows: the vertices and faces of its zero clusters (local
+// indices) and the rings of faces around them
+struct Hole_seed
+{
+  std::vector<int> vertices, faces;
+  int rings;
+};
+
+// the seeds of the singular neighbourhoods, one per zero cluster, of `rings` rings
+template <class Index, class TriangleMesh>
+std::vector<Hole_seed> hole_seeds(const Index& index, const std::vector<Singular_cluster<TriangleMesh>>& zero_clusters,
+                                  int rings)
+{
+  const auto& m = index.mesh;
+  std::vector<Hole_seed> seeds;
+  for(const auto& zc : zero_clusters)
+  {
+    Hole_seed s;
+    for(auto v : zc.vertices) s.vertices.push_back(index.index(v));
+    for(auto f : zc.faces)
+    {
+      const int fi = index.face_index(f);
+      s.faces.push_back(fi);
+      for(int k = 0; k < 3; ++k) s.vertices.push_back(m.face_vertex(fi, k));
+    }
+    if(s.vertices.empty()) throw Invalid_input("make_one_form_atlas: empty zero cluster");
+    s.rings = rings;
+    seeds.push_back(std::move(s));
+  }
+  return seeds;
+}
+
+// the faces of the neighbourhood of seed `j`, grown ring by ring (pockets and pinches filled
+// first) until it is a disk; throws past `options.max_hole_rings`
+inline std::vector<int> grow_hole_to_disk(const Indexed_mesh& m, Face_set_topology& topo, Hole_seed& seed, std::size_t j,
+                                          const One_form_atlas_options& options, std::vector<int>& dist,
+                                          One_form_atlas_report& rep)
+{
+  for(;;)
+  {
+    std::vector<int> hf = star_faces(m, vertex_ball(m, seed.vertices, seed.rings, dist));
+    hf.insert(hf.end(), seed.faces.begin(), seed.faces.end());
+    std::sort(hf.begin(), hf.end());
+    hf.erase(std::unique(hf.begin(), hf.end()), hf.end());
+    // On coarse meshes a ball around a zero cluster often encloses pockets or pinches at a
+    // vertex; fill the pockets and the stars of pinched vertices before growing further.
+    if(topo.disk_test(hf) != Face_set_defect::NONE)
+    {
+      const std::size_t before = hf.size();
+      make_simply_filled(m, hf);
+      if(hf.size() != before)
+      {
+        ++rep.holes_filled;
+        rep.hole_events.push_back("cluster " + std::to_string(j) + ": neighbourhood not a disk, " +
+                                  std::to_string(hf.size() - before) + " enclosed or pinched faces added");
+      }
+    }
+    const auto d = topo.disk_test(hf);
+    if(d == Face_set_defect::NONE && int(hf.size()) < m.nf) return hf;
+    if(seed.rings >= options.max_hole_rings || int(hf.size()) >= m.nf)
+      throw Singular_neighbourhood_failure("make_one_form_atlas: the neighbourhood of zero cluster " +
+                                             std::to_string(j) + " is not a disk up to " +
+                                             std::to_string(seed.rings) + " rings (" +
+                                             face_set_defect_name(d) + ")", j);
+    ++seed.rings;
+    ++rep.holes_grown;
+    rep.hole_events.push_back("cluster " + std::to_string(j) + ": neighbourhood not a disk (" +
+                              face_set_defect_name(d) + "), grown to " + std::to_string(seed.rings) +
+                              " rings");
+  }
+}
+
+// merges the first neighbourhood closer than `options.hole_separation` edges to an earlier one
+// into it (their vertex sets must be that far apart); returns whether one was merged
+inline bool merge_close_holes(const Indexed_mesh& m, std::vector<Hole_seed>& seeds,
+                              const std::vector<std::vector<int>>& hole_faces, const One_form_atlas_options& options,
+                              std::vector<int>& dist, One_form_atlas_report& rep)
+{
+  std::vector<int> owner(m.nv, -1);
+  for(std::size_t j = 0; j < seeds.size(); ++j)
+  {
+    std::vector<int> hv;
+    for(int f : hole_faces[j])
+      for(int k = 0; k < 3; ++k) hv.push_back(m.face_vertex(f, k));
+    std::sort(hv.begin(), hv.end());
+    hv.erase(std::unique(hv.begin(), hv.end()), hv.end());
+    for(int v : vertex_ball(m, hv, options.hole_separation, dist))
+    {
+      if(owner[v] >= 0 && std::size_t(owner[v]) != j)
+      {
+        const std::size_t i = std::size_t(owner[v]);
+        rep.hole_events.push_back("clusters " + std::to_string(i) + " and " + std::to_string(j) +
+                                  ": neighbourhoods closer than " + std::to_string(options.hole_separation) +
+                                  " edges, merged");
+        ++rep.holes_merged;
+        seeds[i].vertices.insert(seeds[i].vertices.end(), seeds[j].vertices.begin(), seeds[j].vertices.end());
+        seeds[i].faces.insert(seeds[i].faces.end(), seeds[j].faces.begin(), seeds[j].faces.end());
+        seeds[i].rings = (std::max)(seeds[i].rings, seeds[j].rings);
+        seeds.erase(seeds.begin() + std::ptrdiff_t(j));
+        return true;
+      }
+    }
+    // only the hole's own vertices are owned: dist(H_i, H_j) < sep iff the ball of H_j meets H_i
+    for(int v : hv) owner[v] = int(j);
+  }
+  return false;
+}
+
+// the singular neighbourhoods: grown until disks, merged until separated
+inline std::vector<std::vector<int>> singular_neighbourhoods(const Indexed_mesh& m, Face_set_topology& topo,
+                                                             std::vector<Hole_seed>& seeds,
+                                                             const One_form_atlas_options& options,
+                                                             std::vector<int>& dist, One_form_atlas_report& rep)
+{
+  std::vector<std::vector<int>> hole_faces;
+  for(bool changed = true; changed;)
+  {
+    hole_faces.assign(seeds.size(), {});
+    for(std::size_t j = 0; j < seeds.size(); ++j) hole_faces[j] = grow_hole_to_disk(m, topo, seeds[j], j, options, dist, rep);
+    changed = merge_close_holes(m, seeds, hole_faces, options, dist, rep);
+  }
+  return hole_faces;
+}
+
+// the form must be closed on every face outside the holes (the charts integrate it there); the
+// largest relative defect goes to the report
+template <class Atlas>
+void check_closed_outside_holes(const Atlas& atlas, const Indexed_mesh& m, const std::vector<std::complex<double>>& w,
+                                double closedness_tolerance, One_form_atlas_report& rep)
+{
+  using cplx = std::complex<double>;
+  for(int f = 0; f < m.nf; ++f)
+  {
+    if(atlas.hole_of_face(f) >= 0) continue;
+    cplx s = 0;
+    double mx = 0;
+    for(int k = 0; k < 3; ++k) { s += w[m.face_he[f][k]]; mx = (std::max)(mx, std::abs(w[m.face_he[f][k]])); }
+    const double rel = mx > 0 ? std::abs(s) / mx : 0.;
+    rep.max_closedness_defect = (std::max)(rep.max_closedness_defect, rel);
+    if(rel > closedness_tolerance)
+      throw Invalid_input("make_one_form_atlas: the form is not closed on face " + std::to_string(f) +
+                          " (relative |d1 omega| = " + std::to_string(rel) + ")");
+  }
+}
+
+// scratch of the chart construction, reused from chart to chart (stamps instead of clearing)
+struct Chart_scratch
+{
+  std::vector<std::complex<double>> uv;
+  std::vector<int> stamp, fstamp, queue;
+  int stamp_id = 0;
+};
+
+// the chart of `root` over the faces of its k-ring outside the holes that are edge-connected to
+// `seed_face`, the form integrated breadth first from the root: pushed to `atlas` when it passes the
+// integration residual and the atlas' checks; returns its defect
+template <class Atlas>
+Chart_defect try_chart(Atlas& atlas, const Indexed_mesh& m, const std::vector<std::complex<double>>& w, int root,
+                       int seed_face, int k, const One_form_atlas_options& options, const typename Atlas::Traits& traits,
+                       std::vector<int>& dist, Chart_scratch& s, One_form_atlas_report& rep)
+{
+  using Chart = typename Atlas::Chart;
+  const auto construct = traits.construct_point_2_object();
+  auto& uv = s.uv;
+  auto& stamp = s.stamp;
+  auto& fstamp = s.fstamp;
+  auto& queue = s.queue;
+  // faces of the k-ring outside the holes, restricted to the edge-connected part of seed_face
+  std::vector<int> cand = star_faces(m, vertex_ball(m, {root}, k, dist));
+  ++s.stamp_id;
+  for(int f : cand)
+    if(atlas.hole_of_face(f) < 0) fstamp[f] = s.stamp_id;
+  Chart c;
+  c.root = root;
+  c.rings = k;
+  c.faces.assign(1, seed_face);
+  fstamp[seed_face] = -s.stamp_id;
+  for(std::size_t i = 0; i < c.faces.size(); ++i)
+    for(int j = 0; j < 3; ++j)
+    {
+      const int g = m.face(m.face_he[c.faces[i]][j] ^ 1);
+      if(g >= 0 && fstamp[g] == s.stamp_id) { fstamp[g] = -s.stamp_id; c.faces.push_back(g); }
+    }
+  std::sort(c.faces.begin(), c.faces.end());
+  // integrate breadth first over the chart's edges from the root
+  ++s.stamp_id;
+  const int vstamp = s.stamp_id;
+  for(int f : c.faces) fstamp[f] = vstamp; // chart membership for the BFS
+  queue.assign(1, root);
+  stamp[root] = vstamp;
+  uv[root] = 0;
+  for(std::size_t i = 0; i < queue.size(); ++i)
+  {
+    const int v = queue[i];
+    int g0 = m.vertex_out[v], g = g0;
+    do
+    {
+      const int fl = m.face(g), fr = m.face(g ^ 1);
+      const bool edge_in = (fl >= 0 && fstamp[fl] == vstamp) || (fr >= 0 && fstamp[fr] == vstamp);
+      const int t = m.target(g);
+      if(edge_in && stamp[t] != vstamp) { stamp[t] = vstamp; uv[t] = uv[v] + w[g]; queue.push_back(t); }
+      g = m.rotate_cw(g);
+    } while(g != g0);
+  }
+  // per-edge residual against the chart's scale
+  double scale = 0, res = 0;
+  for(int v : queue) scale = (std::max)(scale, std::abs(uv[v]));
+  for(int f : c.faces)
+    for(int j = 0; j < 3; ++j)
+    {
+      const int h = m.face_he[f][j];
+      scale = (std::max)(scale, std::abs(w[h]));
+      res = (std::max)(res, std::abs(uv[m.target(h)] - uv[m.source(h)] - w[h]));
+    }
+  const double rel = scale > 0 ? res / scale : 0.;
+  Chart_defect d = Chart_defect::NONE;
+  if(rel > options.integration_tolerance) d = Chart_defect::INTEGRATION_RESIDUAL;
+  if(d == Chart_defect::NONE)
+  {
+    c.vertices = queue;
+    std::sort(c.vertices.begin(), c.vertices.end());
+    for(int v : c.vertices) c.coords.push_back(construct(uv[v].real(), uv[v].imag()));
+    d = atlas.check_chart(c);
+  }
+  if(d == Chart_defect::NONE)
+  {
+    rep.max_integration_residual = (std::max)(rep.max_integration_residual, rel);
+    ++rep.charts_with_rings[std::size_t(k)];
+    atlas.push_chart(std::move(c));
+  }
+  return d;
+}
+
+// one chart per vertex outside the holes, of `options.chart_rings` rings or, where that fails, of
+// fewer: the roots without a chart and the reasons of the rejections go to the report
+template <class Atlas>
+void build_charts(Atlas& atlas, const Indexed_mesh& m, const std::vector<std::complex<double>>& w,
+                  const One_form_atlas_options& options, const typename Atlas::Traits& traits, std::vector<int>& dist,
+                  One_form_atlas_report& rep)
+{
+  Chart_scratch s;
+  s.uv.resize(m.nv);
+  s.stamp.assign(m.nv, -1);
+  s.fstamp.assign(m.nf, -1);
+  for(int root = 0; root < m.nv; ++root)
+  {
+    const std::vector<int> star = star_faces(m, {root});
+    int seed_face = -1;
+    for(int f : star)
+      if(atlas.hole_of_face(f) < 0) { seed_face = f; break; }
+    if(seed_face < 0) continue; // the root is inside a hole
+    bool done = false;
+    for(int k = options.chart_rings; k >= 1 && !done; --k)
+    {
+      const Chart_defect d = try_chart(atlas, m, w, root, seed_face, k, options, traits, dist, s, rep);
+      if(d == Chart_defect::NONE) done = true;
+      else ++rep.rejections[std::size_t(d)];
+    }
+    if(!done) ++rep.roots_without_chart;
+  }
+}
+
+// The steps of `make_one_form_atlas()`: the form on the local halfedges, the singular
+// neighbourhoods, the closedness outside them, the charts and their transitions.
 template <class Atlas, class OneForm>
 std::unique_ptr<Atlas>
 build_one_form_atlas(std::shared_ptr<const typename Atlas::Index> index, const OneForm& omega,
@@ -223,7 +506,6 @@ build_one_form_atlas(std::shared_ptr<const typename Atlas::Index> index, const O
                      const One_form_atlas_options& options, One_form_atlas_report* report,
                      const typename Atlas::Traits& traits)
 {
-  using Chart = typename Atlas::Chart;
   using cplx = std::complex<double>;
   const auto t0 = std::chrono::steady_clock::now();
   if(options.chart_rings < 1 || options.chart_rings > 7)
@@ -234,210 +516,14 @@ build_one_form_atlas(std::shared_ptr<const typename Atlas::Index> index, const O
   One_form_atlas_report rep;
   const auto& m = index->mesh;
   auto atlas = std::make_unique<Atlas>(index, traits);
-
-  // ---- the form on local halfedges
-  std::vector<cplx> w(2 * std::size_t(m.ne));
-  for(int h = 0; h < 2 * m.ne; ++h) w[h] = read_one_form(omega, index->halfedges[h], 0);
-  for(int e = 0; e < m.ne; ++e)
-  {
-    const cplx a = w[2 * e], b = w[2 * e + 1];
-    if(!std::isfinite(a.real()) || !std::isfinite(a.imag()) || !std::isfinite(b.real()) || !std::isfinite(b.imag()) ||
-       std::abs(a + b) > options.closedness_tolerance * (std::max)(std::abs(a), std::abs(b)))
-      throw Invalid_input("make_one_form_atlas: the form is not finite and antisymmetric on edge " + std::to_string(e) +
-                          " (vertices " + std::to_string(m.source(2 * e)) + ", " + std::to_string(m.target(2 * e)) + ")");
-  }
-
-  // ---- singular neighbourhoods: grow until disks, merge until separated
-  struct Seed { std::vector<int> vertices, faces; int rings; };
-  std::vector<Seed> seeds;
-  for(const auto& zc : zero_clusters)
-  {
-    Seed s;
-    for(auto v : zc.vertices) s.vertices.push_back(index->index(v));
-    for(auto f : zc.faces)
-    {
-      const int fi = index->face_index(f);
-      s.faces.push_back(fi);
-      for(int k = 0; k < 3; ++k) s.vertices.push_back(m.face_vertex(fi, k));
-    }
-    if(s.vertices.empty()) throw Invalid_input("make_one_form_atlas: empty zero cluster");
-    s.rings = options.hole_rings;
-    seeds.push_back(std::move(s));
-  }
+  const std::vector<cplx> w = local_form_values(*index, omega, options.closedness_tolerance);
+  std::vector<Hole_seed> seeds = hole_seeds(*index, zero_clusters, options.hole_rings);
   std::vector<int> dist(m.nv, -1);
-  std::vector<std::vector<int>> hole_faces;
-  auto& topo = atlas->topology();
-  for(bool changed = true; changed;)
-  {
-    changed = false;
-    hole_faces.assign(seeds.size(), {});
-    for(std::size_t j = 0; j < seeds.size(); ++j)
-    {
-      for(;;)
-      {
-        std::vector<int> hf = star_faces(m, vertex_ball(m, seeds[j].vertices, seeds[j].rings, dist));
-        hf.insert(hf.end(), seeds[j].faces.begin(), seeds[j].faces.end());
-        std::sort(hf.begin(), hf.end());
-        hf.erase(std::unique(hf.begin(), hf.end()), hf.end());
-        // On coarse meshes a ball around a zero cluster often encloses pockets or pinches at a
-        // vertex; fill the pockets and the stars of pinched vertices before growing further.
-        if(topo.disk_test(hf) != Face_set_defect::NONE)
-        {
-          const std::size_t before = hf.size();
-          make_simply_filled(m, hf);
-          if(hf.size() != before)
-          {
-            ++rep.holes_filled;
-            rep.hole_events.push_back("cluster " + std::to_string(j) + ": neighbourhood not a disk, " +
-                                      std::to_string(hf.size() - before) + " enclosed or pinched faces added");
-          }
-        }
-        const auto d = topo.disk_test(hf);
-        if(d == Face_set_defect::NONE && int(hf.size()) < m.nf) { hole_faces[j] = std::move(hf); break; }
-        if(seeds[j].rings >= options.max_hole_rings || int(hf.size()) >= m.nf)
-          throw Singular_neighbourhood_failure("make_one_form_atlas: the neighbourhood of zero cluster " +
-                                                 std::to_string(j) + " is not a disk up to " +
-                                                 std::to_string(seeds[j].rings) + " rings (" +
-                                                 face_set_defect_name(d) + ")", j);
-        ++seeds[j].rings;
-        ++rep.holes_grown;
-        rep.hole_events.push_back("cluster " + std::to_string(j) + ": neighbourhood not a disk (" +
-                                  face_set_defect_name(d) + "), grown to " + std::to_string(seeds[j].rings) +
-                                  " rings");
-      }
-    }
-    // separation: vertex sets at graph distance >= hole_separation
-    std::vector<int> owner(m.nv, -1);
-    for(std::size_t j = 0; j < seeds.size() && !changed; ++j)
-    {
-      std::vector<int> hv;
-      for(int f : hole_faces[j])
-        for(int k = 0; k < 3; ++k) hv.push_back(m.face_vertex(f, k));
-      std::sort(hv.begin(), hv.end());
-      hv.erase(std::unique(hv.begin(), hv.end()), hv.end());
-      for(int v : vertex_ball(m, hv, options.hole_separation, dist))
-      {
-        if(owner[v] >= 0 && std::size_t(owner[v]) != j)
-        {
-          const std::size_t i = std::size_t(owner[v]);
-          rep.hole_events.push_back("clusters " + std::to_string(i) + " and " + std::to_string(j) +
-                                    ": neighbourhoods closer than " + std::to_string(options.hole_separation) +
-                                    " edges, merged");
-          ++rep.holes_merged;
-          seeds[i].vertices.insert(seeds[i].vertices.end(), seeds[j].vertices.begin(), seeds[j].vertices.end());
-          seeds[i].faces.insert(seeds[i].faces.end(), seeds[j].faces.begin(), seeds[j].faces.end());
-          seeds[i].rings = (std::max)(seeds[i].rings, seeds[j].rings);
-          seeds.erase(seeds.begin() + std::ptrdiff_t(j));
-          changed = true;
-          break;
-        }
-      }
-      if(changed) break;
-      // only the hole's own vertices are owned: dist(H_i, H_j) < sep iff the ball of H_j meets H_i
-      for(int v : hv) owner[v] = int(j);
-    }
-  }
+  const std::vector<std::vector<int>> hole_faces = singular_neighbourhoods(m, atlas->topology(), seeds, options, dist, rep);
   for(auto& hf : hole_faces) atlas->add_hole(hf);
   rep.holes = hole_faces.size();
-
-  // ---- closedness outside the holes
-  for(int f = 0; f < m.nf; ++f)
-  {
-    if(atlas->hole_of_face(f) >= 0) continue;
-    cplx s = 0;
-    double mx = 0;
-    for(int k = 0; k < 3; ++k) { s += w[m.face_he[f][k]]; mx = (std::max)(mx, std::abs(w[m.face_he[f][k]])); }
-    const double rel = mx > 0 ? std::abs(s) / mx : 0.;
-    rep.max_closedness_defect = (std::max)(rep.max_closedness_defect, rel);
-    if(rel > options.closedness_tolerance)
-      throw Invalid_input("make_one_form_atlas: the form is not closed on face " + std::to_string(f) +
-                          " (relative |d1 omega| = " + std::to_string(rel) + ")");
-  }
-
-  // ---- charts
-  const auto construct = traits.construct_point_2_object();
-  std::vector<cplx> uv(m.nv);
-  std::vector<int> stamp(m.nv, -1), fstamp(m.nf, -1), queue;
-  int stamp_id = 0;
-  for(int root = 0; root < m.nv; ++root)
-  {
-    const std::vector<int> star = star_faces(m, {root});
-    int seed_face = -1;
-    for(int f : star)
-      if(atlas->hole_of_face(f) < 0) { seed_face = f; break; }
-    if(seed_face < 0) continue; // the root is inside a hole
-    bool done = false;
-    for(int k = options.chart_rings; k >= 1 && !done; --k)
-    {
-      // faces of the k-ring outside the holes, restricted to the edge-connected part of seed_face
-      std::vector<int> cand = star_faces(m, vertex_ball(m, {root}, k, dist));
-      ++stamp_id;
-      for(int f : cand)
-        if(atlas->hole_of_face(f) < 0) fstamp[f] = stamp_id;
-      Chart c;
-      c.root = root;
-      c.rings = k;
-      c.faces.assign(1, seed_face);
-      fstamp[seed_face] = -stamp_id;
-      for(std::size_t i = 0; i < c.faces.size(); ++i)
-        for(int j = 0; j < 3; ++j)
-        {
-          const int g = m.face(m.face_he[c.faces[i]][j] ^ 1);
-          if(g >= 0 && fstamp[g] == stamp_id) { fstamp[g] = -stamp_id; c.faces.push_back(g); }
-        }
-      std::sort(c.faces.begin(), c.faces.end());
-      // integrate breadth first over the chart's edges from the root
-      ++stamp_id;
-      const int vstamp = stamp_id;
-      for(int f : c.faces) fstamp[f] = vstamp; // chart membership for the BFS
-      queue.assign(1, root);
-      stamp[root] = vstamp;
-      uv[root] = 0;
-      for(std::size_t i = 0; i < queue.size(); ++i)
-      {
-        const int v = queue[i];
-        int g0 = m.vertex_out[v], g = g0;
-        do
-        {
-          const int fl = m.face(g), fr = m.face(g ^ 1);
-          const bool edge_in = (fl >= 0 && fstamp[fl] == vstamp) || (fr >= 0 && fstamp[fr] == vstamp);
-          const int t = m.target(g);
-          if(edge_in && stamp[t] != vstamp) { stamp[t] = vstamp; uv[t] = uv[v] + w[g]; queue.push_back(t); }
-          g = m.rotate_cw(g);
-        } while(g != g0);
-      }
-      // per-edge residual against the chart's scale
-      double scale = 0, res = 0;
-      for(int v : queue) scale = (std::max)(scale, std::abs(uv[v]));
-      for(int f : c.faces)
-        for(int j = 0; j < 3; ++j)
-        {
-          const int h = m.face_he[f][j];
-          scale = (std::max)(scale, std::abs(w[h]));
-          res = (std::max)(res, std::abs(uv[m.target(h)] - uv[m.source(h)] - w[h]));
-        }
-      const double rel = scale > 0 ? res / scale : 0.;
-      Chart_defect d = Chart_defect::NONE;
-      if(rel > options.integration_tolerance) d = Chart_defect::INTEGRATION_RESIDUAL;
-      if(d == Chart_defect::NONE)
-      {
-        c.vertices = queue;
-        std::sort(c.vertices.begin(), c.vertices.end());
-        for(int v : c.vertices) c.coords.push_back(construct(uv[v].real(), uv[v].imag()));
-        d = atlas->check_chart(c);
-      }
-      if(d == Chart_defect::NONE)
-      {
-        rep.max_integration_residual = (std::max)(rep.max_integration_residual, rel);
-        ++rep.charts_with_rings[std::size_t(k)];
-        atlas->push_chart(std::move(c));
-        done = true;
-      }
-      else
-        ++rep.rejections[std::size_t(d)];
-    }
-    if(!done) ++rep.roots_without_chart;
-  }
+  check_closed_outside_holes(*atlas, m, w, options.closedness_tolerance, rep);
+  build_charts(*atlas, m, w, options, traits, dist, rep);
   rep.charts = atlas->number_of_charts();
   atlas->compute_transitions(options.transition_tolerance);
   rep.transitions = atlas->transition_pairs().size();

@@ -200,7 +200,25 @@ struct Zero_analysis
 
   void build_clusters(const Indexed_mesh& m, const Zero_options& opt)
   {
-    // union-find over nodes: vertices [0, nv), faces [nv, nv+nf)
+    const std::vector<std::vector<int>> members = singular_components(m);
+    std::vector<int> mult(members.size());
+    for(std::size_t c = 0; c < members.size(); ++c) mult[c] = cluster_multiplicity(m, members[c]);
+    spurious_found = int(std::count_if(mult.begin(), mult.end(), [](int x) { return x <= 0; }));
+    std::vector<int> parent_cluster(members.size());
+    std::iota(parent_cluster.begin(), parent_cluster.end(), 0);
+    std::vector<char> was_merged(members.size(), 0);
+    spurious_merged = 0;
+    if(opt.merge_rings > 0) merge_spurious_clusters(m, members, mult, opt.merge_rings, parent_cluster, was_merged);
+    spurious_left = spurious_found - spurious_merged;
+    assemble_clusters(m, members, mult, parent_cluster, was_merged);
+    for(Zero_cluster& z : clusters) locate_cluster(m, z);
+    count_singular_outside_clusters(m);
+  }
+
+  // the connected components of the singular vertices and faces (nodes: vertices [0, nv), faces
+  // [nv, nv+nf); adjacent through edges and corners), by union-find
+  std::vector<std::vector<int>> singular_components(const Indexed_mesh& m) const
+  {
     const int N = m.nv + m.nf;
     std::vector<int> uf(N);
     std::iota(uf.begin(), uf.end(), 0);
@@ -229,65 +247,72 @@ struct Zero_analysis
       if(cid[r] < 0) { cid[r] = int(members.size()); members.emplace_back(); }
       members[cid[r]].push_back(x);
     }
-    auto multiplicity = [&](const std::vector<int>& mem) {
-      long s = 0;
-      for(int x : mem)
-      {
-        if(x < m.nv) s += winding[x] - 1;
-        else if(orientation[x - m.nv] < 0) s += 1;
-      }
-      return int(s);
-    };
-    std::vector<int> mult(members.size());
-    for(std::size_t c = 0; c < members.size(); ++c) mult[c] = multiplicity(members[c]);
-    spurious_found = int(std::count_if(mult.begin(), mult.end(), [](int x) { return x <= 0; }));
+    return members;
+  }
 
-    // repair by merging: grow each spurious cluster ring by ring; when it meets a positive cluster, join it
-    std::vector<int> owner(m.nv, -1); // cluster owning a vertex (its own or a corner of its faces)
-    auto vertices_of = [&](const std::vector<int>& mem) {
-      std::vector<int> vs;
-      for(int x : mem)
-      {
-        if(x < m.nv) vs.push_back(x);
-        else for(int k = 0; k < 3; ++k) vs.push_back(m.face_vertex(x - m.nv, k));
-      }
-      std::sort(vs.begin(), vs.end());
-      vs.erase(std::unique(vs.begin(), vs.end()), vs.end());
-      return vs;
-    };
-    std::vector<int> parent_cluster(members.size());
-    std::iota(parent_cluster.begin(), parent_cluster.end(), 0);
-    std::vector<char> was_merged(members.size(), 0);
-    spurious_merged = 0;
-    if(opt.merge_rings > 0)
+  // the multiplicity of a component: winding - 1 per vertex, 1 per flipped face
+  int cluster_multiplicity(const Indexed_mesh& m, const std::vector<int>& mem) const
+  {
+    long s = 0;
+    for(int x : mem)
     {
-      for(std::size_t c = 0; c < members.size(); ++c)
-        if(mult[c] > 0)
-          for(int v : vertices_of(members[c])) owner[v] = int(c);
-      for(std::size_t c = 0; c < members.size(); ++c)
+      if(x < m.nv) s += winding[x] - 1;
+      else if(orientation[x - m.nv] < 0) s += 1;
+    }
+    return int(s);
+  }
+
+  // the vertices of a component: its own and the corners of its faces
+  static std::vector<int> component_vertices(const Indexed_mesh& m, const std::vector<int>& mem)
+  {
+    std::vector<int> vs;
+    for(int x : mem)
+    {
+      if(x < m.nv) vs.push_back(x);
+      else for(int k = 0; k < 3; ++k) vs.push_back(m.face_vertex(x - m.nv, k));
+    }
+    std::sort(vs.begin(), vs.end());
+    vs.erase(std::unique(vs.begin(), vs.end()), vs.end());
+    return vs;
+  }
+
+  // repair by merging: every spurious component (multiplicity <= 0) grows ring by ring, up to
+  // `merge_rings`, and joins the first positive one it meets (`parent_cluster`, `was_merged`)
+  void merge_spurious_clusters(const Indexed_mesh& m, const std::vector<std::vector<int>>& members,
+                               const std::vector<int>& mult, int merge_rings, std::vector<int>& parent_cluster,
+                               std::vector<char>& was_merged)
+  {
+    std::vector<int> owner(m.nv, -1); // cluster owning a vertex (its own or a corner of its faces)
+    for(std::size_t c = 0; c < members.size(); ++c)
+      if(mult[c] > 0)
+        for(int v : component_vertices(m, members[c])) owner[v] = int(c);
+    for(std::size_t c = 0; c < members.size(); ++c)
+    {
+      if(mult[c] > 0) continue;
+      std::vector<int> front = component_vertices(m, members[c]);
+      std::vector<char> visited(m.nv, 0);
+      for(int v : front) visited[v] = 1;
+      int target = -1;
+      for(int ring = 0; ring <= merge_rings && target < 0; ++ring)
       {
-        if(mult[c] > 0) continue;
-        std::vector<int> front = vertices_of(members[c]);
-        std::vector<char> visited(m.nv, 0);
-        for(int v : front) visited[v] = 1;
-        int target = -1;
-        for(int ring = 0; ring <= opt.merge_rings && target < 0; ++ring)
-        {
-          for(int v : front)
-            if(owner[v] >= 0) { target = owner[v]; break; }
-          if(target >= 0 || ring == opt.merge_rings) break;
-          grow_vertex_front(m, front, visited);
-        }
-        if(target >= 0)
-        {
-          parent_cluster[c] = target;
-          was_merged[target] = 1;
-          ++spurious_merged;
-        }
+        for(int v : front)
+          if(owner[v] >= 0) { target = owner[v]; break; }
+        if(target >= 0 || ring == merge_rings) break;
+        grow_vertex_front(m, front, visited);
+      }
+      if(target >= 0)
+      {
+        parent_cluster[c] = target;
+        was_merged[target] = 1;
+        ++spurious_merged;
       }
     }
-    spurious_left = spurious_found - spurious_merged;
-    // assemble the final clusters
+  }
+
+  // the final clusters (`clusters`): the components, merged ones joined to their parent
+  void assemble_clusters(const Indexed_mesh& m, const std::vector<std::vector<int>>& members, const std::vector<int>& mult,
+                         const std::vector<int>& parent_cluster, const std::vector<char>& was_merged)
+  {
     clusters.clear();
     std::vector<int> final_id(members.size(), -1);
     for(std::size_t c = 0; c < members.size(); ++c)
@@ -303,47 +328,54 @@ struct Zero_analysis
       z.multiplicity += mult[c];
       if(was_merged[p]) z.merged = true;
     }
-    for(Zero_cluster& z : clusters)
+  }
+
+  // the position of a cluster (its vertex of the largest winding above 1, else the mean of its
+  // flipped faces, its faces or its vertices) and whether it touches the boundary
+  void locate_cluster(const Indexed_mesh& m, Zero_cluster& z) const
+  {
+    std::sort(z.vertices.begin(), z.vertices.end());
+    std::sort(z.faces.begin(), z.faces.end());
+    int best = -1;
+    for(int v : z.vertices)
+      if(winding[v] > 1 && (best < 0 || winding[v] > winding[best])) best = v;
+    if(best >= 0)
     {
-      std::sort(z.vertices.begin(), z.vertices.end());
-      std::sort(z.faces.begin(), z.faces.end());
-      int best = -1;
-      for(int v : z.vertices)
-        if(winding[v] > 1 && (best < 0 || winding[v] > winding[best])) best = v;
-      if(best >= 0)
-      {
-        z.position = m.input_point(best);
-        z.representative_vertex = best;
-      }
-      else
-      {
-        std::array<double, 3> s{{0., 0., 0.}};
-        int n = 0;
-        const bool any_flip = std::any_of(z.faces.begin(), z.faces.end(), [&](int f) { return orientation[f] < 0; });
-        for(int f : z.faces)
-        {
-          if(any_flip && orientation[f] >= 0) continue;
-          for(int k = 0; k < 3; ++k)
-            for(int d = 0; d < 3; ++d) s[d] += m.point[m.face_vertex(f, k)][d] / 3.;
-          ++n;
-        }
-        if(n == 0)
-          for(int v : z.vertices) { for(int d = 0; d < 3; ++d) s[d] += m.point[v][d]; ++n; }
-        for(int d = 0; d < 3; ++d) s[d] /= std::max(n, 1);
-        z.position = m.normalization.from_unit(s); // the mean is taken in the unit box
-      }
-      for(int f : z.faces)
-        for(int k = 0; k < 3; ++k)
-          if(!vertex_interior[m.face_vertex(f, k)]) z.on_boundary = true;
-      for(int v : z.vertices)
-        for(int g = m.vertex_out[v], g0 = g;;)
-        {
-          if(!vertex_interior[m.target(g)]) z.on_boundary = true;
-          g = m.rotate_cw(g);
-          if(g == g0) break;
-        }
+      z.position = m.input_point(best);
+      z.representative_vertex = best;
     }
-    // independent verification: nothing singular outside the clusters
+    else
+    {
+      std::array<double, 3> s{{0., 0., 0.}};
+      int n = 0;
+      const bool any_flip = std::any_of(z.faces.begin(), z.faces.end(), [&](int f) { return orientation[f] < 0; });
+      for(int f : z.faces)
+      {
+        if(any_flip && orientation[f] >= 0) continue;
+        for(int k = 0; k < 3; ++k)
+          for(int d = 0; d < 3; ++d) s[d] += m.point[m.face_vertex(f, k)][d] / 3.;
+        ++n;
+      }
+      if(n == 0)
+        for(int v : z.vertices) { for(int d = 0; d < 3; ++d) s[d] += m.point[v][d]; ++n; }
+      for(int d = 0; d < 3; ++d) s[d] /= std::max(n, 1);
+      z.position = m.normalization.from_unit(s); // the mean is taken in the unit box
+    }
+    for(int f : z.faces)
+      for(int k = 0; k < 3; ++k)
+        if(!vertex_interior[m.face_vertex(f, k)]) z.on_boundary = true;
+    for(int v : z.vertices)
+      for(int g = m.vertex_out[v], g0 = g;;)
+      {
+        if(!vertex_interior[m.target(g)]) z.on_boundary = true;
+        g = m.rotate_cw(g);
+        if(g == g0) break;
+      }
+  }
+
+  // independent verification: nothing singular outside the clusters
+  void count_singular_outside_clusters(const Indexed_mesh& m)
+  {
     std::vector<char> in_cluster_v(m.nv, 0), in_cluster_f(m.nf, 0);
     for(const auto& z : clusters)
     {

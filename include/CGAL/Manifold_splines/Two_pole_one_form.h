@@ -108,149 +108,19 @@ public:
     const auto& m = index_->mesh;
     Homology_basis<TriangleMesh, VertexPointMap> hb(index_, Homology_options{Generator_tree::BREADTH_FIRST});
     timings_.homology = seconds_since(t);
-    if(hb.number_of_components() != 1)
-      throw No_holomorphic_one_form("two-pole route: the mesh has " + std::to_string(hb.number_of_components()) +
-                                    " components; process them one by one", hb.genus(), hb.number_of_boundary_loops());
-    const long g = hb.genus();
-    const std::size_t b = hb.number_of_boundary_loops();
-    const bool annulus_input = (g == 0 && b == 2);
-    if(!(g == 0 && (b == 0 || b == 2)))
-      throw No_holomorphic_one_form("two-pole route: for closed genus-0 surfaces and annuli only (genus " +
-                                    std::to_string(g) + ", " + std::to_string(b) + " boundary loops)", g, b);
-    // ---- holes: hole[v] = 1 or 2 for the vertices of the removed disks (or of the boundary loops)
-    side_.assign(m.nv, 0);
-    mask_.assign(m.nf, 1);
-    if(annulus_input)
-    {
-      for(int i = 0; i < 2; ++i)
-        for(int h : hb.tree_cotree().boundary_loops[i]) side_[m.target(h)] = char(i + 1);
-    }
-    else
-    {
-      choose_poles(m, options);
-      const int rings = std::max(1, options.hole_rings);
-      std::vector<int> face_hole(m.nf, 0);
-      for(int i = 0; i < 2; ++i)
-      {
-        std::vector<int> dist(m.nv, -1), q{poles_[i]};
-        dist[poles_[i]] = 0;
-        for(std::size_t qi = 0; qi < q.size(); ++qi)
-        {
-          const int v = q[qi];
-          if(dist[v] + 1 >= rings) continue;
-          int gh = m.vertex_out[v];
-          do { const int u = m.target(gh); if(dist[u] < 0) { dist[u] = dist[v] + 1; q.push_back(u); } gh = m.rotate_cw(gh); }
-          while(gh != m.vertex_out[v]);
-        }
-        for(int v : q)
-        {
-          int gh = m.vertex_out[v];
-          do {
-            const int f = m.face(gh);
-            if(f >= 0)
-            {
-              if(face_hole[f] != 0 && face_hole[f] != i + 1)
-                throw Invalid_input("two-pole route: the holes around the two poles overlap; use fewer hole_rings");
-              face_hole[f] = i + 1;
-            }
-            gh = m.rotate_cw(gh);
-          } while(gh != m.vertex_out[v]);
-        }
-      }
-      for(int f = 0; f < m.nf; ++f)
-      {
-        if(face_hole[f] == 0) continue;
-        mask_[f] = 0;
-        for(int k = 0; k < 3; ++k)
-        {
-          const int v = m.face_vertex(f, k);
-          if(side_[v] != 0 && side_[v] != face_hole[f])
-            throw Invalid_input("two-pole route: the holes around the two poles touch; use fewer hole_rings");
-          side_[v] = char(face_hole[f]);
-        }
-      }
-    }
-    // faces whose three corners lie on one hole would have a degenerate image (u constant on them):
-    // they join the hole (ears) until there are none
-    for(bool again = true; again;)
-    {
-      again = false;
-      for(int f = 0; f < m.nf; ++f)
-      {
-        if(!mask_[f]) continue;
-        const char s0 = side_[m.face_vertex(f, 0)];
-        if(s0 != 0 && side_[m.face_vertex(f, 1)] == s0 && side_[m.face_vertex(f, 2)] == s0) { mask_[f] = 0; again = true; }
-      }
-    }
-    for(int f = 0; f < m.nf; ++f) if(!mask_[f]) removed_.push_back(f);
-    // ---- the remaining complex must be an annulus: χ = 0
-    {
-      std::vector<char> vk(m.nv, 0);
-      long V = 0, E = 0, F = 0;
-      for(int f = 0; f < m.nf; ++f)
-        if(mask_[f]) { ++F; for(int k = 0; k < 3; ++k) vk[m.face_vertex(f, k)] = 1; }
-      for(int v = 0; v < m.nv; ++v) V += vk[v];
-      for(int e = 0; e < m.ne; ++e) E += (kept(m.face(2 * e)) || kept(m.face(2 * e + 1)));
-      if(V - E + F != 0)
-        throw Invalid_input("two-pole route: removing the holes does not leave an annulus (Euler characteristic " +
-                            std::to_string(V - E + F) + "); the holes are not disks, use fewer hole_rings");
-    }
+    const bool annulus_input = check_topology(hb);
+    mark_holes(hb, annulus_input, options);
+    remove_ears();
+    check_annulus();
     dec_ = std::make_unique<Discrete_exterior_calculus<TriangleMesh>>(index_);
     geometry_.compute(m, mask_);
-    const auto& w = geometry_.cotan_weight;
-    // ---- Dirichlet problem u = 0 / 1 on the holes
+    std::vector<char> fixed;
+    const Eigen::VectorXd du = solve_dirichlet_problem(fixed);
+    const Eigen::VectorXd ga = harmonic_neumann_form();
     t = std::chrono::steady_clock::now();
-    std::vector<char> fixed(m.nv, 0);
-    Eigen::VectorXd values = Eigen::VectorXd::Zero(m.nv);
-    for(int v = 0; v < m.nv; ++v)
-      if(side_[v] != 0) { fixed[v] = 1; values[v] = side_[v] == 2 ? 1. : 0.; }
-    Manifold_splines::internal::Cotan_laplacian_solver<Solver> dirichlet(m, w, fixed);
-    timings_.assembly += dirichlet.assembly_seconds;
-    timings_.factorization += dirichlet.factorization_seconds;
-    u_ = dirichlet.solve(Eigen::VectorXd::Zero(m.nv), values);
-    timings_.harmonic_solves += dirichlet.solve_seconds;
-    Eigen::VectorXd du(m.ne);
-    for(int e = 0; e < m.ne; ++e) du[e] = edge_kept(e) ? u_[m.target(2 * e)] - u_[m.source(2 * e)] : 0.;
-    // ---- γ: harmonic Neumann form of the annulus dual to a hole-to-hole dual path
-    const Eigen::VectorXd om = hole_to_hole_cocycle(m);
-    std::vector<char> fixed_n(m.nv, 1);
-    for(int f = 0; f < m.nf; ++f)
-      if(mask_[f]) for(int k = 0; k < 3; ++k) fixed_n[m.face_vertex(f, k)] = 0;
-    for(int v = 0; v < m.nv; ++v) if(!fixed_n[v]) { fixed_n[v] = 1; break; } // pin one vertex
-    Manifold_splines::internal::Cotan_laplacian_solver<Solver> neumann(m, w, fixed_n);
-    timings_.assembly += neumann.assembly_seconds;
-    timings_.factorization += neumann.factorization_seconds;
-    const Eigen::VectorXd alpha = neumann.solve(Manifold_splines::internal::codifferential(m, w, om), Eigen::VectorXd::Zero(m.nv));
-    timings_.harmonic_solves += neumann.solve_seconds;
-    Eigen::VectorXd ga(m.ne);
-    for(int e = 0; e < m.ne; ++e) ga[e] = edge_kept(e) ? om[e] - (alpha[m.target(2 * e)] - alpha[m.source(2 * e)]) : 0.;
-    // ---- conjugate: ⋆du ≈ s γ, L² projection of the rotated face vectors
-    t = std::chrono::steady_clock::now();
-    double num = 0, den = 0;
-    for(int f = 0; f < m.nf; ++f)
-    {
-      if(!mask_[f]) continue;
-      const auto gu = dec_->face_vector(du, f), gg = dec_->face_vector(ga, f);
-      const auto ju = Manifold_splines::internal::Mesh_geometry::cross(geometry_.normal[f], gu);
-      num += geometry_.face_area[f] * Manifold_splines::internal::Mesh_geometry::dot(ju, gg);
-      den += geometry_.face_area[f] * Manifold_splines::internal::Mesh_geometry::dot(gg, gg);
-    }
-    if(!(den > 0)) throw Numerical_failure("two-pole route: the harmonic Neumann form vanishes");
-    s_ = num / den;
-    omega_.resize(m.ne);
-    omega_.real() = du;
-    omega_.imag() = s_ * ga;
+    combine_with_conjugate(du, ga);
     timings_.conjugate = seconds_since(t);
-    // ---- residuals
-    Complex_form cf(index_, omega_);
-    const Eigen::VectorXcd d1 = cf.d1();
-    for(int f = 0; f < m.nf; ++f) if(mask_[f]) closedness_ = std::max(closedness_, std::abs(d1[f]));
-    const Eigen::VectorXd cu = Manifold_splines::internal::codifferential(m, w, du), cg = Manifold_splines::internal::codifferential(m, w, ga);
-    for(int v = 0; v < m.nv; ++v)
-    {
-      if(!fixed[v]) coclosedness_ = std::max(coclosedness_, std::abs(cu[v]));
-      if(is_kept_vertex(m, v)) neumann_coclosedness_ = std::max(neumann_coclosedness_, std::abs(cg[v]));
-    }
+    measure_residuals(du, ga, fixed);
     // ---- zeros (there must be none)
     t = std::chrono::steady_clock::now();
     zeros_ = std::make_unique<Zeros>(index_, omega_, mask_, options.zeros);
@@ -316,6 +186,191 @@ private:
     if(gh < 0) return false;
     do { if(kept(m.face(gh))) return true; gh = m.rotate_cw(gh); } while(gh != m.vertex_out[v]);
     return false;
+  }
+
+  // the route's surfaces: one component, closed of genus 0 or an annulus; returns whether it is an annulus
+  template <class Homology>
+  static bool check_topology(const Homology& hb)
+  {
+    using namespace Manifold_splines;
+    if(hb.number_of_components() != 1)
+      throw No_holomorphic_one_form("two-pole route: the mesh has " + std::to_string(hb.number_of_components()) +
+                                    " components; process them one by one", hb.genus(), hb.number_of_boundary_loops());
+    const long g = hb.genus();
+    const std::size_t b = hb.number_of_boundary_loops();
+    if(!(g == 0 && (b == 0 || b == 2)))
+      throw No_holomorphic_one_form("two-pole route: for closed genus-0 surfaces and annuli only (genus " +
+                                    std::to_string(g) + ", " + std::to_string(b) + " boundary loops)", g, b);
+    return g == 0 && b == 2;
+  }
+
+  // the two holes: `side_[v]` = 1 or 2 for the vertices of the boundary loops of an annulus, or of
+  // the disks of `options.hole_rings` rings removed around the poles (`mask_` 0 on their faces)
+  template <class Homology>
+  void mark_holes(const Homology& hb, bool annulus_input, const Manifold_splines::Two_pole_options& options)
+  {
+    using namespace Manifold_splines;
+    const auto& m = index_->mesh;
+    side_.assign(m.nv, 0);
+    mask_.assign(m.nf, 1);
+    if(annulus_input)
+    {
+      for(int i = 0; i < 2; ++i)
+        for(int h : hb.tree_cotree().boundary_loops[i]) side_[m.target(h)] = char(i + 1);
+      return;
+    }
+    choose_poles(m, options);
+    const int rings = std::max(1, options.hole_rings);
+    std::vector<int> face_hole(m.nf, 0);
+    for(int i = 0; i < 2; ++i)
+    {
+      std::vector<int> dist(m.nv, -1), q{poles_[i]};
+      dist[poles_[i]] = 0;
+      for(std::size_t qi = 0; qi < q.size(); ++qi)
+      {
+        const int v = q[qi];
+        if(dist[v] + 1 >= rings) continue;
+        int gh = m.vertex_out[v];
+        do { const int u = m.target(gh); if(dist[u] < 0) { dist[u] = dist[v] + 1; q.push_back(u); } gh = m.rotate_cw(gh); }
+        while(gh != m.vertex_out[v]);
+      }
+      for(int v : q)
+      {
+        int gh = m.vertex_out[v];
+        do {
+          const int f = m.face(gh);
+          if(f >= 0)
+          {
+            if(face_hole[f] != 0 && face_hole[f] != i + 1)
+              throw Invalid_input("two-pole route: the holes around the two poles overlap; use fewer hole_rings");
+            face_hole[f] = i + 1;
+          }
+          gh = m.rotate_cw(gh);
+        } while(gh != m.vertex_out[v]);
+      }
+    }
+    for(int f = 0; f < m.nf; ++f)
+    {
+      if(face_hole[f] == 0) continue;
+      mask_[f] = 0;
+      for(int k = 0; k < 3; ++k)
+      {
+        const int v = m.face_vertex(f, k);
+        if(side_[v] != 0 && side_[v] != face_hole[f])
+          throw Invalid_input("two-pole route: the holes around the two poles touch; use fewer hole_rings");
+        side_[v] = char(face_hole[f]);
+      }
+    }
+  }
+
+  // faces whose three corners lie on one hole would have a degenerate image (u constant on them):
+  // they join the hole (ears) until there are none; `removed_` lists the faces off the annulus
+  void remove_ears()
+  {
+    const auto& m = index_->mesh;
+    for(bool again = true; again;)
+    {
+      again = false;
+      for(int f = 0; f < m.nf; ++f)
+      {
+        if(!mask_[f]) continue;
+        const char s0 = side_[m.face_vertex(f, 0)];
+        if(s0 != 0 && side_[m.face_vertex(f, 1)] == s0 && side_[m.face_vertex(f, 2)] == s0) { mask_[f] = 0; again = true; }
+      }
+    }
+    for(int f = 0; f < m.nf; ++f) if(!mask_[f]) removed_.push_back(f);
+  }
+
+  // the remaining complex must be an annulus (χ = 0): else the holes are not disjoint disks
+  void check_annulus() const
+  {
+    const auto& m = index_->mesh;
+    std::vector<char> vk(m.nv, 0);
+    long V = 0, E = 0, F = 0;
+    for(int f = 0; f < m.nf; ++f)
+      if(mask_[f]) { ++F; for(int k = 0; k < 3; ++k) vk[m.face_vertex(f, k)] = 1; }
+    for(int v = 0; v < m.nv; ++v) V += vk[v];
+    for(int e = 0; e < m.ne; ++e) E += (kept(m.face(2 * e)) || kept(m.face(2 * e + 1)));
+    if(V - E + F != 0)
+      throw Manifold_splines::Invalid_input("two-pole route: removing the holes does not leave an annulus (Euler characteristic " +
+                          std::to_string(V - E + F) + "); the holes are not disks, use fewer hole_rings");
+  }
+
+  // `u_`: the harmonic function 0 on the first hole and 1 on the second (`fixed`: their vertices);
+  // returns `du` on the annulus edges
+  Eigen::VectorXd solve_dirichlet_problem(std::vector<char>& fixed)
+  {
+    const auto& m = index_->mesh;
+    const auto& w = geometry_.cotan_weight;
+    fixed.assign(m.nv, 0);
+    Eigen::VectorXd values = Eigen::VectorXd::Zero(m.nv);
+    for(int v = 0; v < m.nv; ++v)
+      if(side_[v] != 0) { fixed[v] = 1; values[v] = side_[v] == 2 ? 1. : 0.; }
+    Manifold_splines::internal::Cotan_laplacian_solver<Solver> dirichlet(m, w, fixed);
+    timings_.assembly += dirichlet.assembly_seconds;
+    timings_.factorization += dirichlet.factorization_seconds;
+    u_ = dirichlet.solve(Eigen::VectorXd::Zero(m.nv), values);
+    timings_.harmonic_solves += dirichlet.solve_seconds;
+    Eigen::VectorXd du(m.ne);
+    for(int e = 0; e < m.ne; ++e) du[e] = edge_kept(e) ? u_[m.target(2 * e)] - u_[m.source(2 * e)] : 0.;
+    return du;
+  }
+
+  // γ: the harmonic Neumann form of the annulus dual to a hole-to-hole dual path (the cocycle minus
+  // its exact part, one vertex pinned), the direction of the conjugate of du
+  Eigen::VectorXd harmonic_neumann_form()
+  {
+    const auto& m = index_->mesh;
+    const auto& w = geometry_.cotan_weight;
+    const Eigen::VectorXd om = hole_to_hole_cocycle(m);
+    std::vector<char> fixed_n(m.nv, 1);
+    for(int f = 0; f < m.nf; ++f)
+      if(mask_[f]) for(int k = 0; k < 3; ++k) fixed_n[m.face_vertex(f, k)] = 0;
+    for(int v = 0; v < m.nv; ++v) if(!fixed_n[v]) { fixed_n[v] = 1; break; } // pin one vertex
+    Manifold_splines::internal::Cotan_laplacian_solver<Solver> neumann(m, w, fixed_n);
+    timings_.assembly += neumann.assembly_seconds;
+    timings_.factorization += neumann.factorization_seconds;
+    const Eigen::VectorXd alpha = neumann.solve(Manifold_splines::internal::codifferential(m, w, om), Eigen::VectorXd::Zero(m.nv));
+    timings_.harmonic_solves += neumann.solve_seconds;
+    Eigen::VectorXd ga(m.ne);
+    for(int e = 0; e < m.ne; ++e) ga[e] = edge_kept(e) ? om[e] - (alpha[m.target(2 * e)] - alpha[m.source(2 * e)]) : 0.;
+    return ga;
+  }
+
+  // ω = du + i s γ with ⋆du ≈ s γ: `s_` by the L² projection of the rotated face vectors of du
+  void combine_with_conjugate(const Eigen::VectorXd& du, const Eigen::VectorXd& ga)
+  {
+    const auto& m = index_->mesh;
+    double num = 0, den = 0;
+    for(int f = 0; f < m.nf; ++f)
+    {
+      if(!mask_[f]) continue;
+      const auto gu = dec_->face_vector(du, f), gg = dec_->face_vector(ga, f);
+      const auto ju = Manifold_splines::internal::Mesh_geometry::cross(geometry_.normal[f], gu);
+      num += geometry_.face_area[f] * Manifold_splines::internal::Mesh_geometry::dot(ju, gg);
+      den += geometry_.face_area[f] * Manifold_splines::internal::Mesh_geometry::dot(gg, gg);
+    }
+    if(!(den > 0)) throw Manifold_splines::Numerical_failure("two-pole route: the harmonic Neumann form vanishes");
+    s_ = num / den;
+    omega_.resize(m.ne);
+    omega_.real() = du;
+    omega_.imag() = s_ * ga;
+  }
+
+  // the residuals the accessors report: closedness of ω, coclosedness of du and γ
+  void measure_residuals(const Eigen::VectorXd& du, const Eigen::VectorXd& ga, const std::vector<char>& fixed)
+  {
+    const auto& m = index_->mesh;
+    const auto& w = geometry_.cotan_weight;
+    Complex_form cf(index_, omega_);
+    const Eigen::VectorXcd d1 = cf.d1();
+    for(int f = 0; f < m.nf; ++f) if(mask_[f]) closedness_ = std::max(closedness_, std::abs(d1[f]));
+    const Eigen::VectorXd cu = Manifold_splines::internal::codifferential(m, w, du), cg = Manifold_splines::internal::codifferential(m, w, ga);
+    for(int v = 0; v < m.nv; ++v)
+    {
+      if(!fixed[v]) coclosedness_ = std::max(coclosedness_, std::abs(cu[v]));
+      if(is_kept_vertex(m, v)) neumann_coclosedness_ = std::max(neumann_coclosedness_, std::abs(cg[v]));
+    }
   }
 
   void choose_poles(const Manifold_splines::internal::Indexed_mesh& m, const Manifold_splines::Two_pole_options& o)

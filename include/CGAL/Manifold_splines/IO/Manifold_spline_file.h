@@ -173,34 +173,28 @@ void write_manifold_spline(const std::string& filename, const Spline& spline, co
   if(!os) throw Error("write_manifold_spline: writing '" + filename + "' failed");
 }
 
-/// \ingroup PkgManifoldSplinesIO
-/// Reads a manifold spline written by `write_manifold_spline()` into `out`: validates every count
-/// (against the file size, before anything is allocated for it), index and number (whole tokens,
-/// finite, no value left over on a line), rebuilds the mesh, the atlas (with the stored options) and the spline (with the
-/// stored knots, validated exactly), and sets the control points.
-/// \throws Invalid_input naming the file and line of the first problem, or any exception of the
-///         atlas and spline constructors for inconsistent contents
-template <class Point_3, int Dimension>
-void read_manifold_spline(const std::string& filename, Manifold_spline_bundle<Point_3, Dimension>& out)
+namespace internal {
+// The sections of a `.msp` file, in the order `read_manifold_spline()` reads them.
+
+// the layout record
+inline Control_point_layout read_msp_layout(Line_reader& in)
 {
-  typedef Manifold_spline_bundle<Point_3, Dimension> Bundle;
-  internal::Record_file file(filename, "read_manifold_spline", "MANIFOLD_SPLINE", "manifold spline", 1);
-  internal::Line_reader& in = file.reader();
-  std::istream& is = file.stream();
-  const int degree = in.keyword_value("degree", 1, 5);
-  const int dim = in.keyword_value("dimension", 1, 1000);
-  if(dim != Dimension) in.fail("dimension " + std::to_string(dim) + " but the reader expects " + std::to_string(Dimension));
   Control_point_layout layout = Control_point_layout::SHARED_CONTROL_NET;
-  {
-    std::istringstream s = in.next("layout");
-    std::string k, v;
-    s >> k >> v;
-    if(k != "layout") in.fail("expected 'layout'");
-    if(v == "full") layout = Control_point_layout::FULL;
-    else if(v == "shared_control_net") layout = Control_point_layout::SHARED_CONTROL_NET;
-    else in.fail("unknown layout '" + v + "'");
-    in.end_of_record(s, "the layout");
-  }
+  std::istringstream s = in.next("layout");
+  std::string k, v;
+  s >> k >> v;
+  if(k != "layout") in.fail("expected 'layout'");
+  if(v == "full") layout = Control_point_layout::FULL;
+  else if(v == "shared_control_net") layout = Control_point_layout::SHARED_CONTROL_NET;
+  else in.fail("unknown layout '" + v + "'");
+  in.end_of_record(s, "the layout");
+  return layout;
+}
+
+// the vertices of the domain
+template <class Point_3>
+std::vector<Point_3> read_msp_vertices(Line_reader& in)
+{
   // The least bytes a record of each section takes: "x y z\n", "a b c" and six numbers, "0 0\n", ...
   const std::size_t V = in.keyword_count("vertices", 6);
   std::vector<Point_3> pts;
@@ -211,10 +205,16 @@ void read_manifold_spline(const std::string& filename, Manifold_spline_bundle<Po
     in.end_of_record(s, "a vertex");
     pts.emplace_back(x, y, z);
   }
+  return pts;
+}
+
+// the faces of the domain over `V` vertices, and the form on their corners (directed edges)
+inline std::vector<std::vector<std::size_t>>
+read_msp_faces(Line_reader& in, std::size_t V, std::map<std::pair<std::size_t, std::size_t>, std::complex<double>>& corner_form)
+{
   const std::size_t F = in.keyword_count("faces", 18);
   std::vector<std::vector<std::size_t>> polys;
   polys.reserve(F);
-  std::map<std::pair<std::size_t, std::size_t>, std::complex<double>> corner_form;
   for(std::size_t i = 0; i < F; ++i) {
     std::istringstream s = in.next("a face");
     std::vector<std::size_t> p(3);
@@ -232,16 +232,22 @@ void read_manifold_spline(const std::string& filename, Manifold_spline_bundle<Po
     in.end_of_record(s, "a face");
     polys.push_back(p);
   }
+  return polys;
+}
+
+// the domain mesh of `out` from the soup, and its form on every halfedge (a boundary halfedge gets
+// the opposite of its twin's value)
+template <class Bundle, class Point_3>
+void build_msp_domain(Line_reader& in, const std::vector<Point_3>& pts, const std::vector<std::vector<std::size_t>>& polys,
+                      const std::map<std::pair<std::size_t, std::size_t>, std::complex<double>>& corner_form, Bundle& out)
+{
   out.mesh.clear();
   // CGAL's conversion assumes a soup that is a mesh (it asserts, or corrupts the mesh, otherwise).
   if(!CGAL::Polygon_mesh_processing::is_polygon_soup_a_polygon_mesh(polys))
     in.fail("the domain mesh is not a valid oriented triangle mesh (non-manifold edge or vertex)");
   CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh(pts, polys, out.mesh);
-  if(num_faces(out.mesh) != F || num_vertices(out.mesh) != V)
+  if(num_faces(out.mesh) != polys.size() || num_vertices(out.mesh) != pts.size())
     in.fail("the domain mesh is not a valid oriented triangle mesh");
-  typedef typename Bundle::Mesh Mesh;
-  std::vector<typename Mesh::Vertex_index> vs(vertices(out.mesh).begin(), vertices(out.mesh).end());
-  std::vector<typename Mesh::Face_index> fs(faces(out.mesh).begin(), faces(out.mesh).end());
   out.omega.assign(num_halfedges(out.mesh), std::complex<double>(0, 0));
   for(auto h : halfedges(out.mesh)) {
     auto it = corner_form.find({std::size_t(source(h, out.mesh)), std::size_t(target(h, out.mesh))});
@@ -252,6 +258,14 @@ void read_manifold_spline(const std::string& filename, Manifold_spline_bundle<Po
       if(jt != corner_form.end()) out.omega[std::size_t(h)] = -jt->second;
     }
   }
+}
+
+// the singular clusters, by indices into the vertices `vs` and faces `fs` of the domain
+template <class Bundle>
+void read_msp_clusters(Line_reader& in, const std::vector<typename Bundle::Mesh::Vertex_index>& vs,
+                       const std::vector<typename Bundle::Mesh::Face_index>& fs, Bundle& out)
+{
+  const std::size_t V = vs.size(), F = fs.size();
   const std::size_t C = in.keyword_count("clusters", 4);
   out.clusters.assign(C, {});
   std::vector<std::size_t> seen_v(V, C), seen_f(F, C);  // the last cluster that listed it
@@ -275,30 +289,37 @@ void read_manifold_spline(const std::string& filename, Manifold_spline_bundle<Po
     }
     in.end_of_record(s, "a cluster");
   }
-  {
-    std::istringstream s = in.next("atlas_options");
-    std::string k;
-    s >> k;
-    if(k != "atlas_options") in.fail("expected 'atlas_options'");
-    One_form_atlas_options& o = out.atlas_options;
-    o.chart_rings = in.number<int>(s, "chart_rings");
-    o.hole_rings = in.number<int>(s, "hole_rings");
-    o.max_hole_rings = in.number<int>(s, "max_hole_rings");
-    o.hole_separation = in.number<int>(s, "hole_separation");
-    o.closedness_tolerance = in.number<double>(s, "closedness_tolerance");
-    o.integration_tolerance = in.number<double>(s, "integration_tolerance");
-    o.transition_tolerance = in.number<double>(s, "transition_tolerance");
-    in.end_of_record(s, "the atlas options");
-    // the ranges make_one_form_atlas() accepts, checked here to name the line
-    if(o.chart_rings < 1 || o.chart_rings > 7) in.fail("chart_rings " + std::to_string(o.chart_rings) + " out of range [1, 7]");
-    if(o.hole_rings < 1 || o.hole_rings > 3) in.fail("hole_rings " + std::to_string(o.hole_rings) + " out of range [1, 3]");
-    if(o.hole_separation < 1) in.fail("hole_separation " + std::to_string(o.hole_separation) + " below 1");
-    if(o.max_hole_rings < o.hole_rings || o.max_hole_rings > 64)
-      in.fail("max_hole_rings " + std::to_string(o.max_hole_rings) + " out of range [hole_rings, 64]");
-    if(o.hole_separation > 64) in.fail("hole_separation " + std::to_string(o.hole_separation) + " above 64");
-    if(!(o.closedness_tolerance > 0) || !(o.integration_tolerance > 0) || !(o.transition_tolerance > 0))
-      in.fail("the atlas tolerances must be positive");
-  }
+}
+
+// the options the atlas was made with, checked against the ranges `make_one_form_atlas()` accepts
+inline void read_msp_atlas_options(Line_reader& in, One_form_atlas_options& o)
+{
+  std::istringstream s = in.next("atlas_options");
+  std::string k;
+  s >> k;
+  if(k != "atlas_options") in.fail("expected 'atlas_options'");
+  o.chart_rings = in.number<int>(s, "chart_rings");
+  o.hole_rings = in.number<int>(s, "hole_rings");
+  o.max_hole_rings = in.number<int>(s, "max_hole_rings");
+  o.hole_separation = in.number<int>(s, "hole_separation");
+  o.closedness_tolerance = in.number<double>(s, "closedness_tolerance");
+  o.integration_tolerance = in.number<double>(s, "integration_tolerance");
+  o.transition_tolerance = in.number<double>(s, "transition_tolerance");
+  in.end_of_record(s, "the atlas options");
+  // the ranges make_one_form_atlas() accepts, checked here to name the line
+  if(o.chart_rings < 1 || o.chart_rings > 7) in.fail("chart_rings " + std::to_string(o.chart_rings) + " out of range [1, 7]");
+  if(o.hole_rings < 1 || o.hole_rings > 3) in.fail("hole_rings " + std::to_string(o.hole_rings) + " out of range [1, 3]");
+  if(o.hole_separation < 1) in.fail("hole_separation " + std::to_string(o.hole_separation) + " below 1");
+  if(o.max_hole_rings < o.hole_rings || o.max_hole_rings > 64)
+    in.fail("max_hole_rings " + std::to_string(o.max_hole_rings) + " out of range [hole_rings, 64]");
+  if(o.hole_separation > 64) in.fail("hole_separation " + std::to_string(o.hole_separation) + " above 64");
+  if(!(o.closedness_tolerance > 0) || !(o.integration_tolerance > 0) || !(o.transition_tolerance > 0))
+    in.fail("the atlas tolerances must be positive");
+}
+
+// the knot cloud (degree + 1 offsets) of every one of the `V` vertices
+inline std::vector<std::vector<std::array<double, 2>>> read_msp_knot_clouds(Line_reader& in, int degree, std::size_t V)
+{
   if(in.keyword_count("knots", 4 * std::size_t(degree + 1)) != V) in.fail("knot clouds must be given for every vertex");
   std::vector<std::vector<std::array<double, 2>>> offsets(V);
   for(std::size_t v = 0; v < V; ++v) {
@@ -309,14 +330,30 @@ void read_manifold_spline(const std::string& filename, Manifold_spline_bundle<Po
     }
     in.end_of_record(s, "a knot cloud");
   }
+  return offsets;
+}
+
+// the control points
+template <class Value, int Dimension>
+std::vector<Value> read_msp_control_points(Line_reader& in)
+{
   const std::size_t N = in.keyword_count("control_points", 2 * std::size_t(Dimension));
-  std::vector<typename Bundle::Spline::Value> cps(N);
+  std::vector<Value> cps(N);
   for(std::size_t i = 0; i < N; ++i) {
     std::istringstream s = in.next("a control point");
     for(int k = 0; k < Dimension; ++k) cps[i](k) = in.number<double>(s, "control point coordinate");
     in.end_of_record(s, "a control point");
   }
-  out.ghost.assign(F, 0);
+  return cps;
+}
+
+// the optional ghost faces (into `ghost`, per face of the domain `fs`), then 'end' and nothing after it
+template <class Face_index>
+void read_msp_ghost_faces_and_end(Line_reader& in, std::istream& is, const std::vector<Face_index>& fs,
+                                  std::vector<char>& ghost)
+{
+  const std::size_t F = fs.size();
+  ghost.assign(F, 0);
   {
     std::istringstream s = in.next("end");
     std::string k;
@@ -330,7 +367,7 @@ void read_manifold_spline(const std::string& filename, Manifold_spline_bundle<Po
         const long long f = in.number<long long>(t, "ghost face");
         in.end_of_record(t, "a ghost face");
         if(f < 0 || std::size_t(f) >= F) in.fail("ghost face " + std::to_string(f) + " out of range");
-        out.ghost[std::size_t(fs[std::size_t(f)])] = 1;
+        ghost[std::size_t(fs[std::size_t(f)])] = 1;
       }
       s = in.next("end");
       s >> k;
@@ -338,15 +375,46 @@ void read_manifold_spline(const std::string& filename, Manifold_spline_bundle<Po
     if(k != "end") in.fail("expected 'end', found '" + k + "'");
     in.end_of_record(s, "'end'");
   }
-  {
-    std::string rest;
-    if(is >> rest) in.fail("unexpected content after 'end'");
-  }
+  std::string rest;
+  if(is >> rest) in.fail("unexpected content after 'end'");
+}
+} // namespace internal
+
+/// \ingroup PkgManifoldSplinesIO
+/// Reads a manifold spline written by `write_manifold_spline()` into `out`: validates every count
+/// (against the file size, before anything is allocated for it), index and number (whole tokens,
+/// finite, no value left over on a line), rebuilds the mesh, the atlas (with the stored options) and the spline (with the
+/// stored knots, validated exactly), and sets the control points.
+/// \throws Invalid_input naming the file and line of the first problem, or any exception of the
+///         atlas and spline constructors for inconsistent contents
+template <class Point_3, int Dimension>
+void read_manifold_spline(const std::string& filename, Manifold_spline_bundle<Point_3, Dimension>& out)
+{
+  typedef Manifold_spline_bundle<Point_3, Dimension> Bundle;
+  typedef typename Bundle::Mesh Mesh;
+  internal::Record_file file(filename, "read_manifold_spline", "MANIFOLD_SPLINE", "manifold spline", 1);
+  internal::Line_reader& in = file.reader();
+  const int degree = in.keyword_value("degree", 1, 5);
+  const int dim = in.keyword_value("dimension", 1, 1000);
+  if(dim != Dimension) in.fail("dimension " + std::to_string(dim) + " but the reader expects " + std::to_string(Dimension));
+  const Control_point_layout layout = internal::read_msp_layout(in);
+  const std::vector<Point_3> pts = internal::read_msp_vertices<Point_3>(in);
+  std::map<std::pair<std::size_t, std::size_t>, std::complex<double>> corner_form;
+  const std::vector<std::vector<std::size_t>> polys = internal::read_msp_faces(in, pts.size(), corner_form);
+  internal::build_msp_domain(in, pts, polys, corner_form, out);
+  const std::vector<typename Mesh::Vertex_index> vs(vertices(out.mesh).begin(), vertices(out.mesh).end());
+  const std::vector<typename Mesh::Face_index> fs(faces(out.mesh).begin(), faces(out.mesh).end());
+  internal::read_msp_clusters(in, vs, fs, out);
+  internal::read_msp_atlas_options(in, out.atlas_options);
+  const std::vector<std::vector<std::array<double, 2>>> offsets = internal::read_msp_knot_clouds(in, degree, pts.size());
+  const std::vector<typename Bundle::Spline::Value> cps =
+    internal::read_msp_control_points<typename Bundle::Spline::Value, Dimension>(in);
+  internal::read_msp_ghost_faces_and_end(in, file.stream(), fs, out.ghost);
   typename Bundle::Form form{&out};
   out.atlas = make_one_form_atlas(out.mesh, form, out.clusters, out.atlas_options);
   out.spline = std::make_unique<typename Bundle::Spline>(out.mesh, *out.atlas, degree, layout, offsets);
-  if(out.spline->number_of_control_points() != N)
-    in.fail(std::to_string(N) + " control points but the spline space has " +
+  if(out.spline->number_of_control_points() != cps.size())
+    in.fail(std::to_string(cps.size()) + " control points but the spline space has " +
             std::to_string(out.spline->number_of_control_points()));
   out.spline->set_control_points(cps);
 }
