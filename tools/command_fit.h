@@ -83,14 +83,10 @@ inline Eigen::MatrixXd field_on_mesh(const Eigen::MatrixXd& in_file_order, const
   return P;
 }
 
-template <int D>
-int run_fit_dimension(const Fit_options& o, const CGAL::Surface_mesh<CGAL::Epick::Point_3>& input, const Eigen::MatrixXd& P,
-                      const CGAL::Manifold_splines::Mesh_validation_report& vr, nlohmann::json& timings, Stage_timer& timer,
-                      Run_outputs& out)
+// The library's fitting options from the command line's.
+inline CGAL::Manifold_splines::Manifold_spline_fitting_options fitting_options(const Fit_options& o)
 {
   namespace MS = CGAL::Manifold_splines;
-  typedef CGAL::Epick K;
-  typedef CGAL::Surface_mesh<K::Point_3> Mesh;
   MS::Manifold_spline_fitting_options fo;
   fo.degree = o.degree;
   fo.tolerance = o.tolerance;
@@ -104,6 +100,126 @@ int run_fit_dimension(const Fit_options& o, const CGAL::Surface_mesh<CGAL::Epick
   fo.max_refinements = o.max_refinements;
   fo.seed = o.seed;
   fo.progress = [](const std::string& s) { std::cerr << "  " << s << "\n"; };
+  return fo;
+}
+
+// The largest gap, normal angle and residuals over the hole patches, and one JSON object per patch.
+struct Hole_summary
+{
+  double gap = 0, angle = 0, kkt = 0, constraint_residual = 0, normal_constraint = 0;
+  nlohmann::json holes = nlohmann::json::array();
+};
+
+template <class Fit>
+Hole_summary hole_summary(const Fit& fit)
+{
+  Hole_summary h;
+  for(const auto& p : fit.patches) {
+    const auto& r = p->report();
+    h.gap = (std::max)(h.gap, r.position_gap_max / fit.scale);
+    h.angle = (std::max)(h.angle, r.normal_deviation_max_deg);
+    h.kkt = (std::max)(h.kkt, r.kkt_residual);
+    h.constraint_residual = (std::max)(h.constraint_residual, r.constraint_residual_max / fit.scale);
+    h.normal_constraint = (std::max)(h.normal_constraint, r.normal_constraint_max);
+    h.holes.push_back({{"hole_faces", r.hole_faces}, {"patch_triangles", r.patch_triangles}, {"fairness", p->fairness()},
+                       {"control_points", r.control_points}, {"data_points", r.data_points},
+                       {"constraints", r.constraints}, {"independent_constraints", r.independent_constraints},
+                       {"constraint_residual_max_relative", r.constraint_residual_max / fit.scale},
+                       {"normal_constraint_max", r.normal_constraint_max}, {"kkt_residual", r.kkt_residual},
+                       {"position_gap_max_relative", r.position_gap_max / fit.scale},
+                       {"normal_deviation_max_deg", r.normal_deviation_max_deg},
+                       {"normal_deviation_mean_deg", r.normal_deviation_mean_deg},
+                       {"spline_normal_flips", r.spline_normal_flips}, {"patch_normal_flips", r.patch_normal_flips},
+                       {"normal_deviation_at_constraints_max_deg", r.normal_deviation_at_constraints_max_deg},
+                       {"position_gap_mean_relative", r.position_gap_mean / fit.scale},
+                       {"data_rms_relative", r.data_rms / fit.scale}, {"data_max_relative", r.data_max / fit.scale}});
+  }
+  return h;
+}
+
+// spline.msp, surface.ply, hole_patches.ply, control_net.ply and singular_points.ply
+template <int D, class Fit, class Tessellation>
+void write_fit_outputs(Run_outputs& out, const Fit& fit, const Tessellation& tess, const std::vector<double>& tess_error)
+{
+  namespace MS = CGAL::Manifold_splines;
+  typedef CGAL::Surface_mesh<CGAL::Epick::Point_3> Mesh;
+  MS::One_form_atlas_options ao;
+  MS::IO::write_manifold_spline(out.file("spline.msp"), *fit.spline, fit.form, fit.form.clusters, ao, fit.ghost);
+  MS::IO::Attributed_mesh s;
+  std::vector<std::int32_t> region;
+  std::vector<double> value;
+  for(Eigen::Index i = 0; i < tess.values.rows(); ++i) {
+    if(D == 3) s.points.push_back({tess.values(i, 0), tess.values(i, 1), tess.values(i, 2)});
+    else {
+      s.points.push_back({tess.domain_points(i, 0), tess.domain_points(i, 1), tess.domain_points(i, 2)});
+      value.push_back(tess.values(i, 0));
+    }
+    region.push_back(tess.region[std::size_t(i)]);
+  }
+  s.faces = tess.lattice.triangles;
+  s.vertex_attributes = {{"error", tess_error}};
+  if(D != 3) s.vertex_attributes.push_back({"value", value});
+  s.vertex_int_attributes = {{"hole_patch", region}};
+  MS::IO::write_PLY(out.file("surface.ply"), s);
+  // the hole patches alone
+  MS::IO::Attributed_mesh h;
+  std::map<std::uint32_t, std::uint32_t> renumber;
+  std::vector<std::int32_t> hid;
+  for(std::size_t t = 0; t < tess.lattice.triangles.size(); ++t) {
+    const auto f = typename Mesh::Face_index(
+      std::uint32_t(tess.surface_faces[std::size_t(tess.lattice.triangle_domain_face[t])]));
+    if(fit.hole_region(f) < 0) continue;
+    std::array<std::uint32_t, 3> tri;
+    for(int k = 0; k < 3; ++k) {
+      const std::uint32_t v = tess.lattice.triangles[t][k];
+      auto it = renumber.find(v);
+      if(it == renumber.end()) {
+        it = renumber.emplace(v, std::uint32_t(h.points.size())).first;
+        h.points.push_back(s.points[v]);
+        hid.push_back(region[v]);
+      }
+      tri[k] = it->second;
+    }
+    h.faces.push_back(tri);
+  }
+  h.vertex_int_attributes = {{"hole_patch", hid}};
+  MS::IO::write_PLY(out.file("hole_patches.ply"), h);
+  MS::IO::write_PLY(out.file("control_net.ply"), MS::control_net(*fit.spline));
+  MS::IO::Attributed_mesh z;
+  std::vector<std::int32_t> mult;
+  for(std::size_t i = 0; i < fit.form.zero_positions.size(); ++i) {
+    z.points.push_back(fit.form.zero_positions[i]);
+    mult.push_back(fit.form.zero_multiplicities[i]);
+  }
+  z.vertex_int_attributes = {{"multiplicity", mult}};
+  MS::IO::write_PLY(out.file("singular_points.ply"), z);
+}
+
+// One JSON object per round of the fit.
+template <class Fit>
+nlohmann::json error_history_json(const Fit& fit)
+{
+  nlohmann::json a = nlohmann::json::array();
+  for(const auto& it : fit.history)
+    a.push_back({{"domain_faces", it.domain_faces}, {"control_points", it.control_points},
+                 {"hole_control_points", it.hole_control_points}, {"rms_error", it.rms_error},
+                 {"max_error", it.max_error}, {"spline_max_error", it.spline_max_error},
+                 {"hole_max_error", it.hole_max_error}, {"refined_faces", it.refined_faces},
+                 {"face_sample_max_error", it.face_sample_max_error},
+                 {"rounded_holes", it.rounded_holes}, {"notch_faces", it.notch_faces},
+                 {"hole_position_gap_max", it.hole_position_gap_max},
+                 {"hole_normal_deviation_max_deg", it.hole_normal_deviation_max_deg},
+                 {"seconds", it.seconds}});
+  return a;
+}
+
+template <int D>
+int run_fit_dimension(const Fit_options& o, const CGAL::Surface_mesh<CGAL::Epick::Point_3>& input, const Eigen::MatrixXd& P,
+                      const CGAL::Manifold_splines::Mesh_validation_report& vr, nlohmann::json& timings, Stage_timer& timer,
+                      Run_outputs& out)
+{
+  namespace MS = CGAL::Manifold_splines;
+  const MS::Manifold_spline_fitting_options fo = fitting_options(o);
   // bounded memory: refuse before fitting when the tessellation of the largest domain the fit may
   // reach would be too large
   MS::require_tessellation_size(MS::max_fitted_domain_faces(num_faces(input), fo), o.density,
@@ -129,80 +245,9 @@ int run_fit_dimension(const Fit_options& o, const CGAL::Surface_mesh<CGAL::Epick
   const bool tolerance_met = max_error <= o.tolerance;
   const auto topo = MS::triangle_soup_topology(std::size_t(tess.values.rows()), tess.lattice.triangles);
   timer.stage("measure_tessellation");
-  double gap = 0, angle = 0, kkt = 0, constraint_residual = 0, normal_constraint = 0;
-  nlohmann::json holes = nlohmann::json::array();
-  for(const auto& p : fit->patches) {
-    const auto& r = p->report();
-    gap = (std::max)(gap, r.position_gap_max / fit->scale);
-    angle = (std::max)(angle, r.normal_deviation_max_deg);
-    kkt = (std::max)(kkt, r.kkt_residual);
-    constraint_residual = (std::max)(constraint_residual, r.constraint_residual_max / fit->scale);
-    normal_constraint = (std::max)(normal_constraint, r.normal_constraint_max);
-    holes.push_back({{"hole_faces", r.hole_faces}, {"patch_triangles", r.patch_triangles}, {"fairness", p->fairness()},
-                     {"control_points", r.control_points}, {"data_points", r.data_points},
-                     {"constraints", r.constraints}, {"independent_constraints", r.independent_constraints},
-                     {"constraint_residual_max_relative", r.constraint_residual_max / fit->scale},
-                     {"normal_constraint_max", r.normal_constraint_max}, {"kkt_residual", r.kkt_residual},
-                     {"position_gap_max_relative", r.position_gap_max / fit->scale},
-                     {"normal_deviation_max_deg", r.normal_deviation_max_deg},
-                     {"normal_deviation_mean_deg", r.normal_deviation_mean_deg},
-                     {"spline_normal_flips", r.spline_normal_flips}, {"patch_normal_flips", r.patch_normal_flips},
-                     {"normal_deviation_at_constraints_max_deg", r.normal_deviation_at_constraints_max_deg},
-                     {"position_gap_mean_relative", r.position_gap_mean / fit->scale},
-                     {"data_rms_relative", r.data_rms / fit->scale}, {"data_max_relative", r.data_max / fit->scale}});
-  }
-  if(out.enabled()) {
-    MS::One_form_atlas_options ao;
-    MS::IO::write_manifold_spline(out.file("spline.msp"), *fit->spline, fit->form, fit->form.clusters, ao, fit->ghost);
-    MS::IO::Attributed_mesh s;
-    std::vector<std::int32_t> region;
-    std::vector<double> value;
-    for(Eigen::Index i = 0; i < tess.values.rows(); ++i) {
-      if(D == 3) s.points.push_back({tess.values(i, 0), tess.values(i, 1), tess.values(i, 2)});
-      else {
-        s.points.push_back({tess.domain_points(i, 0), tess.domain_points(i, 1), tess.domain_points(i, 2)});
-        value.push_back(tess.values(i, 0));
-      }
-      region.push_back(tess.region[std::size_t(i)]);
-    }
-    s.faces = tess.lattice.triangles;
-    s.vertex_attributes = {{"error", tess_error}};
-    if(D != 3) s.vertex_attributes.push_back({"value", value});
-    s.vertex_int_attributes = {{"hole_patch", region}};
-    MS::IO::write_PLY(out.file("surface.ply"), s);
-    // the hole patches alone
-    MS::IO::Attributed_mesh h;
-    std::map<std::uint32_t, std::uint32_t> renumber;
-    std::vector<std::int32_t> hid;
-    for(std::size_t t = 0; t < tess.lattice.triangles.size(); ++t) {
-      const auto f = typename Mesh::Face_index(
-        std::uint32_t(tess.surface_faces[std::size_t(tess.lattice.triangle_domain_face[t])]));
-      if(fit->hole_region(f) < 0) continue;
-      std::array<std::uint32_t, 3> tri;
-      for(int k = 0; k < 3; ++k) {
-        const std::uint32_t v = tess.lattice.triangles[t][k];
-        auto it = renumber.find(v);
-        if(it == renumber.end()) {
-          it = renumber.emplace(v, std::uint32_t(h.points.size())).first;
-          h.points.push_back(s.points[v]);
-          hid.push_back(region[v]);
-        }
-        tri[k] = it->second;
-      }
-      h.faces.push_back(tri);
-    }
-    h.vertex_int_attributes = {{"hole_patch", hid}};
-    MS::IO::write_PLY(out.file("hole_patches.ply"), h);
-    MS::IO::write_PLY(out.file("control_net.ply"), MS::control_net(*fit->spline));
-    MS::IO::Attributed_mesh z;
-    std::vector<std::int32_t> mult;
-    for(std::size_t i = 0; i < fit->form.zero_positions.size(); ++i) {
-      z.points.push_back(fit->form.zero_positions[i]);
-      mult.push_back(fit->form.zero_multiplicities[i]);
-    }
-    z.vertex_int_attributes = {{"multiplicity", mult}};
-    MS::IO::write_PLY(out.file("singular_points.ply"), z);
-  }
+  const Hole_summary hs = hole_summary(*fit);
+  const double gap = hs.gap, angle = hs.angle;
+  if(out.enabled()) write_fit_outputs<D>(out, *fit, tess, tess_error);
   timer.stage("write");
   timer.finish();
   nlohmann::json report;
@@ -244,24 +289,14 @@ int run_fit_dimension(const Fit_options& o, const CGAL::Surface_mesh<CGAL::Epick
   report["form_coefficients"] = fit->form.coefficients;
   report["domain_attempts"] = fit->domain_attempts;
   report["hole_patches"] = fit->patches.size();
-  report["holes"] = holes;
+  report["holes"] = hs.holes;
   report["hole_position_gap_max"] = gap;
   report["hole_normal_deviation_max_deg"] = angle;
-  report["hole_kkt_residual_max"] = kkt;
-  report["hole_constraint_residual_max"] = constraint_residual;
-  report["hole_normal_constraint_max"] = normal_constraint;
+  report["hole_kkt_residual_max"] = hs.kkt;
+  report["hole_constraint_residual_max"] = hs.constraint_residual;
+  report["hole_normal_constraint_max"] = hs.normal_constraint;
   report["iterations"] = fit->history.size();
-  report["error_history"] = nlohmann::json::array();
-  for(const auto& it : fit->history)
-    report["error_history"].push_back({{"domain_faces", it.domain_faces}, {"control_points", it.control_points},
-                                       {"hole_control_points", it.hole_control_points}, {"rms_error", it.rms_error},
-                                       {"max_error", it.max_error}, {"spline_max_error", it.spline_max_error},
-                                       {"hole_max_error", it.hole_max_error}, {"refined_faces", it.refined_faces},
-                                       {"face_sample_max_error", it.face_sample_max_error},
-                                       {"rounded_holes", it.rounded_holes}, {"notch_faces", it.notch_faces},
-                                       {"hole_position_gap_max", it.hole_position_gap_max},
-                                       {"hole_normal_deviation_max_deg", it.hole_normal_deviation_max_deg},
-                                       {"seconds", it.seconds}});
+  report["error_history"] = error_history_json(*fit);
   report["tessellation_vertices"] = tess.values.rows();
   report["tessellation_faces"] = tess.lattice.triangles.size();
   report["tessellation_euler_characteristic"] = topo.first;
