@@ -23,7 +23,6 @@
 #include <Eigen/Geometry>
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
-#include <Eigen/SparseLU>
 
 #include <algorithm>
 #include <array>
@@ -395,9 +394,11 @@ private:
     }
   }
 
-  // Charts with a face of non-positive orientation are re-embedded with Floater's mean value
-  // weights, the outline kept: bijective when the chart is a convex polygon, and in practice far more
-  // robust than the shape-preserving solve near reflex corners; what still folds is untangled.
+  // Charts with a face of non-positive orientation are re-embedded with uniform (Tutte) weights, the
+  // outline kept: bijective when the chart is a convex polygon, and in practice far more robust than
+  // the shape-preserving solve near reflex corners; what still folds is untangled. (Mean value
+  // weights gave less distorted maps of large meshes but polycube splines with many more folds on
+  // coarse ones: 4,097 instead of 37 fold triangles on CGAL's eight.off.)
   void untangle_folded_charts()
   {
     std::vector<int> folded;
@@ -595,27 +596,6 @@ private:
     return {{{0., 0.}, {lu, 0.}, {x, y}}};
   }
 
-  // tan(θ/2) of the angle θ at v between the input edges v -> u and v -> w
-  double half_angle_tangent(int v, int u, int w) const
-  {
-    const auto &P = m_.point[v], &U = m_.point[u], &W = m_.point[w];
-    const Eigen::Vector3d e(U[0] - P[0], U[1] - P[1], U[2] - P[2]), g(W[0] - P[0], W[1] - P[1], W[2] - P[2]);
-    const double d = e.norm() * g.norm() + e.dot(g);
-    return d > 0 ? e.cross(g).norm() / d : 1e6;
-  }
-
-  // Floater's mean value weight of the input edge v -> u (target of h): positive, so the embedding
-  // of a chart with a convex outline is bijective, and closer to the input's shape than uniform weights
-  double mean_value_weight(int h) const
-  {
-    const int v = m_.source(h), u = m_.target(h);
-    const int w1 = m_.target(m_.next(h)), w2 = m_.target(m_.next(Indexed_mesh::opposite(h)));
-    const auto &P = m_.point[v], &U = m_.point[u];
-    const double len = std::sqrt((U[0] - P[0]) * (U[0] - P[0]) + (U[1] - P[1]) * (U[1] - P[1]) + (U[2] - P[2]) * (U[2] - P[2]));
-    const double w = (half_angle_tangent(v, u, w1) + half_angle_tangent(v, u, w2)) / (len > 0 ? len : 1e-300);
-    return std::isfinite(w) && w > 0 ? w : 1.;
-  }
-
   void tutte_chart(int c)
   {
     const int l = G_.chart_label(c), a = polycube_label_axis(l);
@@ -639,7 +619,7 @@ private:
       double total = 0;
       do {
         const int u = m_.target(h);
-        const double w = mean_value_weight(h);
+        const double w = 1.;
         total += w;
         if(local[u] >= 0) T.emplace_back(i, local[u], -w);
         else for(int d = 0; d < 3; ++d) rhs(i, d) += w * pos_[u][d];
@@ -649,8 +629,8 @@ private:
     }
     Eigen::SparseMatrix<double> A(n, n);
     A.setFromTriplets(T.begin(), T.end());
-    Eigen::SparseLU<Eigen::SparseMatrix<double>> solver(A);
-    if(solver.info() != Eigen::Success) throw Numerical_failure("polycube deformation: mean value system failed");
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(A);
+    if(solver.info() != Eigen::Success) throw Numerical_failure("polycube deformation: Tutte system failed");
     const Eigen::MatrixXd X = solver.solve(rhs);
     for(int i = 0; i < n; ++i)
       for(int d = 0; d < 3; ++d)
