@@ -225,260 +225,252 @@ struct Route_result
   std::string summary;
 };
 
-// The report, timings and outputs a route writes into.
-struct Route_context
+// One run of the command: the mesh, its topology and options, and the report, timings and outputs a
+// route writes into; one member function per route.
+struct Route_run
 {
+  const Mesh& tm;
+  const CGAL::Homology_basis<Mesh>& hb;
+  const One_form_options& o;
+  long g;
+  std::size_t b;
   nlohmann::json& report;
   nlohmann::json& timings;
   nlohmann::json& warnings;
   Stage_timer& timer;
   const Run_outputs& out;
-};
 
-// closed, genus >= 1: the holomorphic 1-form (locally refined if its zero check fails)
-inline Route_result holomorphic_route(const Mesh& tm, const CGAL::Homology_basis<Mesh>& hb, const One_form_options& o, long g, std::size_t b,
-                       Route_context& c)
-{
-  namespace MS = CGAL::Manifold_splines;
-  Route_result r;
-  nlohmann::json &report = c.report, &timings = c.timings;
-  Stage_timer& timer = c.timer;
-  const Run_outputs& out = c.out;
-  MS::Holomorphic_one_form_options ho;
-  ho.homology.tree = o.trees == "bfs" ? MS::Generator_tree::BREADTH_FIRST : MS::Generator_tree::SHORTEST_PATH;
-  ho.validate_input = false; // done by read_triangle_mesh
-  ho.throw_on_failed_zero_check = false;
-  if(!o.mollify) ho.mollification_repair.clear();
-  if(!o.coefficients.empty()) { ho.selection = MS::Form_selection::USER_COEFFICIENTS; ho.coefficients = o.coefficients; }
-  static_assert(std::is_same<Mesh, CGAL::Locally_refined_mesh>::value, "the refined form has the type of the direct one");
-  auto direct = std::make_unique<CGAL::Holomorphic_one_form<Mesh>>(tm, ho);
-  std::unique_ptr<CGAL::Locally_refined_one_form<CGAL::Holomorphic_one_form<Mesh>>> refined;
-  MS::Local_refinement_options ro;
-  ro.max_rounds = o.refine_rounds;
-  ro.rings = o.refine_rings;
-  ro.keep_form = !o.refine_reselect;
-  if(direct->mollification() > 0)
-    std::cerr << "  spurious zero clusters repaired with the mollified metric l + " << direct->mollification()
-              << " mean(l) (" << direct->mollification_attempts() << " tried)\n";
-  if(!direct->zeros().is_valid() && o.refine_rounds > 0)
+  // the options of the holomorphic and double-cover forms
+  MS::Holomorphic_one_form_options form_options() const
   {
-    timer.stage("holomorphic_one_form");
-    std::cerr << "  " << direct->zeros().spurious_clusters_left() << " spurious zero cluster(s) left: local refinement\n";
-    refined = std::make_unique<CGAL::Locally_refined_one_form<CGAL::Holomorphic_one_form<Mesh>>>(
-      CGAL::refine_until_zeros_are_valid(tm, ho, ro));
-    timer.stage("local_refinement");
+    MS::Holomorphic_one_form_options ho;
+    ho.homology.tree = o.trees == "bfs" ? MS::Generator_tree::BREADTH_FIRST : MS::Generator_tree::SHORTEST_PATH;
+    ho.validate_input = false; // done by read_triangle_mesh
+    ho.throw_on_failed_zero_check = false;
+    if(!o.mollify) ho.mollification_repair.clear();
+    return ho;
   }
-  const auto& hf = refined ? *refined->form : *direct;
-  const auto& t = hf.timings();
-  timings["indexing"] = t.indexing; timings["tree_cotree"] = t.homology; timings["assembly"] = t.assembly;
-  timings["factorization"] = t.factorization; timings["harmonic_solves"] = t.harmonic_solves;
-  timings["conjugate"] = t.conjugate; timings["selection"] = t.selection; timings["zeros"] = t.zeros;
-  if(!refined) timer.stage("holomorphic_one_form");
-  const auto& z = hf.zeros();
-  report["route"] = "holomorphic";
-  report["closedness_residual_max"] = std::max(hf.harmonic_basis().closedness_residual(), hf.conjugate_closedness_residual());
-  report["coclosedness_residual_max"] = hf.harmonic_basis().coclosedness_residual();
-  report["conjugate_coclosedness_residual_max"] = hf.conjugate_coclosedness_residual();
-  report["period_residual_max"] = hf.harmonic_basis().period_residual();
-  report["conjugation_defect"] = hf.conjugation_defect();
-  nlohmann::json tau = nlohmann::json::array();
-  for(long i = 0; i < g; ++i)
-  {
-    nlohmann::json row = nlohmann::json::array();
-    for(long j = 0; j < g; ++j) row.push_back({hf.period_matrix()(i, j).real(), hf.period_matrix()(i, j).imag()});
-    tau.push_back(row);
-  }
-  report["period_matrix"] = tau;
-  report["coefficients"] = std::vector<double>(hf.coefficients().data(), hf.coefficients().data() + hf.coefficients().size());
-  report["selection_energy"] = hf.selection_energy();
-  report["candidates_tried"] = hf.candidates_tried();
-  r.clusters = z.clusters();
-  report["zero_multiplicity_total"] = z.multiplicity_total();
-  report["expected_zero_total"] = 2 * g - 2;
-  report["spurious_clusters_found"] = direct->spurious_clusters_found_initially();
-  report["spurious_clusters_left_before_intrinsic_delaunay"] = direct->spurious_clusters_before_repair();
-  report["spurious_clusters_left_before_refinement"] = direct->zeros().spurious_clusters_left();
-  report["repaired_with_intrinsic_delaunay"] = hf.repaired_with_intrinsic_delaunay();
-  report["mollification"] = hf.mollification();
-  report["mollification_attempts"] = hf.mollification_attempts();
-  {
-    const auto k = hf.conformal_distortion();
-    report["conformal_distortion_mean"] = k.first;
-    report["conformal_distortion_max"] = k.second;
-  }
-  report["spurious_clusters_merged"] = z.spurious_clusters_merged();
-  report["spurious_clusters_left"] = z.spurious_clusters_left();
-  report["refinement_rounds"] = refined ? refined->report.refinement_rounds() : 0;
-  report["refined_faces"] = refined ? std::size_t(refined->mesh->number_of_faces()) : std::size_t(num_faces(tm));
-  report["refined_vertices"] = refined ? std::size_t(refined->mesh->number_of_vertices()) : std::size_t(num_vertices(tm));
-  if(refined) report["local_refinement"] = refinement_json(refined->report);
-  if(refined) report["refinement_chosen_round"] = refined->report.chosen_round;
-  if(refined) timings["local_refinement"] = refined->report.seconds;
-  report["flipped_faces"] = z.number_of_flipped_faces();
-  report["flipped_faces_outside_zeros"] = z.flipped_faces_outside_zeros();
-  report["laplacian_weights"] = hf.harmonic_basis().laplacian_weights() == MS::Laplacian_weights::COTAN ? "cotan" : "intrinsic_delaunay";
-  timings["repair"] = t.repair;
-  r.check_passed = z.is_valid();
-  if(out.enabled()) r.developed = developed_mesh(hf.shared_index()->mesh, hf.omega_values(), {});
-  r.have_form = true;
-  r.summary = "holomorphic 1-form, " + std::to_string(r.clusters.size()) + " zero cluster(s), multiplicity total " +
-            std::to_string(z.multiplicity_total()) + " (expected " + std::to_string(2 * g - 2) + ")";
-  return r;
-}
 
-// genus 0, closed or an annulus: the two-pole form
-inline Route_result two_pole_route(const Mesh& tm, const CGAL::Homology_basis<Mesh>& hb, const One_form_options& o, long g, std::size_t b,
-                       Route_context& c)
-{
-  namespace MS = CGAL::Manifold_splines;
-  Route_result r;
-  nlohmann::json &report = c.report, &timings = c.timings, &warnings = c.warnings;
-  Stage_timer& timer = c.timer;
-  const Run_outputs& out = c.out;
-  MS::Two_pole_options to;
-  to.validate_input = false;
-  to.throw_on_failed_zero_check = false;
-  to.hole_rings = o.hole_rings;
-  CGAL::Two_pole_one_form<Mesh> tp(tm, to);
-  const auto& t = tp.timings();
-  timings["indexing"] = t.indexing; timings["tree_cotree"] = t.homology; timings["assembly"] = t.assembly;
-  timings["factorization"] = t.factorization; timings["harmonic_solves"] = t.harmonic_solves;
-  timings["conjugate"] = t.conjugate; timings["zeros"] = t.zeros;
-  timer.stage("two_pole_one_form");
-  const auto& z = tp.zeros();
-  report["route"] = b == 0 ? "two_pole" : "annulus";
-  report["removed_faces"] = tp.removed_faces().size();
-  report["closedness_residual_max"] = tp.closedness_residual();
-  report["coclosedness_residual_max"] = std::max(tp.coclosedness_residual(), tp.neumann_coclosedness_residual());
-  report["period_matrix"] = nlohmann::json::array();
-  report["annulus_period"] = tp.period();
-  r.clusters = z.clusters();
-  report["zero_multiplicity_total"] = z.multiplicity_total();
-  report["expected_zero_total"] = 0;
-  report["spurious_clusters_found"] = z.spurious_clusters_found();
-  report["spurious_clusters_merged"] = z.spurious_clusters_merged();
-  report["spurious_clusters_left"] = int(r.clusters.size());
-  report["flipped_faces"] = z.number_of_flipped_faces();
-  report["flipped_faces_outside_zeros"] = z.flipped_faces_outside_zeros();
-  r.check_passed = tp.is_zero_free();
-  if(b == 0) warnings.push_back("genus 0: no holomorphic 1-form exists; two-pole route (two holes of " +
-                                std::to_string(tp.removed_faces().size()) + " faces in all, to be filled later)");
-  if(out.enabled()) r.developed = developed_mesh(tp.shared_index()->mesh, tp.omega_values(), tp.face_mask());
-  r.have_form = true;
-  r.summary = std::string(b == 0 ? "two-pole" : "annulus") + " form du + i*du, " +
-            (r.check_passed ? "no zeros" : "NOT zero-free (" + std::to_string(z.number_of_flipped_faces()) + " flipped faces)");
-  return r;
-}
-
-// with boundary (not a disk): the form of the double cover
-inline Route_result double_cover_route(const Mesh& tm, const CGAL::Homology_basis<Mesh>& hb, const One_form_options& o, long g, std::size_t b,
-                       Route_context& c)
-{
-  namespace MS = CGAL::Manifold_splines;
-  Route_result r;
-  nlohmann::json &report = c.report, &timings = c.timings;
-  Stage_timer& timer = c.timer;
-  const Run_outputs& out = c.out;
-  MS::Holomorphic_one_form_options ho;
-  ho.homology.tree = o.trees == "bfs" ? MS::Generator_tree::BREADTH_FIRST : MS::Generator_tree::SHORTEST_PATH;
-  ho.validate_input = false;
-  ho.throw_on_failed_zero_check = false;
-  if(!o.mollify) ho.mollification_repair.clear();
-  auto direct = std::make_unique<CGAL::Double_cover_one_form<Mesh>>(tm, ho);
-  std::unique_ptr<CGAL::Locally_refined_one_form<CGAL::Double_cover_one_form<Mesh>>> refined;
-  MS::Local_refinement_options ro;
-  ro.max_rounds = o.refine_rounds;
-  ro.rings = o.refine_rings;
-  ro.keep_form = !o.refine_reselect;
-  if(!direct->cover_form().zeros().is_valid() && o.refine_rounds > 0)
+  MS::Local_refinement_options refinement_options() const
   {
-    timer.stage("double_cover_one_form");
-    std::cerr << "  " << direct->cover_form().zeros().spurious_clusters_left()
-              << " spurious zero cluster(s) left on the double cover: local refinement\n";
-    refined = std::make_unique<CGAL::Locally_refined_one_form<CGAL::Double_cover_one_form<Mesh>>>(
-      CGAL::refine_double_cover_until_zeros_are_valid(tm, ho, ro));
-    timer.stage("local_refinement");
+    MS::Local_refinement_options ro;
+    ro.max_rounds = o.refine_rounds;
+    ro.rings = o.refine_rings;
+    ro.keep_form = !o.refine_reselect;
+    return ro;
   }
-  const auto& dc = refined ? *refined->form : *direct;
-  const auto& hf = dc.cover_form();
-  const auto& t = hf.timings();
-  timings["indexing"] = t.indexing; timings["tree_cotree"] = t.homology; timings["assembly"] = t.assembly;
-  timings["factorization"] = t.factorization; timings["harmonic_solves"] = t.harmonic_solves;
-  timings["conjugate"] = t.conjugate; timings["selection"] = t.selection; timings["zeros"] = t.zeros; timings["repair"] = t.repair;
-  if(!refined) timer.stage("double_cover_one_form");
-  const auto& z = hf.zeros();
-  report["route"] = "double_cover";
-  report["cover_genus"] = dc.cover_genus();
-  report["closedness_residual_max"] = std::max({hf.harmonic_basis().closedness_residual(), hf.conjugate_closedness_residual(),
-                                                dc.form().closedness_residual()});
-  report["coclosedness_residual_max"] = hf.harmonic_basis().coclosedness_residual();
-  report["conjugation_defect"] = hf.conjugation_defect();
-  report["period_matrix"] = nlohmann::json::array(); // of M: not defined for surfaces with boundary
-  r.clusters = dc.zeros();
-  report["zero_multiplicity_total"] = 0.5 * double(dc.twice_zero_multiplicity_total());
-  report["expected_zero_total"] = 2 * g - 2 + long(b);
-  report["spurious_clusters_found"] = direct->cover_form().spurious_clusters_found_initially();
-  report["spurious_clusters_left_before_intrinsic_delaunay"] = direct->cover_form().spurious_clusters_before_repair();
-  report["spurious_clusters_left_before_refinement"] = direct->cover_form().zeros().spurious_clusters_left();
-  report["spurious_clusters_left"] = z.spurious_clusters_left();
-  report["repaired_with_intrinsic_delaunay"] = hf.repaired_with_intrinsic_delaunay();
-  report["mollification"] = hf.mollification();
-  report["mollification_attempts"] = hf.mollification_attempts();
-  report["refinement_rounds"] = refined ? refined->report.refinement_rounds() : 0;
-  report["refined_faces"] = refined ? std::size_t(refined->mesh->number_of_faces()) : std::size_t(num_faces(tm));
-  report["refined_vertices"] = refined ? std::size_t(refined->mesh->number_of_vertices()) : std::size_t(num_vertices(tm));
-  if(refined) report["local_refinement"] = refinement_json(refined->report);
-  if(refined) report["refinement_chosen_round"] = refined->report.chosen_round;
-  if(refined) timings["local_refinement"] = refined->report.seconds;
-  report["flipped_faces_outside_zeros"] = z.flipped_faces_outside_zeros();
-  report["zero_multiplicity_note"] = "multiplicities are orders on the double cover; boundary zeros count 1/2 on the surface";
-  r.check_passed = z.is_valid();
-  if(out.enabled()) r.developed = developed_mesh(dc.shared_index()->mesh, dc.omega_values(), {});
-  r.have_form = true;
-  r.summary = "double-cover form (cover genus " + std::to_string(dc.cover_genus()) + "), " + std::to_string(r.clusters.size()) +
-            " zero cluster(s) on the surface, total " + std::to_string(0.5 * double(dc.twice_zero_multiplicity_total())) +
-            " (expected " + std::to_string(2 * g - 2 + long(b)) + ")";
-  return r;
-}
 
-// a disk needs no form: one planar chart
-inline Route_result disk_route(const Mesh& tm, const CGAL::Homology_basis<Mesh>& hb, const One_form_options& o, long g, std::size_t b,
-                       Route_context& c)
-{
-  namespace MS = CGAL::Manifold_splines;
-  Route_result r;
-  nlohmann::json &report = c.report, &warnings = c.warnings;
-  Stage_timer& timer = c.timer;
-  const Run_outputs& out = c.out;
-  // a disk needs no form: one planar chart
-  CGAL::Discrete_exterior_calculus<Mesh> dec(hb.shared_index());
-  CGAL::Harmonic_one_form_basis<Mesh> hf(hb, dec);
-  timer.stage("harmonic_basis");
-  report["route"] = "disk";
-  report["closedness_residual_max"] = 0.;
-  report["coclosedness_residual_max"] = 0.;
-  report["period_matrix"] = nlohmann::json::array();
-  report["zero_multiplicity_total"] = 0;
-  report["expected_zero_total"] = 0;
-  report["spurious_clusters_found"] = 0;
-  report["spurious_clusters_left"] = 0;
-  report["flipped_faces_outside_zeros"] = 0;
-  warnings.push_back("topological disk: no holomorphic 1-form is needed, one planar chart covers it; "
-                     "one_form.ply holds that chart (the least-squares conformal map), the exact form dz");
-  r.summary = "disk: no form needed (one chart, the least-squares conformal map)";
-  if(out.enabled()) {
-    // the chart's differential dz is the (exact) holomorphic form of a disk: outputs as for the others
-    const auto z = MS::internal::least_squares_conformal_map(tm);
-    const auto& index = *hb.shared_index();
-    std::vector<std::complex<double>> zi(std::size_t(index.mesh.nv));
-    for(auto v : vertices(tm)) zi[std::size_t(index.index(v))] = z.at(v);
-    Eigen::VectorXcd w(index.mesh.ne);
-    for(int e = 0; e < index.mesh.ne; ++e) w[e] = zi[index.mesh.target(2 * e)] - zi[index.mesh.source(2 * e)];
-    r.developed = developed_mesh(index.mesh, w, {});
+  // closed, genus >= 1: the holomorphic 1-form (locally refined if its zero check fails)
+  Route_result holomorphic() const
+  {
+    Route_result r;
+    MS::Holomorphic_one_form_options ho = form_options();
+    if(!o.coefficients.empty()) { ho.selection = MS::Form_selection::USER_COEFFICIENTS; ho.coefficients = o.coefficients; }
+    static_assert(std::is_same<Mesh, CGAL::Locally_refined_mesh>::value, "the refined form has the type of the direct one");
+    auto direct = std::make_unique<CGAL::Holomorphic_one_form<Mesh>>(tm, ho);
+    std::unique_ptr<CGAL::Locally_refined_one_form<CGAL::Holomorphic_one_form<Mesh>>> refined;
+    const MS::Local_refinement_options ro = refinement_options();
+    if(direct->mollification() > 0)
+      std::cerr << "  spurious zero clusters repaired with the mollified metric l + " << direct->mollification()
+                << " mean(l) (" << direct->mollification_attempts() << " tried)\n";
+    if(!direct->zeros().is_valid() && o.refine_rounds > 0)
+    {
+      timer.stage("holomorphic_one_form");
+      std::cerr << "  " << direct->zeros().spurious_clusters_left() << " spurious zero cluster(s) left: local refinement\n";
+      refined = std::make_unique<CGAL::Locally_refined_one_form<CGAL::Holomorphic_one_form<Mesh>>>(
+        CGAL::refine_until_zeros_are_valid(tm, ho, ro));
+      timer.stage("local_refinement");
+    }
+    const auto& hf = refined ? *refined->form : *direct;
+    const auto& t = hf.timings();
+    timings["indexing"] = t.indexing; timings["tree_cotree"] = t.homology; timings["assembly"] = t.assembly;
+    timings["factorization"] = t.factorization; timings["harmonic_solves"] = t.harmonic_solves;
+    timings["conjugate"] = t.conjugate; timings["selection"] = t.selection; timings["zeros"] = t.zeros;
+    if(!refined) timer.stage("holomorphic_one_form");
+    const auto& z = hf.zeros();
+    report["route"] = "holomorphic";
+    report["closedness_residual_max"] = std::max(hf.harmonic_basis().closedness_residual(), hf.conjugate_closedness_residual());
+    report["coclosedness_residual_max"] = hf.harmonic_basis().coclosedness_residual();
+    report["conjugate_coclosedness_residual_max"] = hf.conjugate_coclosedness_residual();
+    report["period_residual_max"] = hf.harmonic_basis().period_residual();
+    report["conjugation_defect"] = hf.conjugation_defect();
+    nlohmann::json tau = nlohmann::json::array();
+    for(long i = 0; i < g; ++i)
+    {
+      nlohmann::json row = nlohmann::json::array();
+      for(long j = 0; j < g; ++j) row.push_back({hf.period_matrix()(i, j).real(), hf.period_matrix()(i, j).imag()});
+      tau.push_back(row);
+    }
+    report["period_matrix"] = tau;
+    report["coefficients"] = std::vector<double>(hf.coefficients().data(), hf.coefficients().data() + hf.coefficients().size());
+    report["selection_energy"] = hf.selection_energy();
+    report["candidates_tried"] = hf.candidates_tried();
+    r.clusters = z.clusters();
+    report["zero_multiplicity_total"] = z.multiplicity_total();
+    report["expected_zero_total"] = 2 * g - 2;
+    report["spurious_clusters_found"] = direct->spurious_clusters_found_initially();
+    report["spurious_clusters_left_before_intrinsic_delaunay"] = direct->spurious_clusters_before_repair();
+    report["spurious_clusters_left_before_refinement"] = direct->zeros().spurious_clusters_left();
+    report["repaired_with_intrinsic_delaunay"] = hf.repaired_with_intrinsic_delaunay();
+    report["mollification"] = hf.mollification();
+    report["mollification_attempts"] = hf.mollification_attempts();
+    {
+      const auto k = hf.conformal_distortion();
+      report["conformal_distortion_mean"] = k.first;
+      report["conformal_distortion_max"] = k.second;
+    }
+    report["spurious_clusters_merged"] = z.spurious_clusters_merged();
+    report["spurious_clusters_left"] = z.spurious_clusters_left();
+    report["refinement_rounds"] = refined ? refined->report.refinement_rounds() : 0;
+    report["refined_faces"] = refined ? std::size_t(refined->mesh->number_of_faces()) : std::size_t(num_faces(tm));
+    report["refined_vertices"] = refined ? std::size_t(refined->mesh->number_of_vertices()) : std::size_t(num_vertices(tm));
+    if(refined) report["local_refinement"] = refinement_json(refined->report);
+    if(refined) report["refinement_chosen_round"] = refined->report.chosen_round;
+    if(refined) timings["local_refinement"] = refined->report.seconds;
+    report["flipped_faces"] = z.number_of_flipped_faces();
+    report["flipped_faces_outside_zeros"] = z.flipped_faces_outside_zeros();
+    report["laplacian_weights"] = hf.harmonic_basis().laplacian_weights() == MS::Laplacian_weights::COTAN ? "cotan" : "intrinsic_delaunay";
+    timings["repair"] = t.repair;
+    r.check_passed = z.is_valid();
+    if(out.enabled()) r.developed = developed_mesh(hf.shared_index()->mesh, hf.omega_values(), {});
     r.have_form = true;
+    r.summary = "holomorphic 1-form, " + std::to_string(r.clusters.size()) + " zero cluster(s), multiplicity total " +
+              std::to_string(z.multiplicity_total()) + " (expected " + std::to_string(2 * g - 2) + ")";
+    return r;
   }
-  return r;
-}
+
+  // genus 0, closed or an annulus: the two-pole form
+  Route_result two_pole() const
+  {
+    Route_result r;
+    MS::Two_pole_options to;
+    to.validate_input = false;
+    to.throw_on_failed_zero_check = false;
+    to.hole_rings = o.hole_rings;
+    CGAL::Two_pole_one_form<Mesh> tp(tm, to);
+    const auto& t = tp.timings();
+    timings["indexing"] = t.indexing; timings["tree_cotree"] = t.homology; timings["assembly"] = t.assembly;
+    timings["factorization"] = t.factorization; timings["harmonic_solves"] = t.harmonic_solves;
+    timings["conjugate"] = t.conjugate; timings["zeros"] = t.zeros;
+    timer.stage("two_pole_one_form");
+    const auto& z = tp.zeros();
+    report["route"] = b == 0 ? "two_pole" : "annulus";
+    report["removed_faces"] = tp.removed_faces().size();
+    report["closedness_residual_max"] = tp.closedness_residual();
+    report["coclosedness_residual_max"] = std::max(tp.coclosedness_residual(), tp.neumann_coclosedness_residual());
+    report["period_matrix"] = nlohmann::json::array();
+    report["annulus_period"] = tp.period();
+    r.clusters = z.clusters();
+    report["zero_multiplicity_total"] = z.multiplicity_total();
+    report["expected_zero_total"] = 0;
+    report["spurious_clusters_found"] = z.spurious_clusters_found();
+    report["spurious_clusters_merged"] = z.spurious_clusters_merged();
+    report["spurious_clusters_left"] = int(r.clusters.size());
+    report["flipped_faces"] = z.number_of_flipped_faces();
+    report["flipped_faces_outside_zeros"] = z.flipped_faces_outside_zeros();
+    r.check_passed = tp.is_zero_free();
+    if(b == 0) warnings.push_back("genus 0: no holomorphic 1-form exists; two-pole route (two holes of " +
+                                  std::to_string(tp.removed_faces().size()) + " faces in all, to be filled later)");
+    if(out.enabled()) r.developed = developed_mesh(tp.shared_index()->mesh, tp.omega_values(), tp.face_mask());
+    r.have_form = true;
+    r.summary = std::string(b == 0 ? "two-pole" : "annulus") + " form du + i*du, " +
+              (r.check_passed ? "no zeros" : "NOT zero-free (" + std::to_string(z.number_of_flipped_faces()) + " flipped faces)");
+    return r;
+  }
+
+  // with boundary (not a disk): the form of the double cover
+  Route_result double_cover() const
+  {
+    Route_result r;
+    MS::Holomorphic_one_form_options ho = form_options();
+    auto direct = std::make_unique<CGAL::Double_cover_one_form<Mesh>>(tm, ho);
+    std::unique_ptr<CGAL::Locally_refined_one_form<CGAL::Double_cover_one_form<Mesh>>> refined;
+    const MS::Local_refinement_options ro = refinement_options();
+    if(!direct->cover_form().zeros().is_valid() && o.refine_rounds > 0)
+    {
+      timer.stage("double_cover_one_form");
+      std::cerr << "  " << direct->cover_form().zeros().spurious_clusters_left()
+                << " spurious zero cluster(s) left on the double cover: local refinement\n";
+      refined = std::make_unique<CGAL::Locally_refined_one_form<CGAL::Double_cover_one_form<Mesh>>>(
+        CGAL::refine_double_cover_until_zeros_are_valid(tm, ho, ro));
+      timer.stage("local_refinement");
+    }
+    const auto& dc = refined ? *refined->form : *direct;
+    const auto& hf = dc.cover_form();
+    const auto& t = hf.timings();
+    timings["indexing"] = t.indexing; timings["tree_cotree"] = t.homology; timings["assembly"] = t.assembly;
+    timings["factorization"] = t.factorization; timings["harmonic_solves"] = t.harmonic_solves;
+    timings["conjugate"] = t.conjugate; timings["selection"] = t.selection; timings["zeros"] = t.zeros; timings["repair"] = t.repair;
+    if(!refined) timer.stage("double_cover_one_form");
+    const auto& z = hf.zeros();
+    report["route"] = "double_cover";
+    report["cover_genus"] = dc.cover_genus();
+    report["closedness_residual_max"] = std::max({hf.harmonic_basis().closedness_residual(), hf.conjugate_closedness_residual(),
+                                                  dc.form().closedness_residual()});
+    report["coclosedness_residual_max"] = hf.harmonic_basis().coclosedness_residual();
+    report["conjugation_defect"] = hf.conjugation_defect();
+    report["period_matrix"] = nlohmann::json::array(); // of M: not defined for surfaces with boundary
+    r.clusters = dc.zeros();
+    report["zero_multiplicity_total"] = 0.5 * double(dc.twice_zero_multiplicity_total());
+    report["expected_zero_total"] = 2 * g - 2 + long(b);
+    report["spurious_clusters_found"] = direct->cover_form().spurious_clusters_found_initially();
+    report["spurious_clusters_left_before_intrinsic_delaunay"] = direct->cover_form().spurious_clusters_before_repair();
+    report["spurious_clusters_left_before_refinement"] = direct->cover_form().zeros().spurious_clusters_left();
+    report["spurious_clusters_left"] = z.spurious_clusters_left();
+    report["repaired_with_intrinsic_delaunay"] = hf.repaired_with_intrinsic_delaunay();
+    report["mollification"] = hf.mollification();
+    report["mollification_attempts"] = hf.mollification_attempts();
+    report["refinement_rounds"] = refined ? refined->report.refinement_rounds() : 0;
+    report["refined_faces"] = refined ? std::size_t(refined->mesh->number_of_faces()) : std::size_t(num_faces(tm));
+    report["refined_vertices"] = refined ? std::size_t(refined->mesh->number_of_vertices()) : std::size_t(num_vertices(tm));
+    if(refined) report["local_refinement"] = refinement_json(refined->report);
+    if(refined) report["refinement_chosen_round"] = refined->report.chosen_round;
+    if(refined) timings["local_refinement"] = refined->report.seconds;
+    report["flipped_faces_outside_zeros"] = z.flipped_faces_outside_zeros();
+    report["zero_multiplicity_note"] = "multiplicities are orders on the double cover; boundary zeros count 1/2 on the surface";
+    r.check_passed = z.is_valid();
+    if(out.enabled()) r.developed = developed_mesh(dc.shared_index()->mesh, dc.omega_values(), {});
+    r.have_form = true;
+    r.summary = "double-cover form (cover genus " + std::to_string(dc.cover_genus()) + "), " + std::to_string(r.clusters.size()) +
+              " zero cluster(s) on the surface, total " + std::to_string(0.5 * double(dc.twice_zero_multiplicity_total())) +
+              " (expected " + std::to_string(2 * g - 2 + long(b)) + ")";
+    return r;
+  }
+
+  // a disk needs no form: one planar chart
+  Route_result disk() const
+  {
+    Route_result r;
+    // a disk needs no form: one planar chart
+    CGAL::Discrete_exterior_calculus<Mesh> dec(hb.shared_index());
+    CGAL::Harmonic_one_form_basis<Mesh> hf(hb, dec);
+    timer.stage("harmonic_basis");
+    report["route"] = "disk";
+    report["closedness_residual_max"] = 0.;
+    report["coclosedness_residual_max"] = 0.;
+    report["period_matrix"] = nlohmann::json::array();
+    report["zero_multiplicity_total"] = 0;
+    report["expected_zero_total"] = 0;
+    report["spurious_clusters_found"] = 0;
+    report["spurious_clusters_left"] = 0;
+    report["flipped_faces_outside_zeros"] = 0;
+    warnings.push_back("topological disk: no holomorphic 1-form is needed, one planar chart covers it; "
+                       "one_form.ply holds that chart (the least-squares conformal map), the exact form dz");
+    r.summary = "disk: no form needed (one chart, the least-squares conformal map)";
+    if(out.enabled()) {
+      // the chart's differential dz is the (exact) holomorphic form of a disk: outputs as for the others
+      const auto z = MS::internal::least_squares_conformal_map(tm);
+      const auto& index = *hb.shared_index();
+      std::vector<std::complex<double>> zi(std::size_t(index.mesh.nv));
+      for(auto v : vertices(tm)) zi[std::size_t(index.index(v))] = z.at(v);
+      Eigen::VectorXcd w(index.mesh.ne);
+      for(int e = 0; e < index.mesh.ne; ++e) w[e] = zi[index.mesh.target(2 * e)] - zi[index.mesh.source(2 * e)];
+      r.developed = developed_mesh(index.mesh, w, {});
+      r.have_form = true;
+    }
+    return r;
+  }
+};
 
 } // namespace one_form_detail
 
@@ -517,11 +509,11 @@ inline int run_one_form(const One_form_options& o)
     throw MS::Invalid_input("the mesh has " + std::to_string(hb.number_of_components()) +
                             " components; the one-form command processes one connected surface");
 
-  Route_context context{report, timings, warnings, timer, out};
-  const Route_result r = (b == 0 && g >= 1)                 ? holomorphic_route(tm, hb, o, g, b, context)
-                         : (g == 0 && (b == 0 || b == 2))    ? two_pole_route(tm, hb, o, g, b, context)
-                         : (b > 0 && !(g == 0 && b == 1))    ? double_cover_route(tm, hb, o, g, b, context)
-                                                             : disk_route(tm, hb, o, g, b, context);
+  const Route_run run{tm, hb, o, g, b, report, timings, warnings, timer, out};
+  const Route_result r = (b == 0 && g >= 1)                 ? run.holomorphic()
+                         : (g == 0 && (b == 0 || b == 2))    ? run.two_pole()
+                         : (b > 0 && !(g == 0 && b == 1))    ? run.double_cover()
+                                                             : run.disk();
   const bool check_passed = r.check_passed, have_form = r.have_form;
   const std::vector<MS::Zero_cluster>& clusters = r.clusters;
   const Developed_mesh& developed = r.developed;

@@ -614,18 +614,16 @@ private:
     Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n, 3);
     for(int i = 0; i < n; ++i) {
       const int v = interior[i];
-      int h = m_.vertex_out[v];
+      int h = m_.vertex_out[v], deg = 0;
       const int h0 = h;
-      double total = 0;
       do {
         const int u = m_.target(h);
-        const double w = 1.;
-        total += w;
-        if(local[u] >= 0) T.emplace_back(i, local[u], -w);
-        else for(int d = 0; d < 3; ++d) rhs(i, d) += w * pos_[u][d];
+        ++deg;
+        if(local[u] >= 0) T.emplace_back(i, local[u], -1.);
+        else for(int d = 0; d < 3; ++d) rhs(i, d) += pos_[u][d];
         h = m_.rotate_cw(h);
       } while(h != h0);
-      T.emplace_back(i, i, total);
+      T.emplace_back(i, i, double(deg));
     }
     Eigen::SparseMatrix<double> A(n, n);
     A.setFromTriplets(T.begin(), T.end());
