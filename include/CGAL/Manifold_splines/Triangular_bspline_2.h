@@ -10,6 +10,7 @@
 
 #include <CGAL/Manifold_splines/Exceptions.h>
 #include <CGAL/Manifold_splines/internal/Dms_fast_evaluation.h>
+#include <CGAL/Manifold_splines/internal/Dms_grid_frame.h>
 #include <CGAL/Manifold_splines/internal/Dms_triangle_set.h>
 #include <CGAL/Manifold_splines/internal/Exact_predicates_2.h>
 #include <CGAL/Manifold_splines/internal/Multi_indices.h>
