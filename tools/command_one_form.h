@@ -251,6 +251,18 @@ struct Route_run
     return ho;
   }
 
+  // the local refinement of a form in the report (null: not refined, the input mesh is kept)
+  template <class Refined>
+  void report_refinement(const std::unique_ptr<Refined>& refined) const
+  {
+    report["refinement_rounds"] = refined ? refined->report.refinement_rounds() : 0;
+    report["refined_faces"] = refined ? std::size_t(refined->mesh->number_of_faces()) : std::size_t(num_faces(tm));
+    report["refined_vertices"] = refined ? std::size_t(refined->mesh->number_of_vertices()) : std::size_t(num_vertices(tm));
+    if(refined) report["local_refinement"] = refinement_json(refined->report);
+    if(refined) report["refinement_chosen_round"] = refined->report.chosen_round;
+    if(refined) timings["local_refinement"] = refined->report.seconds;
+  }
+
   MS::Local_refinement_options refinement_options() const
   {
     MS::Local_refinement_options ro;
@@ -321,12 +333,7 @@ struct Route_run
     }
     report["spurious_clusters_merged"] = z.spurious_clusters_merged();
     report["spurious_clusters_left"] = z.spurious_clusters_left();
-    report["refinement_rounds"] = refined ? refined->report.refinement_rounds() : 0;
-    report["refined_faces"] = refined ? std::size_t(refined->mesh->number_of_faces()) : std::size_t(num_faces(tm));
-    report["refined_vertices"] = refined ? std::size_t(refined->mesh->number_of_vertices()) : std::size_t(num_vertices(tm));
-    if(refined) report["local_refinement"] = refinement_json(refined->report);
-    if(refined) report["refinement_chosen_round"] = refined->report.chosen_round;
-    if(refined) timings["local_refinement"] = refined->report.seconds;
+    report_refinement(refined);
     report["flipped_faces"] = z.number_of_flipped_faces();
     report["flipped_faces_outside_zeros"] = z.flipped_faces_outside_zeros();
     report["laplacian_weights"] = hf.harmonic_basis().laplacian_weights() == MS::Laplacian_weights::COTAN ? "cotan" : "intrinsic_delaunay";
@@ -420,12 +427,7 @@ struct Route_run
     report["repaired_with_intrinsic_delaunay"] = hf.repaired_with_intrinsic_delaunay();
     report["mollification"] = hf.mollification();
     report["mollification_attempts"] = hf.mollification_attempts();
-    report["refinement_rounds"] = refined ? refined->report.refinement_rounds() : 0;
-    report["refined_faces"] = refined ? std::size_t(refined->mesh->number_of_faces()) : std::size_t(num_faces(tm));
-    report["refined_vertices"] = refined ? std::size_t(refined->mesh->number_of_vertices()) : std::size_t(num_vertices(tm));
-    if(refined) report["local_refinement"] = refinement_json(refined->report);
-    if(refined) report["refinement_chosen_round"] = refined->report.chosen_round;
-    if(refined) timings["local_refinement"] = refined->report.seconds;
+    report_refinement(refined);
     report["flipped_faces_outside_zeros"] = z.flipped_faces_outside_zeros();
     report["zero_multiplicity_note"] = "multiplicities are orders on the double cover; boundary zeros count 1/2 on the surface";
     r.check_passed = z.is_valid();

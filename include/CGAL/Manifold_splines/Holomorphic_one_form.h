@@ -151,6 +151,29 @@ struct One_form_timings
   double repair = 0;
 };
 
+namespace internal {
+
+// The first steps of the one-form constructors: the input check if asked (without the
+// self-intersection test: a warning only, and it would dominate the run time), then the index of
+// the mesh; their times (the check's from `t_start`) into `timings.validation` and `timings.indexing`.
+template <class Index, class TriangleMesh, class NamedParameters, class Timings>
+std::shared_ptr<Index> validated_index(const TriangleMesh& tm, bool validate, const NamedParameters& np,
+                                       std::chrono::steady_clock::time_point t_start, Timings& timings)
+{
+  if(validate)
+  {
+    Mesh_validation_options vo;
+    vo.check_self_intersections = false;
+    require_valid_mesh(tm, vo, np);
+  }
+  timings.validation = seconds_since(t_start);
+  const auto t = std::chrono::steady_clock::now();
+  std::shared_ptr<Index> index = std::make_shared<Index>(tm, vertex_point_map_of(tm, np));
+  timings.indexing = seconds_since(t);
+  return index;
+}
+
+} // namespace internal
 } // namespace Manifold_splines
 
 /// \ingroup PkgManifoldSplinesRef
@@ -224,17 +247,8 @@ public:
     using namespace Manifold_splines;
     using Manifold_splines::internal::seconds_since;
     const auto t_start = std::chrono::steady_clock::now();
-    if(options.validate_input)
-    {
-      Mesh_validation_options vo;
-      vo.check_self_intersections = false; // a warning only, and it would dominate the run time
-      require_valid_mesh(tm, vo, np);
-    }
-    timings_.validation = seconds_since(t_start);
+    index_ = Manifold_splines::internal::validated_index<Index>(tm, options.validate_input, np, t_start, timings_);
     auto t = std::chrono::steady_clock::now();
-    index_ = std::make_shared<Index>(tm, Manifold_splines::internal::vertex_point_map_of(tm, np));
-    timings_.indexing = seconds_since(t);
-    t = std::chrono::steady_clock::now();
     homology_ = std::make_unique<Homology>(index_, options.homology);
     timings_.homology = seconds_since(t);
     refuse_unsupported(*homology_);

@@ -94,17 +94,8 @@ public:
     using namespace Manifold_splines;
     using Manifold_splines::internal::seconds_since;
     const auto t_start = std::chrono::steady_clock::now();
-    if(options.validate_input)
-    {
-      Mesh_validation_options vo;
-      vo.check_self_intersections = false;
-      require_valid_mesh(tm, vo, np);
-    }
-    timings_.validation = seconds_since(t_start);
+    index_ = Manifold_splines::internal::validated_index<Index>(tm, options.validate_input, np, t_start, timings_);
     auto t = std::chrono::steady_clock::now();
-    index_ = std::make_shared<Index>(tm, Manifold_splines::internal::vertex_point_map_of(tm, np));
-    timings_.indexing = seconds_since(t);
-    t = std::chrono::steady_clock::now();
     const auto& m = index_->mesh;
     Homology_basis<TriangleMesh, VertexPointMap> hb(index_, Homology_options{Generator_tree::BREADTH_FIRST});
     timings_.homology = seconds_since(t);
